@@ -1,0 +1,77 @@
+"""The ``lrta-mav`` command line: one sub-command per use.
+
+Each sub-command lives in ``lrta_mav/commands/<name>.py`` and exposes ``NAME`` (the word typed),
+``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``. Those modules import
+their heavy dependencies inside ``run`` so that ``lrta-mav --help`` stays fast.
+
+Errors derived from :class:`lrta_mav.errors.LrtaMavError` are printed as one line on stderr
+(``lrta-mav: error: ...``) and the process exits with the error's ``exit_code``; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+from types import ModuleType
+
+from lrta_mav import __version__
+from lrta_mav.errors import LrtaMavError
+
+#: Sub-command modules, in the order ``--help`` lists them. A name whose module is not present
+#: is skipped (each stage of the pipeline adds its own).
+COMMAND_MODULES = (
+    "plan", "solve", "upload", "download", "clear", "mock_autopilot", "simulate", "replay", "bench",
+    "validate",
+)
+
+
+def _load_commands() -> list[ModuleType]:
+    mods = []
+    for name in COMMAND_MODULES:
+        try:
+            mods.append(importlib.import_module(f"lrta_mav.commands.{name}"))
+        except ModuleNotFoundError as exc:
+            if exc.name != f"lrta_mav.commands.{name}":
+                raise
+    return mods
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every available sub-command."""
+    parser = argparse.ArgumentParser(
+        prog="lrta-mav",
+        description="Plan the shortest flyable path for a fixed-wing UAV to sense closely spaced "
+                    "ground targets (LRTA* tree search), turn it into a MAVLink mission, upload it, "
+                    "and check flown telemetry against the plan.")
+    parser.add_argument("--version", action="version", version=f"lrta-mav {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for mod in _load_commands():
+        p = sub.add_parser(mod.NAME, help=mod.HELP, description=getattr(mod, "DESCRIPTION", mod.HELP))
+        mod.add_arguments(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``lrta-mav`` and ``python -m lrta_mav``; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "_run", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args._run(args))
+    except LrtaMavError as exc:
+        print(f"lrta-mav: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("lrta-mav: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

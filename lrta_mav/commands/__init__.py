@@ -1,0 +1,1 @@
+"""Sub-commands of ``lrta-mav`` (see :mod:`lrta_mav.cli`)."""

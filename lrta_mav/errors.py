@@ -1,0 +1,59 @@
+"""The project's exception hierarchy.
+
+Every error meant for a user derives from :class:`LrtaMavError`; the command line prints its
+message on one line and exits with :attr:`LrtaMavError.exit_code`, never with a traceback.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+class LrtaMavError(Exception):
+    """Base of all errors the command line reports as one clear line."""
+
+    exit_code: int = 1
+
+
+class InputError(LrtaMavError, ValueError):
+    """Bad user input: a file, a field in it, or a value.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, in words.
+    source : str, optional
+        The file (path as the user gave it) the bad value came from.
+    field : str, optional
+        The field path inside the file, dotted (``start.heading``, ``targets[2].lat``).
+    value : Any, optional
+        The offending value (shown with ``repr``).
+    """
+
+    exit_code = 2
+
+    def __init__(self, message: str, *, source: str | None = None, field: str | None = None,
+                 value: Any = ..., ) -> None:
+        self.message = message
+        self.source = source
+        self.field = field
+        self.value = value
+        super().__init__(self._format())
+
+    def _format(self) -> str:
+        where = []
+        if self.source:
+            where.append(str(self.source))
+        if self.field:
+            where.append(f"field '{self.field}'")
+        prefix = ": ".join(where)
+        text = f"{prefix}: {self.message}" if prefix else self.message
+        if self.value is not ...:
+            text += f" (got {self.value!r})"
+        return text
+
+
+class PlanningError(LrtaMavError):
+    """The planner could not produce a feasible path (says why and within what depth)."""
+
+    exit_code = 3

@@ -1,0 +1,1 @@
+"""Mission file formats: QGC WPL 110 ``.waypoints``, QGroundControl ``.plan``, GeoJSON, KML."""

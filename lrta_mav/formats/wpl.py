@@ -1,0 +1,99 @@
+"""QGC WPL 110 (``.waypoints``) reader and writer.
+
+Format (MAVLink file-format page): first line ``QGC WPL 110``, then one item a line, exactly 12
+TAB-separated fields ``index current frame command p1 p2 p3 p4 lat lon alt autocontinue``
+(4 ints, 7 floats, 1 int), ``\\n`` line ends. pymavlink's ``mavwp`` writes only 6 decimals
+(about 0.11 m); we write 8 for params and lat/lon (about 1 mm) and 6 for altitude.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+from lrta_mav.errors import InputError
+from lrta_mav.fsutil import write_atomic
+from lrta_mav.items import MissionItem
+
+HEADER = "QGC WPL 110"
+
+
+def format_wpl(items: Iterable[MissionItem]) -> str:
+    """Render mission items as QGC WPL 110 text (header line included)."""
+    lines = [HEADER]
+    for it in items:
+        vals = [it.param1, it.param2, it.param3, it.param4, it.lat_deg, it.lon_deg, it.alt_m]
+        for v in vals:
+            if not math.isfinite(v):
+                raise InputError("non-finite value in mission item", field=f"item {it.seq}", value=v)
+        fields = [
+            str(int(it.seq)), str(int(it.current)), str(int(it.frame)), str(int(it.command)),
+            f"{it.param1:.8f}", f"{it.param2:.8f}", f"{it.param3:.8f}", f"{it.param4:.8f}",
+            f"{it.lat_deg:.8f}", f"{it.lon_deg:.8f}", f"{it.alt_m:.6f}", str(int(it.autocontinue)),
+        ]
+        lines.append("\t".join(fields))
+    return "\n".join(lines) + "\n"
+
+
+def write_wpl(path: str | os.PathLike[str], items: Iterable[MissionItem]) -> None:
+    """Write ``items`` to ``path`` as QGC WPL 110, atomically."""
+    write_atomic(path, format_wpl(items))
+
+
+def parse_wpl(text: str, source: str = "<string>") -> tuple[MissionItem, ...]:
+    """Parse QGC WPL 110 text.
+
+    Raises
+    ------
+    InputError
+        On a wrong header, a line without exactly 12 TAB-separated fields, a field that is not a
+        number of the right kind, a non-finite value, or indices that are not 0, 1, 2, ...
+    """
+    lines = text.splitlines()
+    if not lines or lines[0].strip() != HEADER:
+        got = lines[0][:40] if lines else ""
+        raise InputError(f"first line must be '{HEADER}'", source=source, field="line 1", value=got)
+    items: list[MissionItem] = []
+    for lineno, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        parts = line.rstrip("\r").split("\t")
+        if len(parts) != 12:
+            raise InputError(f"expected 12 TAB-separated fields, found {len(parts)}",
+                             source=source, field=f"line {lineno}")
+        try:
+            ints = [int(parts[i]) for i in (0, 1, 2, 3)]
+            auto = int(parts[11])
+        except ValueError:
+            raise InputError("index, current, frame, command and autocontinue must be integers",
+                             source=source, field=f"line {lineno}", value=line) from None
+        try:
+            floats = [float(p) for p in parts[4:11]]
+        except ValueError:
+            raise InputError("params, lat, lon and alt must be numbers",
+                             source=source, field=f"line {lineno}", value=line) from None
+        if not all(math.isfinite(v) for v in floats):
+            raise InputError("non-finite number", source=source, field=f"line {lineno}", value=line)
+        seq, current, frame, command = ints
+        if seq != len(items):
+            raise InputError(f"item index out of order (expected {len(items)})",
+                             source=source, field=f"line {lineno}", value=seq)
+        items.append(MissionItem(seq=seq, current=current, frame=frame, command=command,
+                                 param1=floats[0], param2=floats[1], param3=floats[2],
+                                 param4=floats[3], lat_deg=floats[4], lon_deg=floats[5],
+                                 alt_m=floats[6], autocontinue=auto))
+    return tuple(items)
+
+
+def read_wpl(path: str | os.PathLike[str]) -> tuple[MissionItem, ...]:
+    """Read a QGC WPL 110 file; errors name the file and line."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"cannot read file: {exc.strerror}", source=str(path)) from None
+    except UnicodeDecodeError:
+        raise InputError("not a text file", source=str(path)) from None
+    return parse_wpl(text, source=str(path))

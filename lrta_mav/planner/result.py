@@ -1,0 +1,169 @@
+"""What a search takes (stop conditions) and returns (the best path, bound, status, counters)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from lrta_mav.planner.scenario import Scenario
+
+STATUS_CONVERGED = "converged"
+STATUS_NO_IMPROVEMENT = "no_improvement"  # NILRTA*'s own stop: N trials without a shorter path
+STATUS_TIME = "stopped:time"
+STATUS_NODE_VISITS = "stopped:node_visits"
+STATUS_TRIALS = "stopped:trials"
+STATUS_MEMORY = "stopped:memory"
+STATUS_CALLBACK = "stopped:callback"
+
+
+@dataclass(frozen=True)
+class Limits:
+    """When a search must stop, whatever it has found (it then returns the best path so far).
+
+    Attributes
+    ----------
+    time_s : float or None
+        Wall-clock budget [s].
+    node_visits : int or None
+        Budget of node visits (moves from node to node, the paper's count).
+    trials : int or None
+        Budget of trials (LRTA*) or iterations (IDA*).
+    max_nodes : int
+        Cap on tree nodes held in memory at once.
+    stop : callable or None
+        Called every few thousand node visits; the search stops when it returns True.
+    """
+
+    time_s: float | None = None
+    node_visits: int | None = None
+    trials: int | None = None
+    max_nodes: int = 20_000_000
+    stop: Callable[[], bool] | None = None
+
+
+@dataclass(frozen=True)
+class SearchStats:
+    """Work counters (PLANNER.md "Counting work").
+
+    Attributes
+    ----------
+    node_visits : int
+        Moves made from node to node over the whole search (all trials).
+    node_visits_to_best : int
+        ``node_visits`` at the moment the best path was found.
+    trials : int
+        LRTA* trials from the root (IDA*: iterations).
+    nodes_created : int
+        Tree nodes created (children generated).
+    peak_nodes : int
+        Most tree nodes held in memory at once.
+    time_s : float
+        Wall time of the search [s] (initial path included).
+    time_to_best_s : float
+        Wall time until the best path was found [s].
+    initial_steps : int
+        Length of the initial feasible path [moves].
+    """
+
+    node_visits: int = 0
+    node_visits_to_best: int = 0
+    trials: int = 0
+    nodes_created: int = 0
+    peak_nodes: int = 0
+    time_s: float = 0.0
+    time_to_best_s: float = 0.0
+    initial_steps: int = 0
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """The outcome of a search: always a feasible path.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The problem solved.
+    algorithm : str
+        ``lrta``, ``nilrta`` or ``astar``.
+    heuristic : str
+        Name of the initial heuristic used.
+    engine : str
+        ``compiled`` (numba) or ``python`` (the reference implementation).
+    moves : str
+        The best branch, one letter (L/S/R) a move from the start pose.
+    poses : numpy.ndarray, shape (steps + 1, 3)
+        ``x, y, psi`` at every node of the branch [scenario units, rad].
+    first_sensed_depth : tuple of int
+        Depth at which each target is first sensed.
+    order : tuple of int
+        Target indices in the order first sensed.
+    lower_bound_steps : int
+        Proven lower bound on the tree-optimal depth ``k*`` [moves].
+    converged : bool
+        True only when optimality is proven (``lower_bound_steps == steps``).
+    status : str
+        ``converged``, ``no_improvement`` (NILRTA*'s stop) or ``stopped:<limit>``.
+    max_depth : int
+        The depth limit ``D`` the search worked under.
+    stats : SearchStats
+        Work counters.
+    """
+
+    scenario: Scenario
+    algorithm: str
+    heuristic: str
+    engine: str
+    moves: str
+    poses: np.ndarray
+    first_sensed_depth: tuple[int, ...]
+    order: tuple[int, ...]
+    lower_bound_steps: int
+    converged: bool
+    status: str
+    max_depth: int
+    stats: SearchStats = field(default_factory=SearchStats)
+
+    @property
+    def steps(self) -> int:
+        return len(self.moves)
+
+    @property
+    def length(self) -> float:
+        """Path length ``steps * dS`` [scenario length unit]."""
+        return self.steps * self.scenario.ds
+
+    @property
+    def lower_bound(self) -> float:
+        """Proven lower bound on the tree-optimal length [scenario length unit]."""
+        return self.lower_bound_steps * self.scenario.ds
+
+    def to_dict(self) -> dict[str, Any]:
+        """The result form of PLANNER.md (JSON-ready)."""
+        s = self.stats
+        return {
+            "algorithm": self.algorithm,
+            "heuristic": self.heuristic,
+            "engine": self.engine,
+            "length": self.length,
+            "steps": self.steps,
+            "moves": self.moves,
+            "order": list(self.order),
+            "first_sensed_depth": list(self.first_sensed_depth),
+            "converged": self.converged,
+            "status": self.status,
+            "lower_bound": self.lower_bound,
+            "lower_bound_steps": self.lower_bound_steps,
+            "max_depth": self.max_depth,
+            "node_visits": s.node_visits,
+            "node_visits_to_best": s.node_visits_to_best,
+            "trials": s.trials,
+            "nodes_created": s.nodes_created,
+            "peak_nodes": s.peak_nodes,
+            "initial_steps": s.initial_steps,
+            "time_s": s.time_s,
+            "time_to_best_s": s.time_to_best_s,
+            "poses": self.poses.tolist(),
+        }
