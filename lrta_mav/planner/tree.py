@@ -1,10 +1,10 @@
 """The discrete-step tree: child formulas, the footprint sensing test and the look-back rule.
 
 This module is the single source of truth for those three facts (PLANNER.md, "The
-discrete-step tree" and "Sensing"). Each primitive is written once as a plain Python function;
-the compiled search uses the numba-compiled twins made from the very same functions
-(``*_jit``), and everything else (reference search, path checker, plots, mission layer, replay)
-calls the plain ones or :func:`replay_moves`.
+discrete-step tree" and "Sensing"). Each primitive is written once, compiled with numba
+(``cache=True``) and called both from compiled searches and from plain Python (the reference
+search, the path checker, plots, the mission layer, telemetry replay, usually through
+:func:`replay_moves`). ``NUMBA_DISABLE_JIT=1`` runs them as plain Python.
 
 Frame: ``x`` East, ``y`` North, heading ``psi`` clockwise from North [rad]; a right turn
 increases ``psi``. Moves are coded ``0 = L``, ``1 = S``, ``2 = R`` (the child order).
@@ -29,11 +29,13 @@ MOVE_LETTERS = "LSR"
 SENSE_EPS = 1e-9
 
 
+@njit(cache=True)
 def chord_length(turn_radius: float, dpsi: float) -> float:
     """Chord of a turn primitive: ``c = R_t sqrt(2 (1 - cos dpsi))`` [length units]."""
     return turn_radius * math.sqrt(2.0 * (1.0 - math.cos(dpsi)))
 
 
+@njit(cache=True)
 def child_pose(x: float, y: float, psi: float, move: int, dpsi: float, chord: float,
                ds: float) -> tuple[float, float, float]:
     """Pose of the child reached by ``move`` (0 L, 1 S, 2 R) from ``(x, y, psi)``.
@@ -49,6 +51,7 @@ def child_pose(x: float, y: float, psi: float, move: int, dpsi: float, chord: fl
     return x + ds * math.sin(psi), y + ds * math.cos(psi), psi
 
 
+@njit(cache=True)
 def sensed_bits(x: float, y: float, psi: float, tx: np.ndarray, ty: np.ndarray,
                 half_length: float, half_width: float, eps: float) -> int:
     """Bit mask of the targets inside the footprint at pose ``(x, y, psi)``.
@@ -71,6 +74,7 @@ def sensed_bits(x: float, y: float, psi: float, tx: np.ndarray, ty: np.ndarray,
     return bits
 
 
+@njit(cache=True)
 def turn_allowed(move: int, since_left: int, since_right: int, lookback: int) -> bool:
     """Look-back rule: a turn is allowed only if none of the last ``lookback`` moves turned the other way.
 
@@ -84,6 +88,7 @@ def turn_allowed(move: int, since_left: int, since_right: int, lookback: int) ->
     return True
 
 
+@njit(cache=True)
 def next_since(move: int, since_left: int, since_right: int, lookback: int) -> tuple[int, int]:
     """Update the moves-since-last-turn counters after ``move`` (capped at ``lookback``)."""
     sl = 0 if move == 0 else min(since_left + 1, lookback)
@@ -91,10 +96,6 @@ def next_since(move: int, since_left: int, since_right: int, lookback: int) -> t
     return sl, sr
 
 
-child_pose_jit = njit(cache=True, inline="always")(child_pose)
-sensed_bits_jit = njit(cache=True, inline="always")(sensed_bits)
-turn_allowed_jit = njit(cache=True, inline="always")(turn_allowed)
-next_since_jit = njit(cache=True, inline="always")(next_since)
 
 
 @dataclass(frozen=True)
