@@ -1,0 +1,210 @@
+"""Byte transports for the vehicle side: UDP, TCP, a serial device, or a raw file descriptor.
+
+URLs (the vehicle's point of view):
+
+``udpin:HOST:PORT``
+    Listen on UDP; answer the last ground station heard from (like ArduPilot's ``--out`` reversed).
+``udpout:HOST:PORT``
+    Send to a ground station listening on UDP (``lrta-mav upload --connect udpin:...``).
+``tcpin:HOST:PORT`` or ``tcp:HOST:PORT``
+    Listen on TCP (like SITL's port 5760); one client at a time, a new one replaces the old.
+``fd:N``
+    An already open file descriptor, e.g. the master side of a pseudo-terminal.
+anything else
+    A serial device path, opened with pyserial at ``baud``.
+
+PORT 0 binds an ephemeral port; :attr:`Transport.address` tells which.
+"""
+
+from __future__ import annotations
+
+import os
+import select
+import socket
+from typing import Any
+
+
+class Transport:
+    """Abstract byte pipe with a bounded-time read."""
+
+    address: tuple[str, int] | None = None
+
+    def read(self, timeout: float) -> bytes:
+        """Bytes available within ``timeout`` [s] (``b""`` if none)."""
+        raise NotImplementedError
+
+    def write(self, data: bytes) -> None:
+        """Send ``data`` (dropped silently if there is no peer yet)."""
+        raise NotImplementedError
+
+    def close(self) -> None:
+        """Release the socket/device."""
+
+
+def _hostport(rest: str) -> tuple[str, int]:
+    host, _, port = rest.rpartition(":")
+    if not host or not port.isdigit():
+        raise ValueError(f"expected HOST:PORT, got {rest!r}")
+    return host, int(port)
+
+
+class UdpTransport(Transport):
+    """UDP socket; ``listen`` binds and replies to the last sender, otherwise sends to ``dest``."""
+
+    def __init__(self, host: str, port: int, listen: bool) -> None:
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.peer: tuple[str, int] | None = None
+        if listen:
+            self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            self.sock.bind((host, port))
+        else:
+            self.sock.bind(("127.0.0.1" if host in ("127.0.0.1", "localhost") else "", 0))
+            self.peer = (host, port)
+        self.address = self.sock.getsockname()[:2]
+        self.listen = listen
+
+    def read(self, timeout: float) -> bytes:
+        r, _, _ = select.select([self.sock], [], [], max(timeout, 0.0))
+        if not r:
+            return b""
+        try:
+            data, addr = self.sock.recvfrom(65536)
+        except OSError:
+            return b""
+        if self.listen:
+            self.peer = addr
+        return data
+
+    def write(self, data: bytes) -> None:
+        if self.peer is None:
+            return
+        try:
+            self.sock.sendto(data, self.peer)
+        except OSError:
+            pass  # peer gone (ICMP unreachable): a radio link would lose it too
+
+    def close(self) -> None:
+        self.sock.close()
+
+
+class TcpServerTransport(Transport):
+    """TCP listener; the newest client is the peer."""
+
+    def __init__(self, host: str, port: int) -> None:
+        self.server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        self.server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self.server.bind((host, port))
+        self.server.listen(4)
+        self.address = self.server.getsockname()[:2]
+        self.client: socket.socket | None = None
+
+    def read(self, timeout: float) -> bytes:
+        socks = [self.server] + ([self.client] if self.client else [])
+        r, _, _ = select.select(socks, [], [], max(timeout, 0.0))
+        out = b""
+        if self.server in r:
+            conn, _addr = self.server.accept()
+            conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            if self.client:
+                self.client.close()
+            self.client = conn
+            return b""
+        if self.client is not None and self.client in r:
+            try:
+                out = self.client.recv(65536)
+            except OSError:
+                out = b""
+            if not out:
+                self.client.close()
+                self.client = None
+        return out
+
+    def write(self, data: bytes) -> None:
+        if self.client is None:
+            return
+        try:
+            self.client.sendall(data)
+        except OSError:
+            self.client.close()
+            self.client = None
+
+    def close(self) -> None:
+        if self.client:
+            self.client.close()
+        self.server.close()
+
+
+class FdTransport(Transport):
+    """A raw file descriptor (pseudo-terminal master, pipe). Not closed by :meth:`close`."""
+
+    def __init__(self, fd: int) -> None:
+        self.fd = fd
+        os.set_blocking(fd, False)
+
+    def read(self, timeout: float) -> bytes:
+        r, _, _ = select.select([self.fd], [], [], max(timeout, 0.0))
+        if not r:
+            return b""
+        try:
+            return os.read(self.fd, 65536)
+        except (BlockingIOError, OSError):
+            return b""
+
+    def write(self, data: bytes) -> None:
+        view = memoryview(data)
+        while view:
+            try:
+                n = os.write(self.fd, view)
+            except BlockingIOError:
+                select.select([], [self.fd], [], 0.05)
+                continue
+            except OSError:
+                return
+            view = view[n:]
+
+
+class SerialTransport(Transport):
+    """A serial device through pyserial."""
+
+    def __init__(self, device: str, baud: int) -> None:
+        import serial  # pyserial
+
+        self.port: Any = serial.Serial(device, baudrate=baud, timeout=0, write_timeout=1.0)
+
+    def read(self, timeout: float) -> bytes:
+        r, _, _ = select.select([self.port.fileno()], [], [], max(timeout, 0.0))
+        if not r:
+            return b""
+        return bytes(self.port.read(self.port.in_waiting or 1))
+
+    def write(self, data: bytes) -> None:
+        self.port.write(data)
+
+    def close(self) -> None:
+        self.port.close()
+
+
+def open_transport(url: str, baud: int = 57600) -> Transport:
+    """Open the vehicle-side transport named by ``url`` (see the module docstring).
+
+    Raises
+    ------
+    ValueError
+        For a malformed URL.
+    OSError
+        If the socket/device cannot be opened.
+    """
+    if url.startswith("udpin:"):
+        return UdpTransport(*_hostport(url[6:]), listen=True)
+    if url.startswith("udpout:"):
+        return UdpTransport(*_hostport(url[7:]), listen=False)
+    if url.startswith("tcpin:"):
+        return TcpServerTransport(*_hostport(url[6:]))
+    if url.startswith("tcp:"):
+        return TcpServerTransport(*_hostport(url[4:]))
+    if url.startswith("fd:"):
+        return FdTransport(int(url[3:]))
+    if "," in url:
+        dev, _, b = url.partition(",")
+        return SerialTransport(dev, int(b))
+    return SerialTransport(url, baud)

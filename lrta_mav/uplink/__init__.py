@@ -1,0 +1,24 @@
+"""Ground-station side of the MAVLink mission protocol: upload, download, clear.
+
+Public API: :func:`upload_mission`, :func:`download_mission`, :func:`clear_mission`,
+:class:`UploadReport`, :class:`Timing` and the errors of :mod:`lrta_mav.uplink.errors`.
+"""
+
+from lrta_mav.uplink.api import UploadReport, clear_mission, download_mission, upload_mission
+from lrta_mav.uplink.errors import (
+    LinkError,
+    MissionError,
+    MissionProtocolError,
+    MissionResultError,
+    MissionTimeoutError,
+    MixedMissionError,
+    VerificationError,
+)
+from lrta_mav.uplink.results import result_message, result_name
+from lrta_mav.uplink.timing import Timing
+
+__all__ = [
+    "LinkError", "MissionError", "MissionProtocolError", "MissionResultError",
+    "MissionTimeoutError", "MixedMissionError", "Timing", "UploadReport", "VerificationError",
+    "clear_mission", "download_mission", "result_message", "result_name", "upload_mission",
+]
