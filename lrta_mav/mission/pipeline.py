@@ -1,0 +1,316 @@
+"""Mission file -> planner scenario -> search -> waypoints -> mission items, verified.
+
+The planner sees a *normalised* scenario (``turn_radius = 1``: every length divided by the
+planning radius ``R`` in metres, PLANNER.md's ``R_t`` units); the result's poses are scaled back
+by ``R``. The tangent-plane origin is the start position, so the start pose is ``(0, 0, psi0)``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from lrta_mav.errors import PlanningError
+from lrta_mav.geo import LocalFrame
+from lrta_mav.items import (
+    MAV_CMD_IMAGE_START_CAPTURE,
+    MAV_CMD_NAV_LOITER_UNLIM,
+    MAV_CMD_NAV_RETURN_TO_LAUNCH,
+    MAV_CMD_NAV_TAKEOFF,
+    MAV_CMD_NAV_WAYPOINT,
+    MAV_FRAME_GLOBAL,
+    MAV_FRAME_GLOBAL_RELATIVE_ALT,
+    MAV_FRAME_MISSION,
+    MissionItem,
+    renumber,
+)
+from lrta_mav.mission.coverage import TargetCoverage, sample_legs, target_coverage
+from lrta_mav.mission.loader import load_mission
+from lrta_mav.mission.schema import Mission
+from lrta_mav.mission.turnradius import TurnRadius, planning_turn_radius
+from lrta_mav.planner.result import Limits, SearchResult
+from lrta_mav.planner.scenario import Footprint, Pose, Scenario
+from lrta_mav.planner.tree import replay_moves
+from lrta_mav.waypoints import SpacingRule, Waypoint, build_waypoints, spacing_rule
+
+#: Lead-in leg before the start, in L1 distances: the calibration saw the track settle within
+#: 0-2 L1 of a turn's end (NAVL1_PERIOD 7-20), so 3 L1 puts the aircraft on the start heading.
+LEAD_IN_L1 = 3.0
+#: Coverage sampling along the legs [m].
+SAMPLE_M = 1.0
+#: How many times the arc spacing may be halved to recover a target missed by the straight legs.
+MAX_DENSIFY = 3
+
+
+@dataclass(frozen=True)
+class PlannedMission:
+    """Everything the mission layer produced for one mission file.
+
+    Attributes
+    ----------
+    mission : Mission
+        The validated file.
+    frame : LocalFrame
+        Tangent plane at the start.
+    turn : TurnRadius
+        Planning radius and why.
+    spacing : SpacingRule
+        Arc waypoint spacing in force (after any densifying).
+    scenario : Scenario
+        The normalised planner scenario (``turn_radius = 1``, lengths in units of ``turn.radius_m``).
+    result : SearchResult or None
+        The planner's result (``None`` when a move string was given instead).
+    moves : str
+        The branch flown.
+    poses_m : numpy.ndarray, shape (k + 1, 3)
+        Node poses ``x, y`` [m] East/North of the start and heading [rad].
+    first_sensed_depth : tuple of int
+        Node depth where each target is first sensed (planned).
+    order : tuple of int
+        Targets in the order first sensed.
+    targets_m : tuple of (x_m, y_m)
+        Targets in the tangent plane [m].
+    waypoints : tuple of Waypoint
+        NAV_WAYPOINTs of the path (local metres).
+    items : tuple of MissionItem
+        The autopilot mission (home at seq 0 for ArduPilot).
+    planned_coverage, flown_coverage : tuple of TargetCoverage
+        Margins at the tree nodes and along the straight legs between the waypoints.
+    home : (lat_deg, lon_deg, alt_amsl_m)
+        Home position.
+    planning_margin_m : float
+        The planner's footprint was the real one shrunk by this much on every side [m].
+    notes : tuple of str
+        What was adjusted or deserves attention.
+    """
+
+    mission: Mission
+    frame: LocalFrame
+    turn: TurnRadius
+    spacing: SpacingRule
+    scenario: Scenario
+    result: SearchResult | None
+    moves: str
+    poses_m: np.ndarray
+    first_sensed_depth: tuple[int, ...]
+    order: tuple[int, ...]
+    targets_m: tuple[tuple[float, float], ...]
+    waypoints: tuple[Waypoint, ...]
+    items: tuple[MissionItem, ...]
+    planned_coverage: tuple[TargetCoverage, ...]
+    flown_coverage: tuple[TargetCoverage, ...]
+    home: tuple[float, float, float]
+    planning_margin_m: float = 0.0
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def turn_radius_m(self) -> float:
+        return self.turn.radius_m
+
+    @property
+    def step_length_m(self) -> float:
+        """Primitive arc length ``dS`` [m]."""
+        return self.scenario.step * self.turn.radius_m
+
+    @property
+    def length_m(self) -> float:
+        """Planned path length from the start to the last target sensed [m]."""
+        return len(self.moves) * self.step_length_m
+
+    @property
+    def flight_time_s(self) -> float:
+        """Planned path length / airspeed [s] (still air)."""
+        return self.length_m / self.mission.vehicle.airspeed_m_s
+
+    @property
+    def legs_length_m(self) -> float:
+        """Length of the straight legs from the start waypoint to the last path node [m]."""
+        pts = [(w.x_m, w.y_m) for w in self.waypoints if w.depth is not None]
+        return float(sum(math.dist(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True)))
+
+    @cached_property
+    def summary(self) -> dict[str, Any]:
+        """The JSON summary (docs/MISSIONS.md, "Summary file")."""
+        from lrta_mav.formats.summary import summary_dict
+
+        return summary_dict(self)
+
+
+def planning_margin_m(mission: Mission, turn: TurnRadius) -> float:
+    """Footprint shrink per side the planner works with [m].
+
+    The file's ``sensor.planning_margin_m`` if given, else the expected excess of the flown
+    radius over the planned one (``r - R`` of the calibrated model), capped at a quarter of the
+    footprint's smaller side so the planner keeps half of it.
+    """
+    if mission.sensor.planning_margin_m is not None:
+        return mission.sensor.planning_margin_m
+    return min(turn.expected_excess_m, 0.25 * min(mission.sensor.length_m, mission.sensor.width_m))
+
+
+def build_scenario(mission: Mission, frame: LocalFrame, radius_m: float, margin_m: float = 0.0
+                   ) -> tuple[Scenario, tuple[tuple[float, float], ...]]:
+    """The normalised planner scenario (footprint shrunk by ``margin_m`` a side) and the targets [m]."""
+    lat = np.array([t.lat_deg for t in mission.targets])
+    lon = np.array([t.lon_deg for t in mission.targets])
+    e, n = frame.to_local(lat, lon)
+    targets_m = tuple((float(a), float(b)) for a, b in zip(e, n, strict=True))
+    psi0 = math.radians(mission.start.heading_deg) % (2.0 * math.pi)
+    scenario = Scenario(
+        targets=tuple((x / radius_m, y / radius_m) for x, y in targets_m),
+        start=Pose(0.0, 0.0, psi0), step=mission.planner.step_rad,
+        footprint=Footprint((mission.sensor.length_m - 2.0 * margin_m) / radius_m,
+                            (mission.sensor.width_m - 2.0 * margin_m) / radius_m),
+        turn_radius=1.0)
+    return scenario, targets_m
+
+
+def _solve(scenario: Scenario, algorithm: str, time_limit_s: float) -> SearchResult:
+    try:
+        from lrta_mav.planner import solve
+    except ImportError as exc:  # pragma: no cover - only while the planner is not installed
+        raise PlanningError(f"the planner is not available ({exc})") from None
+    result: SearchResult = solve(scenario, algorithm=algorithm, limits=Limits(time_s=time_limit_s))
+    return result
+
+
+def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...],
+                   home: tuple[float, float, float], radius_m: float) -> tuple[MissionItem, ...]:
+    opts = m.mission
+    alt = m.altitude_m
+    lat, lon = frame.to_geodetic(np.array([w.x_m for w in waypoints]), np.array([w.y_m for w in waypoints]))
+    items: list[MissionItem] = []
+    if opts.autopilot == "ardupilot":
+        items.append(MissionItem(seq=0, command=MAV_CMD_NAV_WAYPOINT, frame=MAV_FRAME_GLOBAL,
+                                 lat_deg=home[0], lon_deg=home[1], alt_m=home[2], current=1))
+    if opts.takeoff:
+        items.append(MissionItem(seq=0, command=MAV_CMD_NAV_TAKEOFF, frame=MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                                 param1=opts.takeoff_pitch_deg, lat_deg=float(lat[0]),
+                                 lon_deg=float(lon[0]), alt_m=alt))
+    for w, la, lo in zip(waypoints, lat, lon, strict=True):
+        items.append(MissionItem(seq=0, command=MAV_CMD_NAV_WAYPOINT, frame=MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                                 param2=w.acceptance_radius_m, lat_deg=float(la), lon_deg=float(lo),
+                                 alt_m=alt))
+        if opts.camera_trigger and w.sees:
+            # one still image per target coming into view, right as this waypoint is reached
+            for _ in w.sees:
+                items.append(MissionItem(seq=0, command=MAV_CMD_IMAGE_START_CAPTURE,
+                                         frame=MAV_FRAME_MISSION, param3=1.0))
+    if opts.end == "rtl":
+        items.append(MissionItem(seq=0, command=MAV_CMD_NAV_RETURN_TO_LAUNCH, frame=MAV_FRAME_MISSION))
+    elif opts.end == "loiter":
+        items.append(MissionItem(seq=0, command=MAV_CMD_NAV_LOITER_UNLIM, frame=MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                                 param3=radius_m, lat_deg=float(lat[-1]), lon_deg=float(lon[-1]),
+                                 alt_m=alt))
+    return renumber(items)
+
+
+def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
+                 moves: str | None = None) -> PlannedMission:
+    """Plan a validated mission end to end.
+
+    Parameters
+    ----------
+    mission : Mission
+        From :func:`lrta_mav.mission.load_mission`.
+    algorithm : str, optional
+        Overrides ``planner.algorithm`` (``lrta``, ``nilrta``, ``astar``).
+    time_limit_s : float, optional
+        Overrides ``planner.time_limit_s`` [s].
+    moves : str, optional
+        Use this branch instead of searching (replayed with the tree formulas).
+
+    Raises
+    ------
+    PlanningError
+        The branch does not sense every target, or the straight legs miss a target even after
+        densifying the arc waypoints.
+    """
+    frame = LocalFrame(mission.start.lat_deg, mission.start.lon_deg)
+    turn = planning_turn_radius(mission.vehicle, mission.guidance)
+    radius = turn.radius_m
+    margin = planning_margin_m(mission, turn)
+    scenario, targets_m = build_scenario(mission, frame, radius, margin)
+    result: SearchResult | None = None
+    if moves is None:
+        result = _solve(scenario, algorithm or mission.planner.algorithm,
+                        mission.planner.time_limit_s if time_limit_s is None else time_limit_s)
+        moves = result.moves
+    replay = replay_moves(scenario, moves)
+    if not replay.all_sensed:
+        missing = [mission.targets[i].name for i, d in enumerate(replay.first_sensed_depth) if d is None]
+        raise PlanningError(f"{mission.source}: the path does not sense target(s) {', '.join(missing)}")
+    first = tuple(int(d) for d in replay.first_sensed_depth if d is not None)
+    poses_m = replay.poses.copy()
+    poses_m[:, :2] *= radius
+    notes: list[str] = []
+
+    wp_opts = mission.waypoints
+    acc_cap = wp_opts.acceptance_radius_m if wp_opts.acceptance_radius_m is not None \
+        else mission.guidance.wp_radius_m
+    if mission.start.home is not None:
+        lead_in = None
+        home = (mission.start.home.lat_deg, mission.start.home.lon_deg, mission.start.home.alt_amsl_m)
+        assert mission.start.takeoff_leg_m is not None
+        if mission.start.takeoff_leg_m < 2.0 * turn.l1_m:
+            notes.append(f"take-off leg {mission.start.takeoff_leg_m:.0f} m is shorter than 2 L1 = "
+                         f"{2 * turn.l1_m:.0f} m: the aircraft may not be on the start heading yet")
+    else:
+        lead_in = mission.start.lead_in_m if mission.start.lead_in_m is not None else LEAD_IN_L1 * turn.l1_m
+        home = (mission.start.lat_deg, mission.start.lon_deg, 0.0)
+
+    hl_planned = [target_coverage(poses_m, None, t, mission.sensor.length_m, mission.sensor.width_m, radius)
+                  for t in targets_m]
+    spacing = spacing_rule(radius, wp_opts.cross_track_tolerance_m, wp_opts.max_spacing_deg)
+    for attempt in range(MAX_DENSIFY + 1):
+        waypoints = build_waypoints(poses_m, moves, radius, spacing.spacing_rad, replay.first_sensed_depth,
+                                    lead_in_m=lead_in, exit_m=turn.l1_m, l1_m=turn.l1_m,
+                                    acceptance_cap_m=acc_cap)
+        # the flown model starts at the start waypoint: the lead-in is not part of the plan
+        legs = [(w.x_m, w.y_m) for w in waypoints if w.role != "lead_in"]
+        samples, along = sample_legs(legs, SAMPLE_M)
+        flown = [target_coverage(samples, along, t, mission.sensor.length_m, mission.sensor.width_m, radius)
+                 for t in targets_m]
+        missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
+        if not missed:
+            break
+        if attempt == MAX_DENSIFY:
+            worst = ", ".join(f"{mission.targets[i].name} (margin {c.margin_m:.1f} m)"
+                              for i, c in enumerate(flown) if not c.seen)
+            raise PlanningError(f"{mission.source}: the straight legs between the waypoints miss "
+                                f"{worst} even at {spacing.spacing_deg:.2f}-deg arc spacing")
+        notes.append(f"straight legs at {spacing.spacing_deg:.1f}-deg spacing missed {', '.join(missed)}: "
+                     f"arc spacing halved")
+        spacing = SpacingRule(spacing.spacing_rad / 2.0,
+                              radius * (1.0 - math.cos(spacing.spacing_rad / 4.0)),
+                              spacing.reason + "; halved to keep every target in the footprint")
+    excess = turn.expected_excess_m
+    for i, c in enumerate(flown):
+        if c.margin_m < excess:
+            notes.append(f"target {mission.targets[i].name}: margin {c.margin_m:.1f} m is below the "
+                         f"{excess:.1f} m the aircraft is expected to fly outside the arcs")
+    items = _mission_items(mission, frame, waypoints, home, radius)
+    return PlannedMission(mission=mission, frame=frame, turn=turn, spacing=spacing, scenario=scenario,
+                          result=result, moves=moves, poses_m=poses_m, first_sensed_depth=first,
+                          order=replay.order, targets_m=targets_m, waypoints=waypoints, items=items,
+                          planned_coverage=tuple(hl_planned), flown_coverage=tuple(flown), home=home,
+                          planning_margin_m=margin, notes=tuple(notes))
+
+
+def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = None,
+                      time_limit_s: float | None = None, moves: str | None = None) -> PlannedMission:
+    """Load, validate and plan a mission file (see :func:`plan_mission`).
+
+    Raises
+    ------
+    InputError
+        The file is bad (names file, field and value).
+    PlanningError
+        See :func:`plan_mission`.
+    """
+    return plan_mission(load_mission(path), algorithm=algorithm, time_limit_s=time_limit_s, moves=moves)

@@ -1,0 +1,223 @@
+"""The mission file as frozen values (schema version 1); see docs/MISSIONS.md.
+
+:func:`lrta_mav.mission.loader.load_mission` builds these from a YAML file and is the only
+place that validates; everything downstream may trust them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+SCHEMA_VERSION = 1
+
+#: ArduPlane firmware defaults for the guidance parameters the turn-radius rule needs.
+ARDUPLANE_NAVL1_PERIOD = 17.0
+ARDUPLANE_NAVL1_DAMPING = 0.75
+ARDUPLANE_WP_RADIUS_M = 90.0
+
+AUTOPILOTS = ("ardupilot", "px4")
+END_ACTIONS = ("rtl", "loiter", "none")
+ALGORITHMS = ("lrta", "nilrta", "astar")
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Airframe limits.
+
+    Attributes
+    ----------
+    airspeed_m_s : float
+        Cruise airspeed [m/s].
+    bank_limit_deg : float or None
+        Bank (roll) limit [deg] (ArduPlane ``ROLL_LIMIT_DEG``); ``None`` when
+        ``min_turn_radius_m`` is given instead.
+    min_turn_radius_m : float or None
+        Tightest turn the airframe can fly [m], instead of a bank limit.
+    turn_radius_margin : float
+        Fraction added to the planning radius (0.1 = 10 % larger).
+    wind_m_s : float
+        Strongest expected wind [m/s]; added to the airspeed for the guidance (L1) distance.
+    """
+
+    airspeed_m_s: float
+    bank_limit_deg: float | None
+    min_turn_radius_m: float | None
+    turn_radius_margin: float = 0.1
+    wind_m_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class Guidance:
+    """Autopilot guidance settings (ArduPlane names; ArduPlane defaults when not given).
+
+    Attributes
+    ----------
+    navl1_period_s : float
+        ``NAVL1_PERIOD`` [s].
+    navl1_damping : float
+        ``NAVL1_DAMPING`` [-].
+    wp_radius_m : float
+        ``WP_RADIUS`` [m].
+    """
+
+    navl1_period_s: float = ARDUPLANE_NAVL1_PERIOD
+    navl1_damping: float = ARDUPLANE_NAVL1_DAMPING
+    wp_radius_m: float = ARDUPLANE_WP_RADIUS_M
+
+
+@dataclass(frozen=True)
+class Sensor:
+    """Downward rectangular footprint, centred beneath the vehicle.
+
+    Attributes
+    ----------
+    length_m, width_m : float
+        Footprint along / across the heading [m].
+    camera_fov_along_deg, camera_fov_across_deg : float or None
+        The camera field of view the footprint was derived from, if any [deg].
+    planning_margin_m : float or None
+        The planner plans with the footprint shrunk by this much on every side [m], so that the
+        aircraft flying outside the planned arcs still sees every target; ``None`` = automatic
+        (the expected excess of the flown radius, see docs/MISSIONS.md).
+    """
+
+    length_m: float
+    width_m: float
+    camera_fov_along_deg: float | None = None
+    camera_fov_across_deg: float | None = None
+    planning_margin_m: float | None = None
+
+    @staticmethod
+    def from_camera(fov_along_deg: float, fov_across_deg: float, altitude_m: float,
+                    planning_margin_m: float | None = None) -> Sensor:
+        """Footprint of a nadir camera at height ``altitude_m`` over flat ground [m]."""
+        return Sensor(length_m=2.0 * altitude_m * math.tan(math.radians(fov_along_deg) / 2.0),
+                      width_m=2.0 * altitude_m * math.tan(math.radians(fov_across_deg) / 2.0),
+                      camera_fov_along_deg=fov_along_deg, camera_fov_across_deg=fov_across_deg,
+                      planning_margin_m=planning_margin_m)
+
+
+@dataclass(frozen=True)
+class Home:
+    """Launch point. ``alt_amsl_m`` is the ground altitude above mean sea level [m]."""
+
+    lat_deg: float
+    lon_deg: float
+    alt_amsl_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Start:
+    """Where the planned path begins.
+
+    Attributes
+    ----------
+    lat_deg, lon_deg : float
+        Start position [deg] (the tangent-plane origin).
+    heading_deg : float
+        Heading at the start [deg], clockwise from North.
+    lead_in_m : float or None
+        Length of the straight lead-in leg flown before the start [m]; ``None`` = default.
+    home : Home or None
+        Launch point when the start was given as home + take-off leg.
+    takeoff_leg_m : float or None
+        Distance from home to the start along ``heading_deg`` [m] (home form only).
+    """
+
+    lat_deg: float
+    lon_deg: float
+    heading_deg: float
+    lead_in_m: float | None = None
+    home: Home | None = None
+    takeoff_leg_m: float | None = None
+
+
+@dataclass(frozen=True)
+class Target:
+    """A ground target: ``name`` and position [deg]."""
+
+    name: str
+    lat_deg: float
+    lon_deg: float
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Search options: ``step_rad`` (dpsi), ``algorithm``, ``time_limit_s`` [s]."""
+
+    step_rad: float = 0.2
+    algorithm: str = "nilrta"
+    time_limit_s: float = 20.0
+
+
+@dataclass(frozen=True)
+class WaypointOptions:
+    """Waypoint generation.
+
+    Attributes
+    ----------
+    acceptance_radius_m : float or None
+        Largest acceptance radius any item may carry [m]; ``None`` = the guidance ``WP_RADIUS``.
+    cross_track_tolerance_m : float
+        Largest allowed distance between a straight leg and the planned arc it replaces [m].
+    max_spacing_deg : float
+        Largest heading change between arc waypoints [deg] (15 = the calibrated spacing).
+    """
+
+    acceptance_radius_m: float | None = None
+    cross_track_tolerance_m: float = 5.0
+    max_spacing_deg: float = 15.0
+
+
+@dataclass(frozen=True)
+class MissionOptions:
+    """What the mission file becomes on the autopilot.
+
+    Attributes
+    ----------
+    autopilot : str
+        ``ardupilot`` (home item at seq 0) or ``px4``.
+    takeoff : bool
+        Add a ``NAV_TAKEOFF`` item.
+    takeoff_pitch_deg : float
+        Take-off pitch [deg] (param1 of ``NAV_TAKEOFF``).
+    end : str
+        ``rtl``, ``loiter`` (unlimited, at the end of the path) or ``none``.
+    camera_trigger : bool
+        Add a ``DO_DIGICAM_CONTROL`` item where each target first comes into view.
+    """
+
+    autopilot: str = "ardupilot"
+    takeoff: bool = True
+    takeoff_pitch_deg: float = 15.0
+    end: str = "rtl"
+    camera_trigger: bool = False
+
+
+@dataclass(frozen=True)
+class Mission:
+    """A validated mission file.
+
+    Attributes
+    ----------
+    source : str
+        Path of the file as given.
+    name : str
+        Mission name (the file stem unless given).
+    altitude_m : float
+        Flight altitude relative to home [m].
+    """
+
+    source: str
+    name: str
+    description: str
+    vehicle: Vehicle
+    guidance: Guidance
+    sensor: Sensor
+    start: Start
+    altitude_m: float
+    targets: tuple[Target, ...]
+    planner: PlannerOptions
+    waypoints: WaypointOptions
+    mission: MissionOptions

@@ -1,0 +1,162 @@
+"""The turn radius the planner uses: the radius ArduPlane really flies from plain waypoints.
+
+Rule (derived in docs/MISSIONS.md from the ArduPlane 4.6 SITL arc-tracking calibration):
+
+- ``V = airspeed + wind`` (the largest ground speed), ``L1 = 0.3183 * NAVL1_DAMPING * NAVL1_PERIOD * V``.
+- With waypoints every 15 deg on a circle of commanded radius ``R`` the aircraft flies radius
+  ``r`` with ``r (r - R) = L1^2 / 2`` (fit residual 1.5 m over 10 circles); ``r <= 1.1 R`` needs
+  ``R >= sqrt(0.5 / 0.11) L1 = 2.13 L1`` (the *guidance floor*).
+- The airframe floor is ``1.5 V^2 / (g tan(bank_limit))`` (the calibration saw the model fail
+  below about 1.3x the bank-limited radius), or ``min_turn_radius_m`` when the file gives it.
+- Planning radius = ``max(guidance floor, airframe floor) * (1 + turn_radius_margin)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from lrta_mav.mission.schema import Guidance, Vehicle
+
+G_M_S2 = 9.80665
+#: ArduPlane's L1 distance per (damping * period * speed): L1 = 1/pi * damping * period * V.
+L1_FACTOR = 0.3183
+#: Model constant of r (r - R) = k L1^2, fitted k = 0.501 for 15 deg spacing.
+K_TRACK_15DEG = 0.5
+#: Relative radius error accepted: flown radius within 10 % of the commanded one.
+RADIUS_TOLERANCE = 0.10
+#: R >= GUIDANCE_FLOOR_FACTOR * L1 keeps r <= 1.1 R: k L1^2 = r (r - R) <= 1.1 R * 0.1 R gives 2.13.
+GUIDANCE_FLOOR_FACTOR = math.sqrt(K_TRACK_15DEG / ((1.0 + RADIUS_TOLERANCE) * RADIUS_TOLERANCE))
+#: Margin over the bank-limited radius so the controller keeps spare bank.
+BANK_FLOOR_FACTOR = 1.5
+
+
+def l1_distance_m(guidance: Guidance, ground_speed_m_s: float) -> float:
+    """ArduPlane's L1 distance ``0.3183 * NAVL1_DAMPING * NAVL1_PERIOD * V`` [m]."""
+    return L1_FACTOR * guidance.navl1_damping * guidance.navl1_period_s * ground_speed_m_s
+
+
+def flown_radius_m(commanded_radius_m: float, l1_m: float, k: float = K_TRACK_15DEG) -> float:
+    """Radius flown round waypoints on a circle of ``commanded_radius_m``: ``r (r - R) = k L1^2`` [m]."""
+    r = commanded_radius_m
+    return r / 2.0 + math.sqrt(r * r / 4.0 + k * l1_m * l1_m)
+
+
+@dataclass(frozen=True)
+class TurnRadius:
+    """The planning radius and how it was chosen.
+
+    Attributes
+    ----------
+    radius_m : float
+        Planning (and commanded) turn radius [m].
+    ground_speed_m_s : float
+        Airspeed + wind used in the rule [m/s].
+    l1_m : float
+        ArduPlane L1 distance at that speed [m].
+    guidance_floor_m : float
+        ``2.13 L1`` [m].
+    airframe_floor_m : float
+        ``1.5 V^2/(g tan bank)`` or ``min_turn_radius_m`` [m].
+    bank_radius_m : float or None
+        Plain bank-limited radius ``V^2/(g tan bank)`` [m] (None if a minimum radius was given).
+    binding : str
+        ``guidance`` or ``airframe``: which floor set the radius.
+    expected_flown_radius_m : float
+        Radius the model predicts ArduPlane flies round waypoints on ``radius_m`` [m].
+    reason : str
+        One sentence: the radius and why.
+    suggestions : tuple of str
+        Autopilot or airframe settings that would allow a tighter radius.
+    """
+
+    radius_m: float
+    ground_speed_m_s: float
+    l1_m: float
+    guidance_floor_m: float
+    airframe_floor_m: float
+    bank_radius_m: float | None
+    binding: str
+    expected_flown_radius_m: float
+    reason: str
+    suggestions: tuple[str, ...]
+
+    @property
+    def expected_excess_m(self) -> float:
+        """How far outside the planned arcs the aircraft is expected to fly [m]."""
+        return self.expected_flown_radius_m - self.radius_m
+
+
+def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
+    """Apply the turn-radius rule (module docstring) to a vehicle and its guidance settings.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Airspeed [m/s], bank limit [deg] or minimum radius [m], margin, wind [m/s].
+    guidance : Guidance
+        NAVL1_PERIOD [s], NAVL1_DAMPING, WP_RADIUS [m].
+
+    Returns
+    -------
+    TurnRadius
+    """
+    v = vehicle.airspeed_m_s + vehicle.wind_m_s
+    l1 = l1_distance_m(guidance, v)
+    guidance_floor = GUIDANCE_FLOOR_FACTOR * l1
+    bank_radius: float | None
+    if vehicle.bank_limit_deg is not None:
+        bank_radius = v * v / (G_M_S2 * math.tan(math.radians(vehicle.bank_limit_deg)))
+        airframe_floor = BANK_FLOOR_FACTOR * bank_radius
+        airframe_why = (f"1.5 x the bank-limited radius V^2/(g tan {vehicle.bank_limit_deg:g} deg) = "
+                        f"1.5 x {bank_radius:.1f} m")
+    else:
+        assert vehicle.min_turn_radius_m is not None
+        bank_radius = None
+        airframe_floor = vehicle.min_turn_radius_m
+        airframe_why = "the vehicle's min_turn_radius_m"
+    margin = 1.0 + vehicle.turn_radius_margin
+    binding = "guidance" if guidance_floor >= airframe_floor else "airframe"
+    base = max(guidance_floor, airframe_floor)
+    radius = base * margin
+    speed_txt = f"V = {vehicle.airspeed_m_s:g} m/s airspeed" + (
+        f" + {vehicle.wind_m_s:g} m/s wind" if vehicle.wind_m_s else "")
+    l1_txt = (f"L1 = 0.3183 x NAVL1_DAMPING {guidance.navl1_damping:g} x NAVL1_PERIOD "
+              f"{guidance.navl1_period_s:g} x {v:g} m/s = {l1:.1f} m")
+    if binding == "guidance":
+        why = (f"ArduPlane's L1 guidance floor 2.13 L1 = {guidance_floor:.1f} m ({l1_txt}; {speed_txt}); "
+               f"below it, arcs flown from 15-deg waypoints come out more than 10 % wider. "
+               f"Airframe floor {airframe_floor:.1f} m ({airframe_why}) is lower")
+    else:
+        why = (f"airframe floor {airframe_floor:.1f} m ({airframe_why}; {speed_txt}); "
+               f"the L1 guidance floor 2.13 L1 = {guidance_floor:.1f} m ({l1_txt}) is lower")
+    reason = f"turn radius {radius:.1f} m = {base:.1f} m x (1 + margin {vehicle.turn_radius_margin:g}): {why}"
+
+    suggestions: list[str] = []
+    coeff = GUIDANCE_FLOOR_FACTOR * L1_FACTOR * v  # guidance floor per (damping * period)
+    if binding == "guidance":
+        period = airframe_floor / (coeff * guidance.navl1_damping)
+        suggestions.append(
+            f"NAVL1_PERIOD {period:.1f} (now {guidance.navl1_period_s:g}) would lower the guidance floor "
+            f"to the airframe floor, planning radius {airframe_floor * margin:.1f} m "
+            f"(flight-test a new NAVL1_PERIOD before relying on it)")
+        if guidance.navl1_damping > 0.6:
+            floor = coeff * 0.6 * guidance.navl1_period_s
+            suggestions.append(f"NAVL1_DAMPING 0.6 (now {guidance.navl1_damping:g}) would give a guidance "
+                               f"floor of {max(floor, airframe_floor):.1f} m")
+    else:
+        if vehicle.bank_limit_deg is not None:
+            tan_needed = BANK_FLOOR_FACTOR * v * v / (G_M_S2 * max(guidance_floor, 1e-9))
+            bank_needed = math.degrees(math.atan(tan_needed))
+            if bank_needed < 85.0:
+                suggestions.append(
+                    f"ROLL_LIMIT_DEG {bank_needed:.0f} (now {vehicle.bank_limit_deg:g}) would lower the "
+                    f"airframe floor to the guidance floor, planning radius {guidance_floor * margin:.1f} m")
+        else:
+            suggestions.append(f"a vehicle able to turn at {guidance_floor:.1f} m would allow "
+                               f"{guidance_floor * margin:.1f} m")
+    suggestions.append("a lower airspeed shrinks both floors (guidance ~ V, bank ~ V^2)")
+    return TurnRadius(radius_m=radius, ground_speed_m_s=v, l1_m=l1, guidance_floor_m=guidance_floor,
+                      airframe_floor_m=airframe_floor, bank_radius_m=bank_radius, binding=binding,
+                      expected_flown_radius_m=flown_radius_m(radius, l1), reason=reason,
+                      suggestions=tuple(suggestions))
