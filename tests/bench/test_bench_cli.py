@@ -1,0 +1,58 @@
+"""``lrta-mav bench`` on the command line: a small sweep end to end, and one-line errors for bad input."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from lrta_mav.bench.log import read_rows
+from lrta_mav.cli import main
+
+
+def test_small_sweep_writes_csv_summary_and_all_three_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]
+                                                              ) -> None:
+    out = tmp_path / "o"
+    rc = main(["bench", "--scenarios", "2", "--targets", "1,3", "--steps", "0.25,0.6", "--time-limit", "20",
+               "--workers", "0", "--out", str(out)])
+    assert rc == 0
+    rows, _ = read_rows(out / "results.csv")
+    assert len(rows) == 2 * 2 * 2 * 2  # scenarios x targets x steps x algorithms
+    for name in ("fig11_path_length.png", "fig12_node_visits.png", "fig13_targets.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    summary = (out / "summary.md").read_text()
+    assert "8,000,000 (10 s)" in summary and "Step-size series" in summary and "Target-count series" in summary
+    assert "16 runs done, 0 already done" in capsys.readouterr().out
+    # Re-running without --resume refuses to clobber; with --resume nothing is left to do.
+    assert main(["bench", "--scenarios", "2", "--targets", "1,3", "--steps", "0.25,0.6", "--time-limit", "20",
+                 "--workers", "0", "--out", str(out)]) == 2
+    assert "--resume" in capsys.readouterr().err
+    assert main(["bench", "--scenarios", "2", "--targets", "1,3", "--steps", "0.25,0.6", "--time-limit", "20",
+                 "--workers", "0", "--out", str(out), "--resume"]) == 0
+    assert "0 runs done, 16 already done" in capsys.readouterr().out
+    (out / "summary.md").unlink()
+    assert main(["bench", "--out", str(out), "--report-only"]) == 0
+    assert (out / "summary.md").exists()
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--targets", "0"], "--targets"),
+    (["--steps", "2.0"], "--steps"),
+    (["--algorithms", "dijkstra"], "dijkstra"),
+    (["--heuristic", "magic"], "magic"),
+    (["--algorithms", "astar", "--heuristic", "paper"], "admissible"),
+    (["--scenarios", "0"], "--scenarios"),
+    (["--time-limit", "-1"], "--time-limit"),
+])
+def test_bad_options_are_one_line_errors(argv: list[str], needle: str, tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    rc = main(["bench", "--out", str(tmp_path / "x"), *argv])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2
+    assert needle in err and len(err.splitlines()) == 1 and "Traceback" not in err
+    assert not (tmp_path / "x" / "results.csv").exists()
+
+
+def test_report_only_without_results_names_the_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "--out", str(tmp_path / "none"), "--report-only"]) == 2
+    assert "results.csv" in capsys.readouterr().err
