@@ -10,8 +10,8 @@ from lrta_mav.bench.log import read_rows
 from lrta_mav.cli import main
 
 
-def test_small_sweep_writes_csv_summary_and_all_three_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]
-                                                              ) -> None:
+def test_small_sweep_writes_csv_summary_and_all_three_figures(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "o"
     rc = main(["bench", "--scenarios", "2", "--targets", "1,3", "--steps", "0.25,0.6", "--time-limit", "20",
                "--workers", "0", "--out", str(out)])
@@ -21,7 +21,8 @@ def test_small_sweep_writes_csv_summary_and_all_three_figures(tmp_path: Path, ca
     for name in ("fig11_path_length.png", "fig12_node_visits.png", "fig13_targets.png"):
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     summary = (out / "summary.md").read_text()
-    assert "8,000,000 (10 s)" in summary and "Step-size series" in summary and "Target-count series" in summary
+    assert "8,000,000 (10 s)" in summary
+    assert "Step-size series" in summary and "Target-count series" in summary
     assert "16 runs done, 0 already done" in capsys.readouterr().out
     # Re-running without --resume refuses to clobber; with --resume nothing is left to do.
     assert main(["bench", "--scenarios", "2", "--targets", "1,3", "--steps", "0.25,0.6", "--time-limit", "20",
@@ -53,6 +54,7 @@ def test_bad_options_are_one_line_errors(argv: list[str], needle: str, tmp_path:
     assert not (tmp_path / "x" / "results.csv").exists()
 
 
-def test_report_only_without_results_names_the_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_report_only_without_results_names_the_file(tmp_path: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["bench", "--out", str(tmp_path / "none"), "--report-only"]) == 2
     assert "results.csv" in capsys.readouterr().err

@@ -15,7 +15,8 @@ def _rows(seed: int) -> list[dict]:
         for step in (0.2, 0.4, 0.65):
             for i in range(20):
                 nv = int(rng.integers(100, 10_000))
-                rows.append({"algorithm": alg, "n_targets": 3, "step": step, "length": float(rng.uniform(3, 8)),
+                rows.append({"algorithm": alg, "n_targets": 3, "step": step,
+                             "length": float(rng.uniform(3, 8)),
                              "node_visits": nv, "node_visits_to_best": nv // 4, "wall_time_s": 0.01,
                              "converged": bool(i % 3), "status": "converged" if i % 3 else "stopped:time",
                              "heuristic": "mhp-reach", "time_limit_s": 60.0, "engine": "compiled", "seed": i})
