@@ -36,7 +36,7 @@ from lrta_mav.mission.turnradius import TurnRadius, planning_turn_radius
 from lrta_mav.planner.result import Limits, SearchResult
 from lrta_mav.planner.scenario import Footprint, Pose, Scenario
 from lrta_mav.planner.tree import replay_moves
-from lrta_mav.waypoints import SpacingRule, Waypoint, build_waypoints, spacing_rule
+from lrta_mav.waypoints import SpacingRule, Waypoint, build_waypoints, path_points, spacing_rule
 
 #: Lead-in leg before the start, in L1 distances: the calibration saw the track settle within
 #: 0-2 L1 of a turn's end (NAVL1_PERIOD 7-20), so 3 L1 puts the aircraft on the start heading.
@@ -79,6 +79,8 @@ class PlannedMission:
         NAV_WAYPOINTs of the path (local metres).
     items : tuple of MissionItem
         The autopilot mission (home at seq 0 for ArduPilot).
+    waypoint_seqs : tuple of int
+        Mission ``seq`` of each waypoint.
     planned_coverage, flown_coverage : tuple of TargetCoverage
         Margins at the tree nodes and along the straight legs between the waypoints.
     home : (lat_deg, lon_deg, alt_amsl_m)
@@ -102,6 +104,7 @@ class PlannedMission:
     targets_m: tuple[tuple[float, float], ...]
     waypoints: tuple[Waypoint, ...]
     items: tuple[MissionItem, ...]
+    waypoint_seqs: tuple[int, ...]
     planned_coverage: tuple[TargetCoverage, ...]
     flown_coverage: tuple[TargetCoverage, ...]
     home: tuple[float, float, float]
@@ -132,6 +135,11 @@ class PlannedMission:
         """Length of the straight legs from the start waypoint to the last path node [m]."""
         pts = [(w.x_m, w.y_m) for w in self.waypoints if w.depth is not None]
         return float(sum(math.dist(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True)))
+
+    def dense_path_m(self, spacing_deg: float = 2.0) -> np.ndarray:
+        """The planned path (arcs and straights) as a fine polyline, shape (n, 2) [m]."""
+        pts = path_points(self.poses_m, self.moves, self.turn.radius_m, math.radians(spacing_deg), set())
+        return np.array([self.poses_m[0, :2]] + [(p[0], p[1]) for p in pts], dtype=np.float64)
 
     @cached_property
     def summary(self) -> dict[str, Any]:
@@ -180,7 +188,8 @@ def _solve(scenario: Scenario, algorithm: str, time_limit_s: float) -> SearchRes
 
 
 def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...],
-                   home: tuple[float, float, float], radius_m: float) -> tuple[MissionItem, ...]:
+                   home: tuple[float, float, float], radius_m: float
+                   ) -> tuple[tuple[MissionItem, ...], tuple[int, ...]]:
     opts = m.mission
     alt = m.altitude_m
     lat, lon = frame.to_geodetic(np.array([w.x_m for w in waypoints]), np.array([w.y_m for w in waypoints]))
@@ -192,7 +201,9 @@ def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...
         items.append(MissionItem(seq=0, command=MAV_CMD_NAV_TAKEOFF, frame=MAV_FRAME_GLOBAL_RELATIVE_ALT,
                                  param1=opts.takeoff_pitch_deg, lat_deg=float(lat[0]),
                                  lon_deg=float(lon[0]), alt_m=alt))
+    seqs: list[int] = []
     for w, la, lo in zip(waypoints, lat, lon, strict=True):
+        seqs.append(len(items))
         items.append(MissionItem(seq=0, command=MAV_CMD_NAV_WAYPOINT, frame=MAV_FRAME_GLOBAL_RELATIVE_ALT,
                                  param2=w.acceptance_radius_m, lat_deg=float(la), lon_deg=float(lo),
                                  alt_m=alt))
@@ -207,7 +218,7 @@ def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...
         items.append(MissionItem(seq=0, command=MAV_CMD_NAV_LOITER_UNLIM, frame=MAV_FRAME_GLOBAL_RELATIVE_ALT,
                                  param3=radius_m, lat_deg=float(lat[-1]), lon_deg=float(lon[-1]),
                                  alt_m=alt))
-    return renumber(items)
+    return renumber(items), tuple(seqs)
 
 
 def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
@@ -294,10 +305,11 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         if c.margin_m < excess:
             notes.append(f"target {mission.targets[i].name}: margin {c.margin_m:.1f} m is below the "
                          f"{excess:.1f} m the aircraft is expected to fly outside the arcs")
-    items = _mission_items(mission, frame, waypoints, home, radius)
+    items, seqs = _mission_items(mission, frame, waypoints, home, radius)
     return PlannedMission(mission=mission, frame=frame, turn=turn, spacing=spacing, scenario=scenario,
                           result=result, moves=moves, poses_m=poses_m, first_sensed_depth=first,
                           order=replay.order, targets_m=targets_m, waypoints=waypoints, items=items,
+                          waypoint_seqs=seqs,
                           planned_coverage=tuple(hl_planned), flown_coverage=tuple(flown), home=home,
                           planning_margin_m=margin, notes=tuple(notes))
 

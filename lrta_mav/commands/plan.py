@@ -1,0 +1,101 @@
+"""``lrta-mav plan MISSION.yaml -o DIR``: plan a mission file and write every output."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+NAME = "plan"
+HELP = "plan a mission file: search the path, make the waypoint mission, write .waypoints/.plan/maps"
+DESCRIPTION = (
+    "Load and validate a mission file (docs/MISSIONS.md), choose the turn radius ArduPlane really "
+    "flies, search the shortest path that senses every target, turn it into plain NAV_WAYPOINT "
+    "items with loiter-free turn spacing, check that the straight legs still bring every target into "
+    "the footprint, and write NAME.waypoints, NAME.plan, NAME.geojson, NAME.kml, NAME.png and "
+    "NAME.summary.json into the output folder (each atomically).")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("mission", help="mission file (YAML, schema_version 1)")
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="output folder (created if needed; default: ./NAME_plan)")
+    parser.add_argument("--algorithm", choices=("lrta", "nilrta", "astar"),
+                        help="override planner.algorithm")
+    parser.add_argument("--time-limit", type=float, metavar="S", help="override planner.time_limit_s [s]")
+    parser.add_argument("--json", action="store_true", help="print the summary JSON instead of the report")
+
+
+def run(args: argparse.Namespace) -> int:
+    from lrta_mav.errors import InputError
+    from lrta_mav.formats.geojson import geojson_dict
+    from lrta_mav.formats.kml import kml_text
+    from lrta_mav.formats.plan import format_plan
+    from lrta_mav.formats.wpl import format_wpl
+    from lrta_mav.fsutil import write_atomic
+    from lrta_mav.mapplot import render_map_png
+    from lrta_mav.mission import plan_mission_file
+
+    if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
+        raise InputError("must be a positive number of seconds", field="--time-limit", value=args.time_limit)
+    pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit)
+    stem = Path(args.mission).stem
+    out = Path(args.output) if args.output else Path(f"{stem}_plan")
+    if out.exists() and not out.is_dir():
+        raise InputError("output exists and is not a folder", field="--output", value=str(out))
+    # build every output in memory first: a failure leaves no file behind
+    m = pm.mission
+    files = {
+        f"{stem}.waypoints": format_wpl(pm.items),
+        f"{stem}.plan": format_plan(pm.items, autopilot=m.mission.autopilot,
+                                    cruise_speed_m_s=m.vehicle.airspeed_m_s, home=pm.home),
+        f"{stem}.geojson": json.dumps(geojson_dict(pm), indent=1) + "\n",
+        f"{stem}.kml": kml_text(pm),
+        f"{stem}.summary.json": json.dumps(pm.summary, indent=2) + "\n",
+    }
+    png = render_map_png(pm)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for name, text in files.items():
+            write_atomic(out / name, text)
+        write_atomic(out / f"{stem}.png", png)
+    except OSError as exc:
+        raise InputError(f"cannot write output: {exc.strerror}", field="--output", value=str(out)) from None
+    if args.json:
+        print(json.dumps(pm.summary, indent=2))
+        return 0
+    _report(pm, out, [*files, f"{stem}.png"])
+    return 0
+
+
+def _report(pm: object, out: Path, names: list[str]) -> None:
+    from lrta_mav.mission.pipeline import PlannedMission
+
+    assert isinstance(pm, PlannedMission)
+    m = pm.mission
+    t = pm.turn
+    print(f"mission {m.name} ({m.source}): {len(m.targets)} targets, autopilot {m.mission.autopilot}")
+    print(f"{t.reason}.")
+    print(f"  expected flown radius round 15-deg waypoints: {t.expected_flown_radius_m:.1f} m "
+          f"(r (r - R) = L1^2 / 2)")
+    for s in t.suggestions:
+        print(f"  tighter: {s}")
+    print(f"footprint {m.sensor.length_m:.1f} x {m.sensor.width_m:.1f} m; planner used it shrunk by "
+          f"{pm.planning_margin_m:.1f} m a side")
+    res = pm.result
+    if res is not None:
+        print(f"planner {res.algorithm}: {res.status}, {res.steps} steps of {pm.step_length_m:.1f} m, "
+              f"{res.stats.node_visits} node visits, {res.stats.time_s:.2f} s"
+              f"{', optimal (proven)' if res.converged else ''}")
+    print(f"path {pm.length_m:.0f} m, {pm.flight_time_s:.0f} s at {m.vehicle.airspeed_m_s:g} m/s; "
+          f"order {' -> '.join(m.targets[i].name for i in pm.order)}")
+    print(f"waypoints: {pm.spacing.reason}; {len(pm.waypoints)} NAV_WAYPOINTs, {len(pm.items)} items")
+    for i, tg in enumerate(m.targets):
+        at_m = pm.first_sensed_depth[i] * pm.step_length_m
+        print(f"  {tg.name:>8}: seen at {at_m:7.0f} m / {at_m / m.vehicle.airspeed_m_s:5.0f} s,"
+              f" margin planned {pm.planned_coverage[i].margin_m:6.1f} m, along the legs "
+              f"{pm.flown_coverage[i].margin_m:6.1f} m")
+    for n in pm.notes:
+        print(f"note: {n}")
+    print(f"wrote {out}/: {', '.join(names)}")

@@ -1,0 +1,88 @@
+"""PNG map of a planned mission in local metres (East/North of the start), with a scale bar.
+
+Drawn with matplotlib's object API on an Agg canvas (no pyplot state, no display needed).
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import os
+from typing import TYPE_CHECKING
+
+from lrta_mav.fsutil import write_atomic
+from lrta_mav.mission.coverage import footprint_corners_m
+
+if TYPE_CHECKING:
+    from lrta_mav.mission.pipeline import PlannedMission
+
+
+def _nice_length(span_m: float) -> float:
+    """A round scale-bar length near a fifth of ``span_m`` [m]."""
+    raw = max(span_m / 5.0, 1e-3)
+    mag = 10 ** math.floor(math.log10(raw))
+    for k in (5, 2, 1):
+        if k * mag <= raw:
+            return k * mag
+    return mag
+
+
+def render_map_png(pm: PlannedMission, dpi: int = 120) -> bytes:
+    """The map as PNG bytes.
+
+    Shows the footprint at every planned node (light) and where each target is first sensed
+    (bold), the planned path, the straight mission legs and waypoints, targets with names and
+    margins, the start pose and a scale bar [m].
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import FancyArrow, Polygon
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+
+    fig = Figure(figsize=(8.0, 8.0))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    sensor = pm.mission.sensor
+    for x, y, p in pm.poses_m:
+        ax.add_patch(Polygon(footprint_corners_m(x, y, p, sensor.length_m, sensor.width_m), closed=True,
+                             facecolor="gold", edgecolor="none", alpha=0.08))
+    for d in pm.first_sensed_depth:
+        x, y, p = pm.poses_m[d]
+        ax.add_patch(Polygon(footprint_corners_m(x, y, p, sensor.length_m, sensor.width_m), closed=True,
+                             facecolor="none", edgecolor="darkorange", lw=1.2))
+    dense = pm.dense_path_m()
+    ax.plot(dense[:, 0], dense[:, 1], color="crimson", lw=2.0, label=f"planned path {pm.length_m:.0f} m")
+    wx = [w.x_m for w in pm.waypoints]
+    wy = [w.y_m for w in pm.waypoints]
+    ax.plot(wx, wy, color="royalblue", lw=0.8, ls="--", marker="o", ms=3,
+            label=f"mission legs ({len(pm.waypoints)} waypoints)")
+    for k, (t, (tx, ty)) in enumerate(zip(pm.mission.targets, pm.targets_m, strict=True)):
+        ax.plot(tx, ty, marker="*", ms=12, color="forestgreen", ls="none",
+                label="targets" if k == 0 else None)
+        ax.annotate(f"{t.name} ({pm.flown_coverage[k].margin_m:.0f} m)", (tx, ty), xytext=(5, 5),
+                    textcoords="offset points", fontsize=8)
+    x0, y0, p0 = pm.poses_m[0]
+    r = pm.turn.radius_m
+    ax.add_patch(FancyArrow(x0, y0, 0.4 * r * math.sin(p0), 0.4 * r * math.cos(p0), width=0.03 * r,
+                            color="black"))
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("East of start [m]")
+    ax.set_ylabel("North of start [m]")
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(f"{pm.mission.name}: R = {r:.0f} m, footprint {sensor.length_m:.0f} x "
+                 f"{sensor.width_m:.0f} m, order {' '.join(pm.mission.targets[i].name for i in pm.order)}",
+                 fontsize=9)
+    ax.autoscale_view()
+    xmin, xmax = ax.get_xlim()
+    bar = _nice_length(xmax - xmin)
+    ax.add_artist(AnchoredSizeBar(ax.transData, bar, f"{bar:g} m", loc="lower right", pad=0.5,
+                                  frameon=True, size_vertical=(xmax - xmin) / 200.0))
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    return buf.getvalue()
+
+
+def write_map_png(path: str | os.PathLike[str], pm: PlannedMission) -> None:
+    """Render the map and write it atomically."""
+    write_atomic(path, render_map_png(pm))
