@@ -224,6 +224,12 @@ class MockAutopilot:
         with self._lock:
             return tuple(self._mission)
 
+    def readback(self, items: Sequence[MissionItem] | None = None) -> tuple[MissionItem, ...]:
+        """``items`` (default: the stored mission) as a ground station would download them."""
+        with self._lock:
+            src = list(self._mission if items is None else items)
+            return tuple(self._readback(i, src) for i in range(len(src)))
+
     def set_mission(self, items: Sequence[MissionItem]) -> None:
         """Replace the stored mission."""
         with self._lock:
@@ -513,6 +519,9 @@ class MockAutopilot:
             self._silent = True
             return
         p = self.personality
+        if (up.fault and self.faults.ignore_items_from is not None
+                and seq >= self.faults.ignore_items_from):
+            return
         if seq != up.next_seq:
             if p.ack_invalid_sequence:
                 self._ack(gcs, INVALID_SEQUENCE)
@@ -570,8 +579,8 @@ class MockAutopilot:
             return
         self.send(self.mav.mission_count_encode(gcs[0], gcs[1], len(self._mission), mission_type=0))
 
-    def _readback(self, seq: int) -> MissionItem:
-        it = self._mission[seq]
+    def _readback(self, seq: int, src: Sequence[MissionItem] | None = None) -> MissionItem:
+        it = (self._mission if src is None else src)[seq]
         p = self.personality
         if p.home_at_zero and seq == 0:
             lat, lon, alt = self.home

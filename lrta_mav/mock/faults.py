@@ -11,6 +11,8 @@
 * ``capacity``: at most that many items; a larger ``MISSION_COUNT`` gets ``NO_SPACE``.
 * ``silent_after``: after that many upload items were received the vehicle goes completely
   silent (no answers, no HEARTBEAT); 0 = silent from the start.
+* ``ignore_items_from``: upload items with seq >= this are ignored as if lost (the vehicle
+  keeps re-requesting, then aborts like a vehicle whose ground station went quiet).
 * ``uplink`` (ground -> vehicle) and ``downlink`` (vehicle -> ground) :class:`LinkFaults`:
   seeded random loss, duplication, reordering and delay of whole MAVLink messages.
 
@@ -81,6 +83,7 @@ class Faults:
     transfers: int = 1
     capacity: int | None = None
     silent_after: int | None = None
+    ignore_items_from: int | None = None
     uplink: LinkFaults = field(default_factory=LinkFaults)
     downlink: LinkFaults = field(default_factory=LinkFaults)
     seed: int = 0
@@ -120,7 +123,7 @@ def parse_fault(spec: str, base: Faults | None = None) -> Faults:
             code, _, at = val.partition("@")
             at_v: int | str = "count" if not at else (int(at) if at.isdigit() else at)
             return replace(f, nack=int(code), nack_at=at_v)
-        if key in ("capacity", "silent_after", "transfers", "seed"):
+        if key in ("capacity", "silent_after", "transfers", "seed", "ignore_items_from"):
             kw: dict[str, Any] = {key: int(val)}
             return replace(f, **kw)
         direction, _, name = key.rpartition(".")

@@ -211,7 +211,12 @@ def upload_mission(conn_or_url: Any, items: Sequence[MissionItem], *, verify: bo
 
 def _restore(s: VehicleSession, backup: tuple[MissionItem, ...], exc: MissionError,
              backup_path: str | None, progress: Progress | None) -> None:
-    """Put the backed-up mission back; raise :class:`MixedMissionError` if that fails."""
+    """Put the backed-up mission back; raise :class:`MixedMissionError` if that fails.
+
+    If the restore upload fails, one more read-back decides: when the vehicle still holds the
+    backed-up mission (e.g. it never accepted the new one), the original error is raised with
+    that said; otherwise the vehicle holds a mixed mission.
+    """
     try:
         upload_items(s, backup, progress=progress)
         got = download_items(s)
@@ -219,7 +224,18 @@ def _restore(s: VehicleSession, backup: tuple[MissionItem, ...], exc: MissionErr
         if diffs:
             raise VerificationError(diffs)
     except MissionError as rexc:
-        raise MixedMissionError(exc, rexc, backup_path) from exc
+        try:
+            got = download_items(s)
+            diffs, _tol = compare_missions(backup, got, ardupilot=s.is_ardupilot)
+        except MissionError:
+            diffs = ["read-back failed"]
+        if diffs:
+            raise MixedMissionError(exc, rexc, backup_path) from exc
+        exc.restored = True
+        exc.note = (f"the restore upload failed too ({rexc}), but the read-back shows the vehicle "
+                    f"still holds its previous mission ({len(backup)} items, restored state "
+                    "verified); nothing new was uploaded")
+        return
     exc.restored = True
     exc.note = (f"the previous mission ({len(backup)} items) was restored and verified; "
                 "nothing new was uploaded")

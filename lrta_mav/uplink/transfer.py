@@ -171,6 +171,7 @@ def upload_items(s: VehicleSession, items: Sequence[MissionItem], *,
             else:
                 requested.add(seq)
                 times_requested[seq] = 1
+                invalid_seq_acks = 0  # progress: only unbroken runs of INVALID_SEQUENCE count
             _send_item(s, items[seq], stats)
             last_sent = seq
             if progress:

@@ -1,0 +1,362 @@
+"""One test per failure case of MAVLINK.md: QGroundControl MockLink modes, MAVSDK checks,
+ArduPilot/PX4 behaviours. Each asserts success after retry, or the specific error with the
+vehicle left holding its previous mission (nothing reported as uploaded)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+from uplink_helpers import FAST, received
+
+from lrta_mav.errors import InputError
+from lrta_mav.items import MissionItem
+from lrta_mav.mock import PX4, Faults, LinkFaults
+from lrta_mav.uplink import (
+    LinkError,
+    MissionProtocolError,
+    MissionResultError,
+    MissionTimeoutError,
+    MixedMissionError,
+    VerificationError,
+    download_mission,
+    upload_mission,
+)
+from lrta_mav.uplink.results import RESULTS
+
+
+def _assert_untouched(exc: BaseException, mock, mission_a) -> None:  # type: ignore[no-untyped-def]
+    """The error says the old mission was restored, and the vehicle really holds it."""
+    assert getattr(exc, "restored", False) is True
+    assert "restored" in str(exc)
+    # the restore sends what it read back, so compare as a ground station sees it
+    assert mock.readback() == mock.readback(mission_a)
+
+
+# ----------------------------------------------------------------- MockLink: upload family
+def test_ok_upload_ardupilot(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a)
+    rep = upload_mission(url, mission_b, timing=FAST)
+    assert rep.verified and rep.autopilot == "ArduPilot"
+    assert mock.mission[1:] == mission_b[1:]
+    assert received(mock, "MISSION_ITEM_INT") == list(range(25))  # answered id 40 with ITEM_INT
+    assert all(n != "MISSION_REQUEST_INT" for _t, d, n, _s in mock.log if d == "tx")
+    assert any("RTL frame" in t for t in rep.tolerated)
+    assert rep.backup[1:] == mock.readback(mission_a)[1:]
+    assert rep.backup[0].alt_m == pytest.approx(mock.home[2], abs=1e-3)
+
+
+def test_no_response_to_count_gives_up_after_retries(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="write_count_no_response"))
+    with pytest.raises(MissionTimeoutError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.step == "upload: MISSION_COUNT" and ei.value.result is None
+    counts = received(mock, "MISSION_COUNT")
+    assert len(counts) >= FAST.retries + 1 + 1  # 6 tries, then the restore's COUNT
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_no_response_to_first_count_succeeds_after_retry(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="write_count_first_response"))
+    rep = upload_mission(url, mission_b, timing=FAST)
+    assert rep.verified and rep.retries >= 1
+    assert mock.mission[1:] == mission_b[1:]
+
+
+def test_no_request_for_item_1(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="write_request1_no_response"))
+    with pytest.raises(MissionTimeoutError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.step == "upload: item 1"
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+@pytest.mark.parametrize("mode", ["write_request0_incorrect_sequence",
+                                  "write_request1_incorrect_sequence"])
+def test_request_out_of_range(make_mock, mission_a, mission_b, mode):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode=mode))
+    with pytest.raises(MissionProtocolError, match="outside the 25 items") as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.step == "upload: item 25"
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+@pytest.mark.parametrize("mode,step", [("write_request0_error_ack", "upload: MISSION_COUNT"),
+                                       ("write_request1_error_ack", "upload: item 0")])
+def test_error_ack_at_item(make_mock, mission_a, mission_b, mode, step):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode=mode))
+    with pytest.raises(MissionResultError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.result == 1 and ei.value.step == step
+    assert "MAV_MISSION_ERROR" in str(ei.value)
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_no_final_ack(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="write_final_ack_no_response"))
+    with pytest.raises(MissionTimeoutError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.step == "upload: final MISSION_ACK"
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_error_final_ack(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="write_final_ack_error_ack"))
+    with pytest.raises(MissionResultError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.result == 1 and ei.value.step == "upload: final MISSION_ACK"
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_early_accepted_is_an_error(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="write_final_ack_missing_requests"))
+    with pytest.raises(MissionProtocolError, match="ACCEPTED before requesting every item") as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+# ----------------------------------------------------------------- MockLink: download family
+def test_download_no_response_to_request_list(make_mock, mission_a):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="read_request_list_no_response"))
+    with pytest.raises(MissionTimeoutError) as ei:
+        download_mission(url, timing=FAST)
+    assert ei.value.step == "download: MISSION_REQUEST_LIST"
+    assert len(received(mock, "MISSION_REQUEST_LIST")) == FAST.retries + 1
+
+
+@pytest.mark.parametrize("seq", [0, 1])
+def test_download_no_response_to_request(make_mock, mission_a, seq):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode=f"read_request{seq}_no_response"))
+    with pytest.raises(MissionTimeoutError) as ei:
+        download_mission(url, timing=FAST)
+    assert ei.value.step == f"download: item {seq}"
+
+
+@pytest.mark.parametrize("seq", [0, 1])
+def test_download_incorrect_sequence(make_mock, mission_a, seq):
+    _mock, url = make_mock(mission=mission_a,
+                           faults=Faults(mode=f"read_request{seq}_incorrect_sequence"))
+    with pytest.raises(MissionProtocolError, match=f"request for item {seq} with item {seq + 1}"):
+        download_mission(url, timing=FAST)
+
+
+@pytest.mark.parametrize("seq", [0, 1])
+def test_download_error_ack(make_mock, mission_a, seq):
+    _mock, url = make_mock(mission=mission_a, faults=Faults(mode=f"read_request{seq}_error_ack"))
+    with pytest.raises(MissionResultError) as ei:
+        download_mission(url, timing=FAST)
+    assert ei.value.result == 1 and ei.value.step == f"download: item {seq}"
+
+
+def test_failed_backup_download_touches_nothing(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(mode="read_request1_error_ack"))
+    with pytest.raises(MissionResultError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.step == "download: item 1"
+    assert received(mock, "MISSION_COUNT") == [] and mock.mission == mission_a
+
+
+# ----------------------------------------------------------------- MAVSDK checks
+@pytest.mark.parametrize("code", [c for c in range(1, 16) if c != 13])
+def test_every_nack_code(make_mock, mission_a, mission_b, code):
+    mock, url = make_mock(mission=mission_a, faults=Faults(nack=code, nack_at="count"))
+    with pytest.raises(MissionResultError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.result == code
+    assert RESULTS[code][0] in str(ei.value) and RESULTS[code][1] in str(ei.value)
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_nack_messages_are_distinct():
+    assert len({text for _n, text in RESULTS.values()}) == 16
+
+
+def test_invalid_sequence_mid_transfer_is_tolerated(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(nack=13, nack_at=5))
+    rep = upload_mission(url, mission_b, timing=FAST)
+    assert rep.verified and rep.tolerated_acks and mock.mission[1:] == mission_b[1:]
+
+
+def test_accepted_instead_of_a_request_is_early_accepted(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(nack=0, nack_at=3))
+    with pytest.raises(MissionProtocolError, match="NOT complete") as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_repeat_requests_are_answered(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(downlink=LinkFaults(duplicate=1.0)))
+    rep = upload_mission(url, mission_b, timing=FAST)
+    assert rep.verified and rep.repeats >= 20
+    assert mock.mission[1:] == mission_b[1:]
+
+
+def test_too_many_repeats_gives_up(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(ignore_items_from=7))
+    timing = replace(FAST, max_repeats=3)
+    with pytest.raises(MissionProtocolError, match="requested item 7 4 times") as ei:
+        upload_mission(url, mission_b, timing=timing)
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+@pytest.mark.parametrize("bad,field", [
+    ((), None),
+    ("gap", "item 1.seq"),
+    ("nan", "item 2.lat_deg"),
+    ("lat", "item 2.lat_deg"),
+])
+def test_bad_local_list_rejected_before_sending(make_mock, mission_a, bad, field):
+    mock, url = make_mock(mission=mission_a)
+    items = list(mission_a)
+    if bad == "gap":
+        items = [items[0], *items[2:]]
+    elif bad == "nan":
+        items[2] = replace(items[2], lat_deg=float("nan"))
+    elif bad == "lat":
+        items[2] = replace(items[2], lat_deg=91.0)
+    elif bad == ():
+        items = []
+    with pytest.raises(InputError) as ei:
+        upload_mission(url, items, timing=FAST)
+    if field:
+        assert ei.value.field == field
+    assert [e for e in mock.log if e[1] == "rx"] == []
+
+
+def test_cancel_restores(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a)
+
+    def progress(phase: str, done: int, total: int) -> None:
+        if phase == "upload" and done == 8:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        upload_mission(url, mission_b, timing=FAST, progress=progress)
+    assert mock.readback() == mock.readback(mission_a)
+
+
+def test_download_without_duplicates(make_mock, mission_a):
+    mock, url = make_mock(mission=mission_a, faults=Faults(downlink=LinkFaults(duplicate=1.0)))
+    got = download_mission(url, timing=FAST)
+    assert [it.seq for it in got] == list(range(25))
+    assert [it.lat_deg for it in got[1:]] == pytest.approx([it.lat_deg for it in mission_a[1:]],
+                                                           abs=1e-7)
+
+
+# ----------------------------------------------------------------- ArduPilot / PX4 behaviours
+def test_upload_abort_after_silence_is_cancelled(make_mock, mission_a, mission_b):
+    """ArduPilot's 8 s abort (scaled): re-requests, then OPERATION_CANCELLED."""
+    mock, url = make_mock(mission=mission_a, faults=Faults(ignore_items_from=10))
+    timing = replace(FAST, max_repeats=1000, retries=50)
+    with pytest.raises(MissionResultError) as ei:
+        upload_mission(url, mission_b, timing=timing)
+    assert ei.value.result == 15 and ei.value.step == "upload: item 10"
+    assert "Mission upload timeout" in mock.statustexts
+    assert received(mock, "MISSION_ITEM_INT").count(10) >= 3  # it re-requested item 10
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_restore_that_fails_but_leaves_old_mission_is_not_called_mixed(make_mock, mission_a,
+                                                                         mission_b):
+    """Every upload is refused at item 10; the restore rewrites 0-9, so the old mission is whole."""
+    mock, url = make_mock(mission=mission_a, faults=Faults(nack=1, nack_at=10, transfers=0))
+    with pytest.raises(MissionResultError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.restored and "still holds its previous mission" in str(ei.value)
+    assert mock.readback() == mock.readback(mission_a)
+
+
+def test_silent_vehicle_mid_upload_is_loud_mixed(make_mock, mission_a, mission_b, tmp_path):
+    mock, url = make_mock(mission=mission_a, faults=Faults(silent_after=10))
+    backup = tmp_path / "before.waypoints"
+    with pytest.raises(MixedMissionError) as ei:
+        upload_mission(url, mission_b, timing=FAST, backup_path=str(backup))
+    exc = ei.value
+    assert exc.exit_code == 7 and "MIXED" in str(exc) and "DO NOT FLY" in str(exc)
+    assert isinstance(exc.original, MissionTimeoutError)
+    assert str(backup) in str(exc) and backup.read_text().startswith("QGC WPL 110")
+    held = mock.mission
+    # items written in place, nothing rolled back (as recorded from ArduPlane)
+    assert held[5] == mission_b[5] and held[15] == mission_a[15] and held[5] != mission_a[5]
+
+
+def test_silent_vehicle_no_heartbeat(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(silent_after=0))
+    with pytest.raises(LinkError, match="no autopilot HEARTBEAT") as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.exit_code == 4 and received(mock, "MISSION_COUNT") == []
+
+
+def test_capacity_no_space(make_mock, mission_a, mission_b):
+    mock, url = make_mock(mission=mission_a, faults=Faults(capacity=25))
+    more = tuple(mission_b) + tuple(replace(mission_b[2], seq=25 + i) for i in range(3))
+    with pytest.raises(MissionResultError) as ei:
+        upload_mission(url, more, timing=FAST)
+    assert ei.value.result == 4 and "NO_SPACE" in str(ei.value)
+    _assert_untouched(ei.value, mock, mission_a)
+
+
+def test_px4_strict_component_and_no_home(make_mock, mission_a, mission_b):
+    mock, url = make_mock(personality="px4", component_id=1, mission=())
+    rep = upload_mission(url, mission_b, timing=FAST)  # .waypoints convention: item 0 is home
+    assert rep.autopilot == "PX4" and rep.target_component == 1 and rep.verified
+    assert mock.mission == tuple(it.with_seq(i) for i, it in enumerate(mission_b[1:]))
+    assert rep.tolerated == []
+
+
+def test_px4_drops_wrong_target_component(make_mock):
+    """Without the component id from the HEARTBEAT nothing would be answered."""
+    from lrta_mav.uplink.link import open_connection
+
+    mock, url = make_mock(personality="px4", component_id=1, mission=())
+    conn = open_connection(url)
+    try:
+        conn.mav.heartbeat_send(6, 8, 0, 0, 0)
+        conn.recv_match(type="HEARTBEAT", blocking=True, timeout=2)
+        conn.mav.mission_request_list_send(1, 99, mission_type=0)
+        assert conn.recv_match(type="MISSION_COUNT", blocking=True, timeout=0.3) is None
+        conn.mav.mission_request_list_send(1, 1, mission_type=0)
+        assert conn.recv_match(type="MISSION_COUNT", blocking=True, timeout=2) is not None
+    finally:
+        conn.close()
+
+
+def test_ardupilot_without_home_item_keeps_first_real_item(make_mock, mission_a):
+    mock, url = make_mock(mission=mission_a)
+    user = tuple(it.with_seq(i) for i, it in enumerate(mission_a[1:]))  # no home placeholder
+    rep = upload_mission(url, user, timing=FAST, includes_home=False)
+    assert rep.verified and len(mock.mission) == 25
+    assert mock.mission[1] == mission_a[1]  # the take-off survived, home went in front
+
+
+def test_readback_difference_beyond_tolerated_fails_and_restores(make_mock, mission_a, mission_b):
+    """A PX4 that returned RTL with frame 0 would not be tolerated (ArduPilot-only rule)."""
+    odd_px4 = replace(PX4, rtl_frame_zero=True)
+    start = tuple(it.with_seq(i) for i, it in enumerate(mission_a[1:24]))  # no RTL: restorable
+    mock, url = make_mock(personality=odd_px4, mission=start)
+    with pytest.raises(VerificationError) as ei:
+        upload_mission(url, mission_b, timing=FAST)
+    assert ei.value.exit_code == 6 and any("frame" in d for d in ei.value.diffs)
+    assert ei.value.restored and mock.mission == start
+
+
+def test_tcp_transport(make_mock, mission_a, mission_b):
+    mock, url = make_mock(transport="tcp", mission=mission_a)
+    rep = upload_mission(url, mission_b, timing=FAST)
+    assert rep.verified and mock.mission[1:] == mission_b[1:]
+
+
+def test_bad_url_is_a_link_error(tmp_path):
+    f = tmp_path / "x.waypoints"
+    f.write_text("QGC WPL 110\n")
+    with pytest.raises(LinkError, match="not a connection URL"):
+        download_mission(str(f), timing=FAST)
+
+
+def test_item_int_rounds_not_truncates():
+    from lrta_mav.uplink.convert import deg_to_e7, item_fields
+
+    assert deg_to_e7(-102.024217) == -1020242170
+    assert int(-102.024217 * 1e7) == -1020242169  # what truncation would send
+    f = item_fields(MissionItem(seq=0, command=16, lat_deg=-35.3632610, lon_deg=149.16523))
+    assert f["x"] == -353632610 and f["y"] == 1491652300 and f["mission_type"] == 0
