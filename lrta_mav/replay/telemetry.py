@@ -1,0 +1,272 @@
+"""Telemetry logs (``.tlog``) read into plain arrays, tolerant of damaged files.
+
+A tlog is a sequence of records: an 8-byte big-endian count of microseconds since the Unix
+epoch, then one raw MAVLink v1/v2 frame (MAVLINK.md). pymavlink parses it
+(``mavutil.mavlink_connection(path, robust_parsing=True)``); this module keeps what replay needs
+from the *vehicle* (the system that sends the position messages):
+
+- position and ground velocity from ``GLOBAL_POSITION_INT`` (``GPS_RAW_INT`` when the log has no
+  ``GLOBAL_POSITION_INT``), attitude from ``ATTITUDE``,
+- ``MISSION_CURRENT`` and ``MISSION_ITEM_REACHED``, ``STATUSTEXT``.
+
+Every message keeps its position in the file (``*_idx``), so windows such as "from the
+MISSION_ITEM_REACHED of item 3 to that of item 9" are cut by file order, which stays right when
+the clock of the log jumps. Damage is reported in :attr:`Track.warnings` (garbage bytes, a cut
+last record, time jumps, missing message types); only a file that cannot be opened or holds no
+position at all is an error.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from lrta_mav.errors import InputError
+
+#: A gap in the log clock larger than this [s] is reported as a time jump.
+TIME_JUMP_S = 5.0
+
+
+@dataclass
+class Track:
+    """What a telemetry log says the vehicle did.
+
+    Attributes
+    ----------
+    source : str
+        The file read.
+    t_s : numpy.ndarray
+        Log time of each position sample [s since the first record of the file].
+    boot_s : numpy.ndarray
+        Autopilot time of each position sample (``time_boot_ms`` / 1000) [s].
+    idx : numpy.ndarray of int
+        Position of each sample in the file (message count).
+    lat_deg, lon_deg : numpy.ndarray
+        Position [deg].
+    alt_amsl_m, rel_alt_m : numpy.ndarray
+        Altitude above mean sea level / above home [m].
+    vn_m_s, ve_m_s : numpy.ndarray
+        Ground velocity North / East [m/s].
+    att_idx, att_roll_rad : numpy.ndarray
+        File position and roll [rad] of each ``ATTITUDE``.
+    mission_current : list of (idx, t_s, seq)
+        Every ``MISSION_CURRENT`` whose seq differs from the previous one.
+    reached : list of (idx, t_s, seq)
+        Every ``MISSION_ITEM_REACHED``.
+    texts : list of (idx, t_s, text)
+        ``STATUSTEXT`` from the vehicle.
+    position_source : str
+        ``GLOBAL_POSITION_INT`` or ``GPS_RAW_INT``.
+    counts : dict
+        Number of messages of each type from the vehicle.
+    warnings : list of str
+        What was wrong with the file (empty for a clean log).
+    start_epoch_s : float
+        Unix time of the first record [s].
+    """
+
+    source: str
+    t_s: np.ndarray
+    boot_s: np.ndarray
+    idx: np.ndarray
+    lat_deg: np.ndarray
+    lon_deg: np.ndarray
+    alt_amsl_m: np.ndarray
+    rel_alt_m: np.ndarray
+    vn_m_s: np.ndarray
+    ve_m_s: np.ndarray
+    att_idx: np.ndarray
+    att_roll_rad: np.ndarray
+    mission_current: list[tuple[int, float, int]] = field(default_factory=list)
+    reached: list[tuple[int, float, int]] = field(default_factory=list)
+    texts: list[tuple[int, float, str]] = field(default_factory=list)
+    position_source: str = "GLOBAL_POSITION_INT"
+    counts: dict[str, int] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+    start_epoch_s: float = 0.0
+
+    @property
+    def n_samples(self) -> int:
+        return int(self.t_s.shape[0])
+
+    def reached_index(self) -> dict[int, int]:
+        """``seq -> file position`` of the first ``MISSION_ITEM_REACHED`` of each item."""
+        out: dict[int, int] = {}
+        for k, _t, seq in self.reached:
+            out.setdefault(seq, k)
+        return out
+
+    def sample_at(self, file_idx: int) -> int:
+        """Index of the first position sample at or after file position ``file_idx``."""
+        return int(np.searchsorted(self.idx, file_idx, side="left"))
+
+    def duration_s(self) -> float:
+        """Time covered by the position samples [s] (autopilot clock when it is sane)."""
+        if self.n_samples < 2:
+            return 0.0
+        d = np.diff(self.boot_s)
+        if np.all(d >= 0) and np.all(d < TIME_JUMP_S):
+            return float(self.boot_s[-1] - self.boot_s[0])
+        dt = np.diff(self.t_s)
+        good = (dt >= 0) & (dt < TIME_JUMP_S)
+        return float(np.sum(dt[good]))
+
+
+def _vehicle_system(counts: Counter[tuple[int, str]]) -> int | None:
+    best: tuple[int, int] | None = None
+    for (sysid, mtype), n in counts.items():
+        if mtype in ("GLOBAL_POSITION_INT", "GPS_RAW_INT") and (best is None or n > best[1]):
+            best = (sysid, n)
+    return best[0] if best else None
+
+
+def read_tlog(path: str | os.PathLike[str]) -> Track:
+    """Read the vehicle's telemetry from a ``.tlog``.
+
+    Parameters
+    ----------
+    path : path-like
+        The log file.
+
+    Returns
+    -------
+    Track
+        With :attr:`Track.warnings` listing any damage found.
+
+    Raises
+    ------
+    InputError
+        The file cannot be read, is empty, or holds no position message at all.
+    """
+    p = Path(path)
+    src = str(path)
+    if not p.is_file():
+        raise InputError("no such file", source=src)
+    if p.stat().st_size == 0:
+        raise InputError("the log is empty", source=src)
+    from pymavlink import mavutil
+
+    try:
+        conn = mavutil.mavlink_connection(str(p), robust_parsing=True)
+    except Exception as exc:  # pymavlink raises bare Exceptions on unreadable files
+        raise InputError(f"cannot open as a telemetry log: {exc}", source=src) from None
+    msgs: list[tuple[int, float, object]] = []
+    bad_bytes = 0
+    n_bad = 0
+    per_sys: Counter[tuple[int, str]] = Counter()
+    try:
+        k = 0
+        while True:
+            try:
+                m = conn.recv_match()
+            except Exception as exc:  # a broken record deep inside pymavlink's parser
+                msgs.append((k, math.nan, exc))
+                break
+            if m is None:
+                break
+            k += 1
+            mtype = m.get_type()
+            if mtype == "BAD_DATA":
+                n_bad += 1
+                bad_bytes += len(getattr(m, "data", b"") or b"")
+                continue
+            per_sys[(m.get_srcSystem(), mtype)] += 1
+            msgs.append((k, float(getattr(m, "_timestamp", math.nan)), m))
+    finally:
+        try:
+            conn.close()
+        except Exception:
+            pass
+    warnings: list[str] = []
+    parse_error = [x for x in msgs if isinstance(x[2], Exception)]
+    msgs = [x for x in msgs if not isinstance(x[2], Exception)]
+    if parse_error:
+        warnings.append(f"reading stopped early at message {parse_error[0][0]}: {parse_error[0][2]}")
+    if n_bad:
+        warnings.append(f"{n_bad} unreadable chunk(s) ({bad_bytes} bytes) skipped: garbage or corrupted "
+                        "records")
+    sysid = _vehicle_system(per_sys)
+    if sysid is None:
+        types = sorted({t for (_s, t) in per_sys})
+        raise InputError("the log holds no GLOBAL_POSITION_INT or GPS_RAW_INT message, so there is no "
+                         f"track to replay (message types found: {', '.join(types) or 'none'})",
+                         source=src)
+    vmsgs = [(k, t, m) for (k, t, m) in msgs if m.get_srcSystem() == sysid]  # type: ignore[attr-defined]
+    counts = Counter(m.get_type() for (_k, _t, m) in vmsgs)  # type: ignore[attr-defined]
+    t0 = next((t for (_k, t, _m) in msgs if math.isfinite(t)), 0.0)
+    use = "GLOBAL_POSITION_INT" if counts.get("GLOBAL_POSITION_INT") else "GPS_RAW_INT"
+    rows: list[tuple[float, ...]] = []
+    att_idx: list[int] = []
+    att_roll: list[float] = []
+    cur: list[tuple[int, float, int]] = []
+    reached: list[tuple[int, float, int]] = []
+    texts: list[tuple[int, float, str]] = []
+    last_cur: int | None = None
+    for k, t, m in vmsgs:
+        mt = m.get_type()  # type: ignore[attr-defined]
+        tr = t - t0
+        if mt == use == "GLOBAL_POSITION_INT":
+            lat, lon = m.lat * 1e-7, m.lon * 1e-7  # type: ignore[attr-defined]
+            if lat == 0.0 and lon == 0.0:
+                continue  # no position fix yet
+            rows.append((tr, m.time_boot_ms / 1000.0, k, lat, lon, m.alt / 1000.0,  # type: ignore[attr-defined]
+                         m.relative_alt / 1000.0, m.vx / 100.0, m.vy / 100.0))  # type: ignore[attr-defined]
+        elif mt == use == "GPS_RAW_INT":
+            lat, lon = m.lat * 1e-7, m.lon * 1e-7  # type: ignore[attr-defined]
+            if m.fix_type < 2 or (lat == 0.0 and lon == 0.0):  # type: ignore[attr-defined]
+                continue
+            v = m.vel / 100.0 if m.vel != 65535 else 0.0  # type: ignore[attr-defined]
+            cog = math.radians(m.cog / 100.0) if m.cog != 65535 else 0.0  # type: ignore[attr-defined]
+            rows.append((tr, m.time_usec / 1e6, k, lat, lon, m.alt / 1000.0, math.nan,  # type: ignore[attr-defined]
+                         v * math.cos(cog), v * math.sin(cog)))
+        elif mt == "ATTITUDE":
+            att_idx.append(k)
+            att_roll.append(float(m.roll))  # type: ignore[attr-defined]
+        elif mt == "MISSION_CURRENT":
+            if m.seq != last_cur:  # type: ignore[attr-defined]
+                cur.append((k, tr, int(m.seq)))  # type: ignore[attr-defined]
+                last_cur = int(m.seq)  # type: ignore[attr-defined]
+        elif mt == "MISSION_ITEM_REACHED":
+            reached.append((k, tr, int(m.seq)))  # type: ignore[attr-defined]
+        elif mt == "STATUSTEXT":
+            texts.append((k, tr, str(m.text)))  # type: ignore[attr-defined]
+    if not rows:
+        raise InputError(f"the log's {use} messages carry no position fix", source=src)
+    a = np.array(rows, dtype=np.float64)
+    if use == "GPS_RAW_INT":
+        warnings.append("no GLOBAL_POSITION_INT in the log: track taken from GPS_RAW_INT (raw GPS, "
+                        "altitude above mean sea level only)")
+        a[:, 6] = a[:, 5] - a[0, 5]
+    for name in ("ATTITUDE", "MISSION_CURRENT", "MISSION_ITEM_REACHED"):
+        if not counts.get(name):
+            warnings.append(f"no {name} messages in the log: results that need them are missing")
+    dt = np.diff(a[:, 0])
+    if np.any(dt < -1e-3):
+        warnings.append(f"log time goes backwards {int(np.sum(dt < -1e-3))} time(s); file order is used")
+    if np.any(dt > TIME_JUMP_S):
+        warnings.append(f"log time jumps forward by more than {TIME_JUMP_S:g} s {int(np.sum(dt > TIME_JUMP_S))} "
+                        f"time(s) (largest {float(np.max(dt)):.1f} s)")
+    db = np.diff(a[:, 1])
+    if np.any(db < -1e-3):
+        warnings.append("the autopilot clock (time_boot_ms) goes backwards: a reboot or a spliced log")
+    size = p.stat().st_size
+    if n_bad == 0 and not parse_error:
+        # pymavlink stops silently on a cut last record: compare the bytes read with the file size
+        pos = getattr(conn, "f", None)
+        try:
+            read_to = pos.tell() if pos is not None else size
+        except (OSError, ValueError):
+            read_to = size
+        if read_to < size:
+            warnings.append(f"the log ends in a truncated record ({size - read_to} bytes unread)")
+    return Track(source=src, t_s=a[:, 0], boot_s=a[:, 1], idx=a[:, 2].astype(np.int64),
+                 lat_deg=a[:, 3], lon_deg=a[:, 4], alt_amsl_m=a[:, 5], rel_alt_m=a[:, 6],
+                 vn_m_s=a[:, 7], ve_m_s=a[:, 8], att_idx=np.array(att_idx, dtype=np.int64),
+                 att_roll_rad=np.array(att_roll, dtype=np.float64), mission_current=cur, reached=reached,
+                 texts=texts, position_source=use, counts=dict(counts), warnings=warnings,
+                 start_epoch_s=t0)

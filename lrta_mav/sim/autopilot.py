@@ -1,0 +1,461 @@
+"""A small ArduPlane-like autopilot flying a list of mission items over the flight model.
+
+:class:`Simulator` holds the vehicle state and the mission sequencer. Each :meth:`Simulator.step`
+advances the integration by ``dt`` (50 Hz by default); every ``1 / nav_rate_hz`` it runs the
+navigation update as ArduPlane's ``navigate()`` task does (10 Hz): the L1 guidance for the
+current item and the item's completion check. Commands flown:
+
+- ``NAV_TAKEOFF``: climb on the take-off heading, wings level, until the item's altitude.
+  The next leg starts from where the climb ended (no cross-track, as ArduPlane).
+- ``NAV_WAYPOINT``: L1 along the leg from the previous waypoint. Done when the vehicle is
+  within the acceptance distance (the item's param2 if > 0, else
+  ``min(WP_RADIUS, L1) * min(|turn|, 90) / 90`` with ``turn`` the heading change to the next
+  leg: ArduPlane's turn anticipation) or when it has crossed the line through the waypoint
+  perpendicular to the leg. A positive param3 (pass-by distance) moves the aim point past the
+  waypoint along the leg and disables the acceptance radius.
+- ``NAV_LOITER_UNLIM`` / ``NAV_LOITER_TURNS`` / ``NAV_LOITER_TIME``: circle the item
+  (param3 radius, sign = direction; ``WP_LOITER_RAD`` when 0); unlimited loiters end the
+  flight after :attr:`SimConfig.rtl_laps` circles.
+- ``NAV_RETURN_TO_LAUNCH`` (and the end of the mission, as ArduPlane does): circle home at
+  ``WP_LOITER_RAD``; the flight ends after :attr:`SimConfig.rtl_laps` circles.
+- Any other command (``DO_*``, camera items) is passed over at once.
+
+Every completed navigation item yields a ``reached`` event (-> ``MISSION_ITEM_REACHED``), every
+change of the current item a ``current`` event (-> ``MISSION_CURRENT``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from lrta_mav.errors import InputError
+from lrta_mav.geo import LocalFrame
+from lrta_mav.items import (
+    MAV_CMD_NAV_LOITER_UNLIM,
+    MAV_CMD_NAV_RETURN_TO_LAUNCH,
+    MAV_CMD_NAV_TAKEOFF,
+    MAV_CMD_NAV_WAYPOINT,
+    MAV_FRAME_GLOBAL,
+    MissionItem,
+)
+from lrta_mav.sim.config import GRAVITY_M_S2, SimConfig
+from lrta_mav.sim.l1 import L1Controller, past_finish_line, turn_distance
+
+MAV_CMD_NAV_LOITER_TURNS = 18
+MAV_CMD_NAV_LOITER_TIME = 19
+MAV_CMD_NAV_LAND = 21
+_LOITERS = (MAV_CMD_NAV_LOITER_UNLIM, MAV_CMD_NAV_LOITER_TURNS, MAV_CMD_NAV_LOITER_TIME)
+_NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_CMD_NAV_LAND,
+        *_LOITERS)
+_GLOBAL_FRAMES = (MAV_FRAME_GLOBAL, 5)  # GLOBAL and GLOBAL_INT: altitude above mean sea level
+
+
+@dataclass(frozen=True)
+class Home:
+    """The launch point: latitude, longitude [deg] and altitude above mean sea level [m]."""
+
+    lat_deg: float
+    lon_deg: float
+    alt_amsl_m: float
+
+
+def mission_home(items: Sequence[MissionItem], source: str = "<mission>") -> Home:
+    """The home position of a mission.
+
+    ArduPilot missions keep home at seq 0 (a ``NAV_WAYPOINT`` in frame 0, altitude AMSL). When
+    that item is missing or zeroed (read back before home was set), the first item with a
+    position is used, with altitude 0.
+
+    Raises
+    ------
+    InputError
+        No item carries a position.
+    """
+    if items and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
+            and items[0].frame in _GLOBAL_FRAMES and (items[0].lat_deg or items[0].lon_deg):
+        it = items[0]
+        return Home(it.lat_deg, it.lon_deg, it.alt_m)
+    for it in items:
+        if it.command in _NAV and (it.lat_deg or it.lon_deg):
+            return Home(it.lat_deg, it.lon_deg, 0.0)
+    raise InputError("mission has no item with a position, so no home can be set", source=source)
+
+
+def has_home_item(items: Sequence[MissionItem]) -> bool:
+    """True when seq 0 is ArduPilot's home item (so the mission starts at seq 1)."""
+    return bool(items) and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
+        and items[0].frame in _GLOBAL_FRAMES
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something the autopilot reports once.
+
+    Attributes
+    ----------
+    t_s : float
+        Flight time [s].
+    kind : str
+        ``"current"`` (new current item), ``"reached"`` (item completed) or ``"text"``.
+    seq : int
+        Mission item index (-1 for ``text``).
+    text : str
+        Human-readable message (``STATUSTEXT``), may be empty.
+    """
+
+    t_s: float
+    kind: str
+    seq: int
+    text: str = ""
+
+
+@dataclass(frozen=True)
+class State:
+    """Vehicle state at one instant (local North/East about home).
+
+    Attributes
+    ----------
+    t_s : float
+        Flight time [s].
+    north_m, east_m : float
+        Position [m].
+    alt_m : float
+        Altitude above home [m].
+    vn_m_s, ve_m_s, vz_m_s : float
+        Ground velocity North, East, Down [m/s].
+    yaw_rad, roll_rad, pitch_rad : float
+        Attitude [rad] (yaw clockwise from North).
+    roll_rate_rad_s, yaw_rate_rad_s : float
+        Body rates [rad/s].
+    airspeed_m_s : float
+        True airspeed [m/s].
+    current_seq : int
+        Current mission item.
+    crosstrack_m : float
+        Last L1 cross-track error [m].
+    wp_dist_m : float
+        Distance to the current target [m].
+    target_bearing_deg : float
+        Bearing to the current target [deg].
+    """
+
+    t_s: float
+    north_m: float
+    east_m: float
+    alt_m: float
+    vn_m_s: float
+    ve_m_s: float
+    vz_m_s: float
+    yaw_rad: float
+    roll_rad: float
+    pitch_rad: float
+    roll_rate_rad_s: float
+    yaw_rate_rad_s: float
+    airspeed_m_s: float
+    current_seq: int
+    crosstrack_m: float
+    wp_dist_m: float
+    target_bearing_deg: float
+
+
+@dataclass(frozen=True)
+class _Cmd:
+    seq: int
+    command: int
+    n: float
+    e: float
+    alt: float
+    p1: float
+    p2: float
+    p3: float
+
+
+class Simulator:
+    """Vehicle + autopilot flying ``items``.
+
+    Parameters
+    ----------
+    items : sequence of MissionItem
+        The mission, seq 0, 1, 2, ... (ArduPilot home at seq 0 is recognised and skipped).
+    config : SimConfig
+        Airframe, guidance, wind and timing.
+    source : str
+        Name of the mission for error messages.
+
+    Raises
+    ------
+    InputError
+        The mission has no positioned item, or no navigation item to fly.
+    """
+
+    def __init__(self, items: Sequence[MissionItem], config: SimConfig | None = None,
+                 source: str = "<mission>") -> None:
+        self.config = config or SimConfig()
+        self.home = mission_home(items, source)
+        self.frame = LocalFrame(self.home.lat_deg, self.home.lon_deg)
+        self._cmds = self._prepare(items)
+        if not any(c.command in _NAV for c in self._cmds):
+            raise InputError("mission has no navigation item (takeoff, waypoint, loiter, RTL) to fly",
+                             source=source)
+        g = self.config.guidance
+        self.l1 = L1Controller(g)
+        ac = self.config.aircraft
+        self.t_s = 0.0
+        self.n = 0.0
+        self.e = 0.0
+        self.alt = 0.0
+        self.v_air = ac.airspeed_m_s
+        self.roll = 0.0
+        self.roll_rate = 0.0
+        self.yaw_rate = 0.0
+        self.vz = 0.0
+        self.lat_acc = 0.0
+        self.target_alt = 0.0
+        self.done = False
+        self.end_reason = ""
+        self.events: list[Event] = []
+        self._steps = 0
+        self._nav_every = max(1, round(1.0 / (g.nav_rate_hz * self.config.dt_s)))
+        self._wind = self.config.wind.velocity_ne()
+        self._idx = -1
+        self._prev = (0.0, 0.0)
+        self._next = (0.0, 0.0)
+        self._crosstrack_next = True
+        self._turn_angle = 90.0
+        self._loiter_sum = 0.0
+        self._loiter_last: float | None = None
+        self._loiter_t0: float | None = None
+        self._in_rtl = False
+        self._wp_dist = 0.0
+        self._target_bearing = 0.0
+        first_nav = next(c for c in self._cmds if c.command in _NAV)
+        if first_nav.command == MAV_CMD_NAV_TAKEOFF or first_nav.command == MAV_CMD_NAV_RETURN_TO_LAUNCH:
+            self.alt = 0.0
+        else:
+            self.alt = first_nav.alt
+        self.target_alt = self.alt
+        if self.config.start_heading_deg is not None:
+            self.yaw = math.radians(self.config.start_heading_deg)
+        else:
+            tgt = next((c for c in self._cmds if c.command != MAV_CMD_NAV_TAKEOFF and c.command in _NAV
+                        and math.hypot(c.n, c.e) > 1.0), None)
+            self.yaw = math.atan2(tgt.e, tgt.n) if tgt else 0.0
+        self._start = 1 if has_home_item(items) else 0
+        self._begin(self._start)
+
+    # ----------------------------------------------------------------- mission
+    def _prepare(self, items: Sequence[MissionItem]) -> list[_Cmd]:
+        out = []
+        for it in items:
+            if it.lat_deg or it.lon_deg:
+                e, n = self.frame.to_local(it.lat_deg, it.lon_deg)
+                ne = (float(n), float(e))
+            else:
+                ne = (math.nan, math.nan)
+            alt = it.alt_m - self.home.alt_amsl_m if it.frame in _GLOBAL_FRAMES else it.alt_m
+            out.append(_Cmd(it.seq, it.command, ne[0], ne[1], alt, it.param1, it.param2, it.param3))
+        return out
+
+    def _emit(self, kind: str, seq: int, text: str = "") -> None:
+        self.events.append(Event(self.t_s, kind, seq, text))
+
+    def _next_nav(self, i: int) -> _Cmd | None:
+        for c in self._cmds[i + 1:]:
+            if c.command in _NAV:
+                return c
+        return None
+
+    def _begin(self, i: int) -> None:
+        """Make item ``i`` current (skipping non-navigation items)."""
+        while i < len(self._cmds) and self._cmds[i].command not in _NAV:
+            i += 1
+        if i >= len(self._cmds):
+            self._start_rtl(mission_end=True)
+            return
+        self._idx = i
+        c = self._cmds[i]
+        self._emit("current", c.seq)
+        self._loiter_sum = 0.0
+        self._loiter_last = None
+        self._loiter_t0 = None
+        here = (self.n, self.e)
+        if c.command == MAV_CMD_NAV_TAKEOFF:
+            self.target_alt = c.alt
+            self._next = here
+            self._crosstrack_next = False
+            return
+        if c.command == MAV_CMD_NAV_RETURN_TO_LAUNCH:
+            self._start_rtl(mission_end=False)
+            return
+        loc = (c.n, c.e) if not math.isnan(c.n) else here
+        if c.alt or c.command != MAV_CMD_NAV_LAND:
+            self.target_alt = c.alt if c.alt else self.target_alt
+        if self._crosstrack_next:
+            self._prev = self._next
+        else:
+            self._prev = here
+            self._crosstrack_next = True
+        self._next = loc
+        self._turn_angle = 90.0
+        nxt = self._next_nav(i)
+        if c.command == MAV_CMD_NAV_WAYPOINT and nxt is not None and nxt.command == MAV_CMD_NAV_WAYPOINT \
+                and not math.isnan(nxt.n):
+            b1 = math.atan2(loc[1] - self._prev[1], loc[0] - self._prev[0])
+            b2 = math.atan2(nxt.e - loc[1], nxt.n - loc[0])
+            self._turn_angle = math.degrees(math.remainder(b2 - b1, 2 * math.pi))
+
+    def _start_rtl(self, mission_end: bool) -> None:
+        self._in_rtl = True
+        self._loiter_sum = 0.0
+        self._loiter_last = None
+        if mission_end:
+            self._idx = len(self._cmds)
+            self._emit("text", -1, "Mission complete, changing mode to RTL")
+        self._prev = (self.n, self.e)
+        self._next = (0.0, 0.0)
+
+    def _complete(self, text: str) -> None:
+        c = self._cmds[self._idx]
+        if text:
+            self._emit("text", -1, text)
+        self._emit("reached", c.seq)
+        self._begin(self._idx + 1)
+
+    @property
+    def current_seq(self) -> int:
+        """The current mission item (the RTL item, or the last item once the mission has ended)."""
+        if 0 <= self._idx < len(self._cmds):
+            return self._cmds[self._idx].seq
+        return self._cmds[-1].seq if self._cmds else 0
+
+    # ------------------------------------------------------------------ guidance
+    def _loiter_progress(self, centre: tuple[float, float], radius: float) -> float:
+        """Circles flown round ``centre`` since the loiter began (counted once near the circle)."""
+        ang = math.atan2(self.e - centre[1], self.n - centre[0])
+        d = math.hypot(self.n - centre[0], self.e - centre[1])
+        if d > 1.5 * radius + 20.0 and self._loiter_last is None:
+            return 0.0
+        if self._loiter_last is not None:
+            self._loiter_sum += abs(math.remainder(ang - self._loiter_last, 2 * math.pi))
+        else:
+            self._loiter_t0 = self.t_s
+        self._loiter_last = ang
+        return self._loiter_sum / (2 * math.pi)
+
+    def _navigate(self, dt: float) -> None:
+        g = self.config.guidance
+        pos = (self.n, self.e)
+        vel = self._ground_velocity()
+        if self._in_rtl:
+            r = abs(g.loiter_radius_m)
+            d = 1 if g.loiter_radius_m >= 0 else -1
+            self.lat_acc = self.l1.loiter((0.0, 0.0), r, d, pos, vel, self.yaw)
+            self._set_target((0.0, 0.0))
+            if self._loiter_progress((0.0, 0.0), r) >= self.config.rtl_laps:
+                self.done = True
+                self.end_reason = "rtl"
+            return
+        c = self._cmds[self._idx]
+        if c.command == MAV_CMD_NAV_TAKEOFF:
+            self.lat_acc = 0.0
+            self._wp_dist = 0.0
+            if self.alt >= c.alt - 0.5:
+                self._next = pos
+                self._complete("Takeoff complete")
+            return
+        if c.command in _LOITERS:
+            radius = abs(c.p3) if c.p3 else abs(g.loiter_radius_m)
+            d = -1 if c.p3 < 0 else 1
+            self.lat_acc = self.l1.loiter(self._next, radius, d, pos, vel, self.yaw)
+            self._set_target(self._next)
+            laps = self._loiter_progress(self._next, radius)
+            if c.command == MAV_CMD_NAV_LOITER_TURNS and laps >= max(c.p1, 0.0):
+                self._complete("")
+            elif c.command == MAV_CMD_NAV_LOITER_TIME and self._loiter_t0 is not None \
+                    and self.t_s - self._loiter_t0 >= c.p1:
+                self._complete("")
+            elif c.command == MAV_CMD_NAV_LOITER_UNLIM and laps >= self.config.rtl_laps:
+                self.done = True
+                self.end_reason = "loiter"
+            return
+        # NAV_WAYPOINT / NAV_LAND: fly the leg
+        aim = self._next
+        passby = max(0.0, min(c.p3, 255.0))
+        if passby > 0:
+            dn, de = aim[0] - self._prev[0], aim[1] - self._prev[1]
+            ll = math.hypot(dn, de)
+            if ll > 0:
+                aim = (aim[0] + dn / ll * passby, aim[1] + de / ll * passby)
+        self.lat_acc = self.l1.waypoint(self._prev, aim, pos, vel, self.yaw, dt)
+        self._set_target(aim)
+        if c.command == MAV_CMD_NAV_LAND:
+            if self._wp_dist < 10.0 or past_finish_line(self._prev, aim, pos):
+                self._complete("Land point reached")
+                self.done = True
+                self.end_reason = "land"
+            return
+        if passby > 0:
+            accept = 0.0
+        elif c.p2 > 0:
+            accept = min(c.p2, 255.0)
+        else:
+            accept = turn_distance(g.wp_radius_m, self.l1.l1_dist_m, self._turn_angle)
+        if self._wp_dist <= accept:
+            self._complete(f"Reached waypoint #{c.seq} dist {round(self._wp_dist)}m")
+        elif past_finish_line(self._prev, aim, pos):
+            self._complete(f"Passed waypoint #{c.seq} dist {round(self._wp_dist)}m")
+
+    def _set_target(self, tgt: tuple[float, float]) -> None:
+        dn, de = tgt[0] - self.n, tgt[1] - self.e
+        self._wp_dist = math.hypot(dn, de)
+        self._target_bearing = math.degrees(math.atan2(de, dn)) % 360.0
+
+    # ------------------------------------------------------------------ physics
+    def _ground_velocity(self) -> tuple[float, float]:
+        return (self.v_air * math.cos(self.yaw) + self._wind[0],
+                self.v_air * math.sin(self.yaw) + self._wind[1])
+
+    def step(self) -> list[Event]:
+        """Advance one integration step; return the events it produced."""
+        if self.done:
+            return []
+        n_before = len(self.events)
+        cfg = self.config
+        dt = cfg.dt_s
+        ac = cfg.aircraft
+        if self._steps % self._nav_every == 0:
+            self._navigate(dt * self._nav_every)
+            if self.done:
+                return self.events[n_before:]
+        self._steps += 1
+        lim = math.radians(ac.roll_limit_deg)
+        roll_dem = max(-lim, min(lim, math.atan(self.lat_acc / GRAVITY_M_S2)))
+        rate = (roll_dem - self.roll) / max(ac.roll_time_constant_s, dt)
+        rmax = math.radians(ac.roll_rate_limit_deg_s)
+        rate = max(-rmax, min(rmax, rate))
+        self.roll += rate * dt
+        self.roll_rate = rate
+        self.v_air = ac.airspeed_m_s * (1.0 + ac.turn_speed_gain * (1.0 / math.cos(self.roll) - 1.0))
+        self.yaw_rate = ac.turn_efficiency * GRAVITY_M_S2 * math.tan(self.roll) / max(self.v_air, 1.0)
+        self.yaw = (self.yaw + self.yaw_rate * dt) % (2 * math.pi)
+        vn, ve = self._ground_velocity()
+        self.n += vn * dt
+        self.e += ve * dt
+        climb = max(-ac.sink_rate_m_s, min(ac.climb_rate_m_s, (self.target_alt - self.alt) / 2.0))
+        self.alt += climb * dt
+        self.vz = -climb
+        self.t_s += dt
+        if self.t_s >= cfg.max_time_s:
+            self.done = True
+            self.end_reason = "max_time"
+        return self.events[n_before:]
+
+    def state(self) -> State:
+        """The current vehicle state."""
+        vn, ve = self._ground_velocity()
+        pitch = math.atan2(-self.vz, max(self.v_air, 1.0))
+        return State(self.t_s, self.n, self.e, self.alt, vn, ve, self.vz, self.yaw, self.roll, pitch,
+                     self.roll_rate, self.yaw_rate, self.v_air, self.current_seq, self.l1.crosstrack_m,
+                     self._wp_dist, self._target_bearing)
