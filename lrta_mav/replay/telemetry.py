@@ -52,8 +52,10 @@ class Track:
         Altitude above mean sea level / above home [m].
     vn_m_s, ve_m_s : numpy.ndarray
         Ground velocity North / East [m/s].
-    att_idx, att_roll_rad : numpy.ndarray
-        File position and roll [rad] of each ``ATTITUDE``.
+    att_idx, att_roll_rad, att_yaw_rad : numpy.ndarray
+        File position, roll and yaw [rad] of each ``ATTITUDE``.
+    hdg_deg : numpy.ndarray
+        ``GLOBAL_POSITION_INT.hdg`` of each position sample [deg] (NaN when unknown).
     mission_current : list of (idx, t_s, seq)
         Every ``MISSION_CURRENT`` whose seq differs from the previous one.
     reached : list of (idx, t_s, seq)
@@ -82,6 +84,8 @@ class Track:
     ve_m_s: np.ndarray
     att_idx: np.ndarray
     att_roll_rad: np.ndarray
+    att_yaw_rad: np.ndarray
+    hdg_deg: np.ndarray
     mission_current: list[tuple[int, float, int]] = field(default_factory=list)
     reached: list[tuple[int, float, int]] = field(default_factory=list)
     texts: list[tuple[int, float, str]] = field(default_factory=list)
@@ -104,6 +108,20 @@ class Track:
     def sample_at(self, file_idx: int) -> int:
         """Index of the first position sample at or after file position ``file_idx``."""
         return int(np.searchsorted(self.idx, file_idx, side="left"))
+
+    def heading_rad(self) -> np.ndarray:
+        """Vehicle heading at each position sample [rad, clockwise from North].
+
+        The latest ``ATTITUDE.yaw`` before the sample when the log has attitude, else
+        ``GLOBAL_POSITION_INT.hdg``, else the course over ground.
+        """
+        cog = np.arctan2(self.ve_m_s, self.vn_m_s)
+        if self.att_idx.size:
+            j = np.searchsorted(self.att_idx, self.idx, side="right") - 1
+            yaw = self.att_yaw_rad[np.clip(j, 0, None)]
+            return np.where(j >= 0, yaw, cog)
+        hdg = np.radians(self.hdg_deg)
+        return np.where(np.isfinite(hdg), hdg, cog)
 
     def duration_s(self) -> float:
         """Time covered by the position samples [s] (autopilot clock when it is sane)."""
@@ -203,6 +221,7 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     rows: list[tuple[float, ...]] = []
     att_idx: list[int] = []
     att_roll: list[float] = []
+    att_yaw: list[float] = []
     cur: list[tuple[int, float, int]] = []
     reached: list[tuple[int, float, int]] = []
     texts: list[tuple[int, float, str]] = []
@@ -215,7 +234,8 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
             if lat == 0.0 and lon == 0.0:
                 continue  # no position fix yet
             rows.append((tr, m.time_boot_ms / 1000.0, k, lat, lon, m.alt / 1000.0,  # type: ignore[attr-defined]
-                         m.relative_alt / 1000.0, m.vx / 100.0, m.vy / 100.0))  # type: ignore[attr-defined]
+                         m.relative_alt / 1000.0, m.vx / 100.0, m.vy / 100.0,  # type: ignore[attr-defined]
+                         m.hdg / 100.0 if m.hdg != 65535 else math.nan))  # type: ignore[attr-defined]
         elif mt == use == "GPS_RAW_INT":
             lat, lon = m.lat * 1e-7, m.lon * 1e-7  # type: ignore[attr-defined]
             if m.fix_type < 2 or (lat == 0.0 and lon == 0.0):  # type: ignore[attr-defined]
@@ -223,10 +243,11 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
             v = m.vel / 100.0 if m.vel != 65535 else 0.0  # type: ignore[attr-defined]
             cog = math.radians(m.cog / 100.0) if m.cog != 65535 else 0.0  # type: ignore[attr-defined]
             rows.append((tr, m.time_usec / 1e6, k, lat, lon, m.alt / 1000.0, math.nan,  # type: ignore[attr-defined]
-                         v * math.cos(cog), v * math.sin(cog)))
+                         v * math.cos(cog), v * math.sin(cog), math.nan))
         elif mt == "ATTITUDE":
             att_idx.append(k)
             att_roll.append(float(m.roll))  # type: ignore[attr-defined]
+            att_yaw.append(float(m.yaw))  # type: ignore[attr-defined]
         elif mt == "MISSION_CURRENT":
             if m.seq != last_cur:  # type: ignore[attr-defined]
                 cur.append((k, tr, int(m.seq)))  # type: ignore[attr-defined]
@@ -267,6 +288,7 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     return Track(source=src, t_s=a[:, 0], boot_s=a[:, 1], idx=a[:, 2].astype(np.int64),
                  lat_deg=a[:, 3], lon_deg=a[:, 4], alt_amsl_m=a[:, 5], rel_alt_m=a[:, 6],
                  vn_m_s=a[:, 7], ve_m_s=a[:, 8], att_idx=np.array(att_idx, dtype=np.int64),
-                 att_roll_rad=np.array(att_roll, dtype=np.float64), mission_current=cur, reached=reached,
+                 att_roll_rad=np.array(att_roll, dtype=np.float64),
+                 att_yaw_rad=np.array(att_yaw, dtype=np.float64), hdg_deg=a[:, 9], mission_current=cur, reached=reached,
                  texts=texts, position_source=use, counts=dict(counts), warnings=warnings,
                  start_epoch_s=t0)

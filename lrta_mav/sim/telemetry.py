@@ -119,7 +119,11 @@ class TelemetryEncoder:
 
 
 def iter_records(log: FlightLog) -> Iterator[tuple[float, Any]]:
-    """``(t_s, message)`` for the whole flight in log order (events before the sample that follows)."""
+    """``(t_s, message)`` for the whole flight in log order.
+
+    An event is stamped with the time at the start of the step that produced it, so a sample at
+    the same time was taken before it: events go before the first sample strictly later.
+    """
     enc = TelemetryEncoder(log.home)
     e = np.array([s.east_m for s in log.samples])
     n = np.array([s.north_m for s in log.samples])
@@ -127,7 +131,7 @@ def iter_records(log: FlightLog) -> Iterator[tuple[float, Any]]:
     events = list(log.events)
     j = 0
     for i, s in enumerate(log.samples):
-        while j < len(events) and events[j].t_s <= s.t_s + 1e-9:
+        while j < len(events) and events[j].t_s < s.t_s - 1e-9:
             for m in enc.event_messages(events[j]):
                 yield events[j].t_s, m
             j += 1

@@ -28,7 +28,7 @@ def track_from_flight(log: FlightLog, source: str = "<simulated>") -> Track:
     reached: list[tuple[int, float, int]] = []
     texts: list[tuple[int, float, str]] = []
     for ev in log.events:
-        k = int(np.searchsorted(t, ev.t_s - 1e-9, side="left")) * 2 - 1
+        k = int(np.searchsorted(t, ev.t_s + 1e-9, side="left")) * 2 - 1
         if ev.kind == "reached":
             reached.append((k, ev.t_s, ev.seq))
         elif ev.kind == "current":
@@ -41,6 +41,8 @@ def track_from_flight(log: FlightLog, source: str = "<simulated>") -> Track:
                  alt_amsl_m=alt + log.home.alt_amsl_m, rel_alt_m=alt,
                  vn_m_s=np.array([x.vn_m_s for x in s]), ve_m_s=np.array([x.ve_m_s for x in s]),
                  att_idx=idx.copy(), att_roll_rad=np.array([x.roll_rad for x in s]),
+                 att_yaw_rad=np.array([x.yaw_rad for x in s]),
+                 hdg_deg=np.degrees(np.array([x.yaw_rad for x in s])) % 360.0,
                  mission_current=cur, reached=reached, texts=texts,
                  counts={"GLOBAL_POSITION_INT": len(s), "ATTITUDE": len(s),
                          "MISSION_ITEM_REACHED": len(reached)},

@@ -1,0 +1,100 @@
+"""``lrta-mav simulate MISSION --out FLIGHT.tlog``: fly a mission in the flight model, record a tlog."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+NAME = "simulate"
+HELP = "fly a mission (YAML or .waypoints) in the fixed-wing flight model and write a .tlog"
+DESCRIPTION = (
+    "Fly a mission in a fixed-wing flight model with ArduPlane-like L1 guidance and waypoint "
+    "acceptance (docs/FLIGHT_MODEL.md), optionally in a steady wind, and write the telemetry as a "
+    ".tlog (HEARTBEAT, GLOBAL_POSITION_INT, ATTITUDE, MISSION_CURRENT, MISSION_ITEM_REACHED, ...) "
+    "that pymavlink and `lrta-mav replay` read. A mission YAML is planned first; its vehicle and "
+    "guidance settings are used. A .waypoints file is flown with ArduPlane's defaults unless "
+    "overridden.")
+
+
+def _positive(name: str, value: float | None, allow_zero: bool = False) -> None:
+    from lrta_mav.errors import InputError
+
+    if value is None:
+        return
+    if not math.isfinite(value) or value < 0 or (value == 0 and not allow_zero):
+        raise InputError("must be a positive number" if not allow_zero else "must be >= 0",
+                         field=name, value=value)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("mission", help="mission YAML (planned first) or QGC .waypoints")
+    parser.add_argument("--out", required=True, metavar="FLIGHT.tlog", help="telemetry log to write")
+    parser.add_argument("--wind-speed", type=float, default=0.0, metavar="M_S", help="steady wind [m/s]")
+    parser.add_argument("--wind-from", type=float, default=0.0, metavar="DEG",
+                        help="direction the wind blows from, clockwise from North [deg]")
+    parser.add_argument("--airspeed", type=float, metavar="M_S", help="true airspeed [m/s]")
+    parser.add_argument("--roll-limit", type=float, metavar="DEG", help="ROLL_LIMIT_DEG [deg]")
+    parser.add_argument("--navl1-period", type=float, metavar="S", help="NAVL1_PERIOD [s]")
+    parser.add_argument("--wp-radius", type=float, metavar="M", help="WP_RADIUS [m]")
+    parser.add_argument("--max-time", type=float, default=7200.0, metavar="S",
+                        help="stop the flight after this long [s] (default 7200)")
+    parser.add_argument("--json", action="store_true", help="print the flight summary as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    import json
+    from dataclasses import replace
+
+    from lrta_mav.sim.config import SimConfig, Wind
+    from lrta_mav.sim.missionfile import load_sim_mission
+    from lrta_mav.sim.run import simulate
+    from lrta_mav.sim.telemetry import write_tlog
+
+    _positive("--wind-speed", args.wind_speed, allow_zero=True)
+    if not math.isfinite(args.wind_from):
+        from lrta_mav.errors import InputError
+
+        raise InputError("must be a finite angle", field="--wind-from", value=args.wind_from)
+    for name in ("airspeed", "roll_limit", "navl1_period", "max_time"):
+        _positive("--" + name.replace("_", "-"), getattr(args, name))
+    _positive("--wp-radius", args.wp_radius, allow_zero=True)
+    if args.roll_limit is not None and args.roll_limit >= 89:
+        from lrta_mav.errors import InputError
+
+        raise InputError("must be below 89 degrees", field="--roll-limit", value=args.roll_limit)
+    sm = load_sim_mission(args.mission)
+    cfg = sm.config
+    ac, g = cfg.aircraft, cfg.guidance
+    if args.airspeed is not None:
+        ac = replace(ac, airspeed_m_s=args.airspeed)
+    if args.roll_limit is not None:
+        ac = replace(ac, roll_limit_deg=args.roll_limit)
+    if args.navl1_period is not None:
+        g = replace(g, navl1_period_s=args.navl1_period)
+    if args.wp_radius is not None:
+        g = replace(g, wp_radius_m=args.wp_radius)
+    cfg = replace(cfg, aircraft=ac, guidance=g, wind=Wind(args.wind_speed, args.wind_from % 360.0),
+                  max_time_s=args.max_time)
+    log = simulate(sm.items, cfg, source=args.mission)
+    nbytes = write_tlog(args.out, log)
+    reached = log.reached()
+    info = {"mission": args.mission, "kind": sm.kind, "out": args.out, "bytes": nbytes,
+            "duration_s": round(log.duration_s, 1), "end": log.end_reason,
+            "items_reached": len(reached), "samples": len(log.samples),
+            "airspeed_m_s": ac.airspeed_m_s, "roll_limit_deg": ac.roll_limit_deg,
+            "navl1_period_s": g.navl1_period_s, "wp_radius_m": g.wp_radius_m,
+            "wind": {"speed_m_s": args.wind_speed, "from_deg": args.wind_from % 360.0}}
+    if args.json:
+        print(json.dumps(info, indent=2))
+    else:
+        print(f"flew {args.mission} ({sm.kind}): {log.duration_s:.1f} s, {len(reached)} items reached, "
+              f"ended by {log.end_reason}")
+        print(f"  airspeed {ac.airspeed_m_s:g} m/s, roll limit {ac.roll_limit_deg:g} deg, NAVL1_PERIOD "
+              f"{g.navl1_period_s:g} s, WP_RADIUS {g.wp_radius_m:g} m, wind {args.wind_speed:g} m/s from "
+              f"{args.wind_from % 360.0:g} deg")
+        print(f"  wrote {args.out} ({nbytes} bytes, {len(log.samples)} samples at "
+              f"{cfg.telemetry_rate_hz:g} Hz)")
+    if log.end_reason == "max_time":
+        print(f"lrta-mav: warning: the flight was stopped at --max-time {args.max_time:g} s before the "
+              "mission ended")
+    return 0

@@ -1,0 +1,80 @@
+"""Terminal table and PNG map of a :class:`~lrta_mav.replay.analysis.ReplayReport`."""
+
+from __future__ import annotations
+
+import io
+import os
+
+import numpy as np
+
+from lrta_mav.fsutil import write_atomic
+from lrta_mav.replay.analysis import ReplayReport
+from lrta_mav.replay.plan import ReplayPlan
+from lrta_mav.replay.telemetry import Track
+
+
+def _f(v: float | None, fmt: str = "{:.1f}") -> str:
+    return "-" if v is None or not np.isfinite(v) else fmt.format(v)
+
+
+def format_report(rep: ReplayReport) -> str:
+    """The replay as plain text lines for a terminal."""
+    out = [f"replay of {rep.log} against {rep.plan_kind} '{rep.plan_name}'",
+           f"  {rep.n_samples} position samples over {rep.duration_s:.1f} s"]
+    for w in rep.warnings:
+        out.append(f"  warning: {w}")
+    if rep.targets:
+        out.append(f"targets: {rep.targets_seen} of {len(rep.targets)} seen")
+        out.append(f"  {'target':<12} {'seen':<5} {'first seen s':>12} {'inside s':>9} {'margin m':>9} "
+                   f"{'closest m':>10}")
+        for t in rep.targets:
+            out.append(f"  {t.name:<12} {'yes' if t.seen else 'NO':<5} {_f(t.first_seen_s):>12} "
+                       f"{t.time_inside_s:>9.1f} {_f(t.margin_m, '{:+.1f}'):>9} {t.closest_m:>10.1f}")
+    else:
+        out.append("targets: none in this plan (a .waypoints file): track against the legs only")
+    out.append(f"cross-track to the planned path ({rep.window_samples} samples): RMS {_f(rep.xtrack_rms_m)} m, "
+               f"p95 {_f(rep.xtrack_p95_m)} m, max {_f(rep.xtrack_max_m)} m")
+    out.append(f"length: flown {_f(rep.flown_length_m, '{:.0f}')} m, planned {_f(rep.planned_length_m, '{:.0f}')} m")
+    n_r = sum(1 for w in rep.waypoints if w.status == "reached")
+    n_s = [w for w in rep.waypoints if w.status == "skipped"]
+    n_n = [w for w in rep.waypoints if w.status == "not reached"]
+    line = f"waypoints: {n_r} of {len(rep.waypoints)} reached"
+    if n_s:
+        line += f", skipped: {', '.join(str(w.seq) for w in n_s)}"
+    if n_n:
+        line += f", not reached: {', '.join(str(w.seq) for w in n_n)}"
+    out.append(line)
+    out.append(f"max roll {_f(rep.max_roll_deg)} deg; MISSION_CURRENT went backwards "
+               f"{rep.mission_current_backwards} time(s)")
+    return "\n".join(out)
+
+
+def write_plot(path: str | os.PathLike[str], rep: ReplayReport, track: Track, plan: ReplayPlan) -> None:
+    """PNG of the flown track over the planned path, waypoints and targets (metres, North up)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    x, y = plan.frame.to_local(track.lat_deg, track.lon_deg)
+    fig, ax = plt.subplots(figsize=(8, 8), dpi=100)
+    ax.plot(plan.path_xy_m[:, 0], plan.path_xy_m[:, 1], "-", color="0.4", lw=2, label="planned path")
+    wx = [w.x_m for w in plan.waypoints]
+    wy = [w.y_m for w in plan.waypoints]
+    ax.plot(wx, wy, "s", ms=3, color="0.4", label="waypoints")
+    ax.plot(x, y, "-", color="tab:blue", lw=1, label="flown track")
+    for t, r in zip(plan.targets, rep.targets, strict=False):
+        ax.plot(t.x_m, t.y_m, "o", color="tab:green" if r.seen else "tab:red", ms=8)
+        ax.annotate(f"{t.name} {'seen' if r.seen else 'MISSED'}", (t.x_m, t.y_m), xytext=(5, 5),
+                    textcoords="offset points", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("East [m]")
+    ax.set_ylabel("North [m]")
+    seen = f", {rep.targets_seen}/{len(rep.targets)} targets seen" if rep.targets else ""
+    ax.set_title(f"{plan.name}: flown vs planned (x-track RMS {_f(rep.xtrack_rms_m)} m{seen})", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    plt.close(fig)
+    write_atomic(path, buf.getvalue())
