@@ -281,10 +281,7 @@ class MockAutopilot:
         """Run the protocol loop until :meth:`stop` (blocking)."""
         while not self._stop.is_set():
             now = self.clock()
-            wait = 0.02
-            with self._lock:
-                if self._queue:
-                    wait = min(wait, max(self._queue[0][0] - now, 0.0))
+            wait = min(0.02, max(self._next_timer() - now, 0.0))
             data = self.transport.read(wait)
             now = self.clock()
             if data:
@@ -295,6 +292,24 @@ class MockAutopilot:
                         self._through_faults("in", msg, self.faults.uplink, self._rng_up)
             self._run_due(now)
             self._timers(now)
+
+    def _next_timer(self) -> float:
+        """When the loop must next wake up (queued message, re-request, abort, HEARTBEAT, tick)."""
+        with self._lock:
+            times = [self._next_hb]
+            if self._queue:
+                times.append(self._queue[0][0])
+            for held in self._held.values():
+                if held is not None:
+                    times.append(held[0])
+            up = self._upload
+            p = self.personality
+            if up is not None:
+                times.append(up.last_item + p.upload_timeout_s)
+                if not up.stalled:
+                    times.append(up.last_request + p.rerequest_s)
+            times.extend(t[1] for t in self._ticks)
+            return min(times)
 
     # ------------------------------------------------------------------ fault plumbing
     def _through_faults(self, kind: str, payload: Any, lf: LinkFaults, rng: random.Random) -> None:
@@ -404,6 +419,8 @@ class MockAutopilot:
             return
         name = msg.get_type()
         gcs = (msg.get_srcSystem(), msg.get_srcComponent())
+        if gcs[0] == self.system_id:
+            return  # our own echo (a terminal in cooked mode) or a sibling component
         if name == "HEARTBEAT":
             if gcs not in self._peers:
                 self._peers.add(gcs)

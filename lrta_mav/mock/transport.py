@@ -9,7 +9,8 @@ URLs (the vehicle's point of view):
 ``tcpin:HOST:PORT`` or ``tcp:HOST:PORT``
     Listen on TCP (like SITL's port 5760); one client at a time, a new one replaces the old.
 ``fd:N``
-    An already open file descriptor, e.g. the master side of a pseudo-terminal.
+    An already open file descriptor, e.g. the master side of a pseudo-terminal; writes are
+    paced at ``baud``.
 anything else
     A serial device path, opened with pyserial at ``baud``.
 
@@ -21,6 +22,7 @@ from __future__ import annotations
 import os
 import select
 import socket
+import time
 from typing import Any
 
 
@@ -135,10 +137,16 @@ class TcpServerTransport(Transport):
 
 
 class FdTransport(Transport):
-    """A raw file descriptor (pseudo-terminal master, pipe). Not closed by :meth:`close`."""
+    """A raw file descriptor (pseudo-terminal master, pipe). Not closed by :meth:`close`.
 
-    def __init__(self, fd: int) -> None:
+    With ``baud`` set, writes are paced like a UART at that rate (10 bits a byte), so a test
+    over a pseudo-terminal sees serial-like throughput.
+    """
+
+    def __init__(self, fd: int, baud: int | None = None) -> None:
         self.fd = fd
+        self.baud = baud
+        self._free_at = 0.0
         os.set_blocking(fd, False)
 
     def read(self, timeout: float) -> bytes:
@@ -161,6 +169,11 @@ class FdTransport(Transport):
             except OSError:
                 return
             view = view[n:]
+        if self.baud:
+            now = time.monotonic()
+            self._free_at = max(self._free_at, now) + len(data) * 10.0 / self.baud
+            if self._free_at > now:
+                time.sleep(self._free_at - now)
 
 
 class SerialTransport(Transport):
@@ -203,7 +216,7 @@ def open_transport(url: str, baud: int = 57600) -> Transport:
     if url.startswith("tcp:"):
         return TcpServerTransport(*_hostport(url[4:]))
     if url.startswith("fd:"):
-        return FdTransport(int(url[3:]))
+        return FdTransport(int(url[3:]), baud)
     if "," in url:
         dev, _, b = url.partition(",")
         return SerialTransport(dev, int(b))
