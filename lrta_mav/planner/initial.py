@@ -83,7 +83,9 @@ def initial_path(scenario: Scenario, max_depth: int | None = None) -> str:
         for b in range(n):
             span = max(span, math.hypot(g.tx[a] - g.tx[b], g.ty[a] - g.ty[b]))
     if max_depth is None:
-        max_depth = int(math.ceil((n * (span + 4.0 * math.pi * r) + 4.0 * math.pi * r) / g.ds)) + 50
+        # per target: the pursuit budget plus an exact leg, each bounded below; this is a safeguard
+        per_target = int(math.ceil((2.0 * span + 6.0 * math.pi * r + 2.0 * g.ds) / g.ds)) + 18
+        max_depth = (n + 1) * per_target
     while sensed != all_bits:
         # nearest unsensed target
         best_i, best_d = -1, math.inf

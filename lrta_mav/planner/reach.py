@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from lrta_mav.planner.tree import chord_length, child_pose, next_since, turn_allowed
+from lrta_mav.planner.tree import child_pose, chord_length, next_since, turn_allowed
 
 #: Tree nodes enumerated at most to build one table.
 NODE_BUDGET = 400_000

@@ -102,12 +102,13 @@ def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_
     sensed[0] = sensed_bits(s0.x, s0.y, s0.heading, g.tx, g.ty, g.half_length, g.half_width, g.eps)
     h[0] = _root_h(g, hd, s0.x, s0.y, s0.heading, int(sensed[0]))
     ctr[C.C_BLOCKS] = 1
-    ctr[C.C_PEAK] = 1
+    ctr[C.C_PEAK] = 3
     ctr[C.C_BEST] = best
     status = ""
     t_best = 0.0
     while True:
-        code = C.lrta_run(px, py, ppsi, sensed, h, child, freelist, stack, ctr, bm, path_nodes, path_moves,
+        code = C.lrta_run(  # type: ignore[call-arg]
+            px, py, ppsi, sensed, h, child, freelist, stack, ctr, bm, path_nodes, path_moves,
                           *_gargs(g), *_hargs(hd), clock.chunk(int(ctr[C.C_VISITS])), ni_limit,
                           limits.trials or 0)
         if ctr[C.C_IMPROVED]:
@@ -127,13 +128,13 @@ def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_
             if n >= limits.max_nodes:
                 status = STATUS_MEMORY
                 break
-            m = min(2 * n, 3 * (limits.max_nodes // 3))
-            px, py, ppsi = (np.resize(a, m) for a in (px, py, ppsi))
-            sensed = np.resize(sensed, m)
-            h = np.resize(h, m)
-            child = np.concatenate([child, np.full(m - n, -1, dtype=np.int32)])
-            freelist = np.resize(freelist, m // 3)
-            stack = np.resize(stack, m // 3)
+            size = min(2 * n, 3 * (limits.max_nodes // 3))
+            px, py, ppsi = (np.resize(a, size) for a in (px, py, ppsi))
+            sensed = np.resize(sensed, size)
+            h = np.resize(h, size)
+            child = np.concatenate([child, np.full(size - n, -1, dtype=np.int32)])
+            freelist = np.resize(freelist, size // 3)
+            stack = np.resize(stack, size // 3)
         why = clock.exceeded(int(ctr[C.C_VISITS]), int(ctr[C.C_TRIALS]))
         if why:
             status = why
@@ -179,7 +180,8 @@ def _ida_compiled(g: TreeGeometry, hd: HeuristicData, root: tuple[float, float, 
             budget = CHUNK_VISITS if clock is None else clock.chunk(int(ctr[C.I_VISITS]))
             if max_visits is not None:
                 budget = min(budget, max(1, max_visits - int(ctr[C.I_VISITS])))
-            code = C.ida_run(sx, sy, spsi, ssensed, ssl, ssr, snext, smove, ctr, *_gargs(g), *_hargs(hd),
+            code = C.ida_run(  # type: ignore[call-arg]
+                sx, sy, spsi, ssensed, ssl, ssr, snext, smove, ctr, *_gargs(g), *_hargs(hd),
                              budget)
             if code == 0:
                 why = clock.exceeded(int(ctr[C.I_VISITS]), int(ctr[C.I_ITER])) if clock else None
