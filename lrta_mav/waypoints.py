@@ -35,7 +35,7 @@ ROLE_LEG_END = "leg_end"
 ROLE_SENSE = "sense"
 ROLE_EXIT = "exit"
 
-#: Largest acceptance radius ArduPlane can store in a NAV_WAYPOINT (high byte of p1) [m].
+#: Largest acceptance radius ArduPlane can store in a NAV_WAYPOINT (one byte, LOWBYTE of p1) [m].
 ARDUPILOT_MAX_ACCEPTANCE_M = 255.0
 
 
