@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import heapq
 import itertools
-import os
 import random
 import threading
 import time
@@ -626,16 +625,3 @@ class MockAutopilot:
             return
         self._send_item(gcs, self._readback(seq))
 
-
-def run_mock(listen: str, *, personality: str = "ardupilot", faults: Faults | None = None,
-             baud: int = 57600, log: Callable[[str], None] | None = None) -> None:
-    """Run a mock autopilot in the foreground until interrupted (``lrta-mav mock-autopilot``)."""
-    mock = MockAutopilot(listen, personality=personality, faults=faults, baud=baud)
-    if log:
-        log(f"mock {mock.personality.name} autopilot (system {mock.system_id}, component "
-            f"{mock.component_id}) on {listen}" + (f" bound to {mock.address[0]}:{mock.address[1]}"
-                                                   if mock.address else "") + f", pid {os.getpid()}")
-    try:
-        mock.serve_forever()
-    finally:
-        mock.transport.close()

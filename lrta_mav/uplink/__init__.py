@@ -4,7 +4,13 @@ Public API: :func:`upload_mission`, :func:`download_mission`, :func:`clear_missi
 :class:`UploadReport`, :class:`Timing` and the errors of :mod:`lrta_mav.uplink.errors`.
 """
 
-from lrta_mav.uplink.api import UploadReport, clear_mission, download_mission, upload_mission
+from lrta_mav.uplink.api import (
+    UploadReport,
+    clear_mission,
+    download_mission,
+    open_session,
+    upload_mission,
+)
 from lrta_mav.uplink.errors import (
     LinkError,
     MissionError,
@@ -20,5 +26,5 @@ from lrta_mav.uplink.timing import Timing
 __all__ = [
     "LinkError", "MissionError", "MissionProtocolError", "MissionResultError",
     "MissionTimeoutError", "MixedMissionError", "Timing", "UploadReport", "VerificationError",
-    "clear_mission", "download_mission", "result_message", "result_name", "upload_mission",
+    "clear_mission", "download_mission", "open_session", "result_message", "result_name", "upload_mission",
 ]

@@ -94,6 +94,17 @@ class _Opened:
                 pass
 
 
+def open_session(conn_or_url: Any, *, baud: int = 57600, timing: Timing | None = None,
+                 clock: Callable[[], float] = time.monotonic,
+                 log: Callable[[str], None] | None = None) -> _Opened:
+    """Context manager yielding a :class:`VehicleSession` after the autopilot's HEARTBEAT.
+
+    ``with open_session(url) as s: items = download_items(s)``; a URL is opened and closed here,
+    a connection object is used as is.
+    """
+    return _Opened(conn_or_url, baud, timing or Timing(), clock, log)
+
+
 def mission_for_autopilot(items: Sequence[MissionItem], *, ardupilot: bool,
                           includes_home: bool) -> tuple[MissionItem, ...]:
     """The item list to send to this autopilot.

@@ -1,0 +1,71 @@
+"""``lrta-mav mock-autopilot --listen URL``: a vehicle-side mission protocol mock with faults."""
+
+from __future__ import annotations
+
+import argparse
+
+NAME = "mock-autopilot"
+HELP = "run a mock ArduPilot/PX4 mission endpoint (with fault injection) for testing uploads"
+DESCRIPTION = (
+    "Run the vehicle side of the MAVLink mission protocol on a UDP or TCP socket or a serial "
+    "device, with the behaviour of ArduPilot (requests with MISSION_REQUEST, home at seq 0, "
+    "INVALID_SEQUENCE mid-transfer, 8 s upload abort, items written in place) or PX4 (strict "
+    "component filter, no home item). Faults: QGroundControl MockLink modes, NACK codes, link "
+    "loss/duplication/reordering/delay, capacity, going silent. Runs until Ctrl-C.")
+
+FAULT_HELP = (
+    "fault to inject (repeatable): a MockLink mode (e.g. write_request1_error_ack, "
+    "write_final_ack_missing_requests, read_request0_no_response), nack=CODE[@count|@final|@SEQ], "
+    "capacity=N, silent_after=N, ignore_items_from=N, transfers=N (0 = every transfer), seed=N, "
+    "[up.|down.]loss|duplicate|reorder=P, [up.|down.]delay=SECONDS")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--listen", required=True, metavar="URL",
+                        help="udpin:HOST:PORT (GCS uses udpout:), tcpin:HOST:PORT (GCS uses tcp:), "
+                             "udpout:HOST:PORT (GCS uses udpin:), fd:N, or a serial device")
+    parser.add_argument("--personality", choices=("ardupilot", "px4"), default="ardupilot")
+    parser.add_argument("--fault", action="append", default=[], metavar="SPEC", help=FAULT_HELP)
+    parser.add_argument("--baud", type=int, default=57600, help="serial baud rate")
+    parser.add_argument("--mission", metavar="FILE.waypoints", help="mission stored at start")
+    parser.add_argument("--sysid", type=int, default=1, help="MAVLink system id (default 1)")
+    parser.add_argument("--compid", type=int, default=1, help="MAVLink component id (default 1)")
+
+
+def run(args: argparse.Namespace) -> int:
+    import sys
+
+    from lrta_mav.errors import InputError
+    from lrta_mav.items import MissionItem
+    from lrta_mav.mock.autopilot import MockAutopilot
+    from lrta_mav.mock.faults import Faults, parse_fault
+
+    faults = Faults()
+    for spec in args.fault:
+        try:
+            faults = parse_fault(spec, faults)
+        except ValueError as exc:
+            raise InputError(str(exc), field="--fault", value=spec) from None
+    mission: tuple[MissionItem, ...] = ()
+    if args.mission:
+        from lrta_mav.formats.wpl import read_wpl
+
+        mission = read_wpl(args.mission)
+    try:
+        mock = MockAutopilot(args.listen, personality=args.personality, faults=faults,
+                             system_id=args.sysid, component_id=args.compid, mission=mission,
+                             baud=args.baud)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot listen: {exc}", field="--listen", value=args.listen) from None
+    where = f" (bound to {mock.address[0]}:{mock.address[1]})" if mock.address else ""
+    print(f"mock {mock.personality.name} autopilot, system {args.sysid} component {args.compid}, "
+          f"on {args.listen}{where}; faults: {', '.join(args.fault) or 'none'}; Ctrl-C to stop",
+          file=sys.stderr, flush=True)
+    try:
+        mock.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        mock.transport.close()
+        print(f"mock stopped; it held {len(mock.mission)} items", file=sys.stderr)
+    return 0
