@@ -135,6 +135,32 @@ class Track:
         return float(np.sum(dt[good]))
 
 
+def truncated_tail_bytes(raw: bytes) -> int | None:
+    """Bytes of a last record cut short, walking the tlog record structure.
+
+    Returns the size of the incomplete last record (0 for a file that ends on a record
+    boundary), or ``None`` when the structure cannot be followed (garbage in between; that is
+    reported from the parser's unreadable chunks instead).
+    """
+    i, n = 0, len(raw)
+    while i < n:
+        if n - i < 8 + 3:
+            return n - i
+        magic = raw[i + 8]
+        if magic == 0xFD:
+            if n - i < 8 + 3:
+                return n - i
+            flen = 12 + raw[i + 9] + (13 if raw[i + 10] & 1 else 0)
+        elif magic == 0xFE:
+            flen = 8 + raw[i + 9]
+        else:
+            return None
+        if i + 8 + flen > n:
+            return n - i
+        i += 8 + flen
+    return 0
+
+
 def _vehicle_system(counts: Counter[tuple[int, str]]) -> int | None:
     best: tuple[int, int] | None = None
     for (sysid, mtype), n in counts.items():
@@ -275,16 +301,13 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     db = np.diff(a[:, 1])
     if np.any(db < -1e-3):
         warnings.append("the autopilot clock (time_boot_ms) goes backwards: a reboot or a spliced log")
-    size = p.stat().st_size
-    if n_bad == 0 and not parse_error:
-        # pymavlink stops silently on a cut last record: compare the bytes read with the file size
-        pos = getattr(conn, "f", None)
+    if not parse_error:
         try:
-            read_to = pos.tell() if pos is not None else size
-        except (OSError, ValueError):
-            read_to = size
-        if read_to < size:
-            warnings.append(f"the log ends in a truncated record ({size - read_to} bytes unread)")
+            cut = truncated_tail_bytes(p.read_bytes())
+        except OSError:
+            cut = None
+        if cut:
+            warnings.append(f"the log ends in a truncated record ({cut} bytes of an incomplete last record)")
     return Track(source=src, t_s=a[:, 0], boot_s=a[:, 1], idx=a[:, 2].astype(np.int64),
                  lat_deg=a[:, 3], lon_deg=a[:, 4], alt_amsl_m=a[:, 5], rel_alt_m=a[:, 6],
                  vn_m_s=a[:, 7], ve_m_s=a[:, 8], att_idx=np.array(att_idx, dtype=np.int64),
