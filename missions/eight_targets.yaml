@@ -1,5 +1,5 @@
 # Eight closely spaced targets (the paper's second series: 8 targets at dpsi = 0.25 rad) in a
-# ~2.1 R_t x 1.8 R_t patch north of the ArduPilot CMAC SITL home.
+# ~2.0 R_t x 1.8 R_t patch north of the ArduPilot CMAC SITL home.
 schema_version: 1
 name: eight_targets
 description: Eight targets at CMAC, ArduPlane SITL defaults (NAVL1_PERIOD 15)

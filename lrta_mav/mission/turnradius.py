@@ -136,9 +136,9 @@ def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
     coeff = GUIDANCE_FLOOR_FACTOR * L1_FACTOR * v  # guidance floor per (damping * period)
     if binding == "guidance":
         period = airframe_floor / (coeff * guidance.navl1_damping)
-        untested = " (below the 7-20 s the calibration flew)" if period < 7.0 else ""
+        untested = "; below the 7-20 s range the calibration flew" if period < 7.0 else ""
         suggestions.append(
-            f"NAVL1_PERIOD {period:.1f}{untested} (now {guidance.navl1_period_s:g}) would lower the guidance "
+            f"NAVL1_PERIOD {period:.1f} (now {guidance.navl1_period_s:g}{untested}) would lower the guidance "
             f"floor to the airframe floor, planning radius {airframe_floor * margin:.1f} m "
             f"(flight-test a new NAVL1_PERIOD before relying on it)")
         if guidance.navl1_damping > 0.6:
