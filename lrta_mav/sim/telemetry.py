@@ -66,18 +66,19 @@ class TelemetryEncoder:
                                          | m.MAV_MODE_FLAG_STABILIZE_ENABLED,
                                          PLANE_MODE_AUTO, m.MAV_STATE_ACTIVE)
 
-    def state_messages(self, s: State, lat_deg: float | None = None, lon_deg: float | None = None
-                       ) -> list[Any]:
+    def state_messages(self, s: State, lat_deg: float | None = None, lon_deg: float | None = None,
+                       heartbeat: bool = True) -> list[Any]:
         """Messages describing state ``s`` (position from ``lat/lon`` when given, else converted).
 
-        A ``HEARTBEAT`` is included once per second and ``GPS_RAW_INT`` five times per second.
+        A ``HEARTBEAT`` is included once per second (unless ``heartbeat`` is False: the mock
+        autopilot sends its own) and ``GPS_RAW_INT`` five times per second.
         """
         if lat_deg is None or lon_deg is None:
             la, lo = self.frame.to_geodetic(s.east_m, s.north_m)
             lat_deg, lon_deg = float(la), float(lo)
         mav = self.mav
         out: list[Any] = []
-        if self._last_hb is None or s.t_s - self._last_hb >= 1.0 - 1e-6:
+        if heartbeat and (self._last_hb is None or s.t_s - self._last_hb >= 1.0 - 1e-6):
             out.append(self.heartbeat())
             self._last_hb = s.t_s
         tb = int(round(s.t_s * 1000.0))

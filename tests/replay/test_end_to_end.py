@@ -1,0 +1,90 @@
+"""The whole loop on one machine: plan -> upload to the mock -> fly -> record -> replay.
+
+Real sockets on 127.0.0.1 (UDP, ephemeral port); the mock flies the uploaded mission in the
+flight model at 25x real time and streams telemetry; the ground station records it into a
+.tlog, which ``replay`` checks against the mission file: every target must be seen.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from lrta_mav.mission import plan_mission_file
+from lrta_mav.mock.autopilot import MockAutopilot
+from lrta_mav.mock.flight import MAV_CMD_MISSION_START, MockFlight
+from lrta_mav.replay.analysis import replay
+from lrta_mav.replay.plan import load_plan
+from lrta_mav.replay.record import record_tlog
+from lrta_mav.replay.telemetry import read_tlog
+from lrta_mav.sim.missionfile import load_sim_mission
+from lrta_mav.uplink import upload_mission
+from lrta_mav.uplink.link import open_connection
+
+ROOT = Path(__file__).resolve().parents[2]
+MISSION = ROOT / "missions" / "three_targets.yaml"
+
+
+def test_plan_upload_fly_record_replay_sees_every_target(tmp_path: Path) -> None:
+    pm = plan_mission_file(MISSION)
+    cfg = load_sim_mission(MISSION).config
+    rtl_seq = pm.items[-1].seq
+    mock = MockAutopilot("udpin:127.0.0.1:0")
+    flight = MockFlight(mock, cfg, speedup=25.0)
+    mock.start()
+    conn = None
+    try:
+        assert mock.address is not None
+        conn = open_connection(f"udpout:127.0.0.1:{mock.address[1]}")
+        report = upload_mission(conn, pm.items)
+        assert report.verified
+        assert len(mock.mission) == len(pm.items)
+        conn.mav.command_long_send(1, 1, MAV_CMD_MISSION_START, 0, 0, 0, 0, 0, 0, 0, 0)
+        out = tmp_path / "flight.tlog"
+        n = record_tlog(conn, out, timeout_s=40.0,
+                        until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == rtl_seq)
+        assert n > 1000
+    finally:
+        if conn is not None:
+            conn.close()
+        mock.stop()
+    assert flight.error is None
+    track = read_tlog(out)
+    assert track.warnings == []
+    rep = replay(track, load_plan(MISSION))
+    assert rep.targets_seen == len(pm.mission.targets) == 3
+    assert all(t.margin_m is not None and t.margin_m > 0 for t in rep.targets)
+    statuses = {w.status for w in rep.waypoints}
+    assert statuses == {"reached"}
+    assert rep.xtrack_rms_m < 30.0
+
+
+def test_mission_start_without_a_mission_is_denied() -> None:
+    mock = MockAutopilot("udpin:127.0.0.1:0")
+    flight = MockFlight(mock, speedup=10.0)
+    mock.start()
+    conn = None
+    try:
+        assert mock.address is not None
+        conn = open_connection(f"udpout:127.0.0.1:{mock.address[1]}")
+        conn.mav.heartbeat_send(6, 8, 0, 0, 0)
+        conn.mav.command_long_send(1, 1, MAV_CMD_MISSION_START, 0, 0, 0, 0, 0, 0, 0, 0)
+        ack = conn.recv_match(type="COMMAND_ACK", blocking=True, timeout=5.0)
+        assert ack is not None and ack.command == MAV_CMD_MISSION_START and ack.result == 2
+        assert flight.error is not None and "no mission" in flight.error
+        assert not flight.flying
+    finally:
+        if conn is not None:
+            conn.close()
+        mock.stop()
+
+
+@pytest.mark.parametrize("speedup", [0.0, -1.0])
+def test_speedup_must_be_positive(speedup: float) -> None:
+    mock = MockAutopilot("udpin:127.0.0.1:0")
+    try:
+        with pytest.raises(ValueError):
+            MockFlight(mock, speedup=speedup)
+    finally:
+        mock.transport.close()
