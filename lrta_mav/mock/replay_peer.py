@@ -97,7 +97,7 @@ class Recording:
             (us,) = struct.unpack(">Q", data[pos:pos + 8])
             pos += 8
             start = pos
-            msgs = []
+            msgs: list[Any] = []
             while pos < len(data) and not msgs:
                 msgs = parser.parse_buffer(data[pos:pos + 1]) or []
                 pos += 1
