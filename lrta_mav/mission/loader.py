@@ -52,7 +52,7 @@ class _Node:
         for key in data:
             if not isinstance(key, str) or key not in known:
                 raise InputError(f"unknown field (known: {', '.join(sorted(known))})",
-                                 source=source, field=self.sub(str(key)))
+                                 source=source, field=self.sub(str(key)), value=data[key])
 
     def sub(self, key: str) -> str:
         return f"{self.path}.{key}" if self.path else key
@@ -134,7 +134,7 @@ class _Node:
 
 def _vehicle(root: _Node) -> Vehicle:
     v = root.child("vehicle", {"airspeed_m_s", "bank_limit_deg", "min_turn_radius_m",
-                               "turn_radius_margin", "wind_m_s"})
+                               "turn_radius_margin", "wind_m_s", "climb_rate_m_s"})
     assert v is not None
     airspeed = v.num("airspeed_m_s", positive=True, maximum=150.0)
     bank = v.opt_num("bank_limit_deg", minimum=0.0, maximum=85.0, open_min=True)
@@ -146,7 +146,8 @@ def _vehicle(root: _Node) -> Vehicle:
                       v.data["min_turn_radius_m"])
     return Vehicle(airspeed_m_s=airspeed, bank_limit_deg=bank, min_turn_radius_m=rmin,
                    turn_radius_margin=v.num("turn_radius_margin", 0.1, minimum=0.0, maximum=2.0),
-                   wind_m_s=v.num("wind_m_s", 0.0, minimum=0.0, maximum=100.0))
+                   wind_m_s=v.num("wind_m_s", 0.0, minimum=0.0, maximum=100.0),
+                   climb_rate_m_s=v.num("climb_rate_m_s", 5.0, positive=True, maximum=50.0))
 
 
 def _guidance(root: _Node) -> Guidance:
@@ -230,14 +231,21 @@ def _targets(root: _Node, frame: LocalFrame) -> tuple[Target, ...]:
 
 
 def _planner(root: _Node) -> PlannerOptions:
-    p = root.child("planner", {"step_rad", "algorithm", "time_limit_s"}, required=False)
+    p = root.child("planner", {"step_rad", "algorithm", "time_limit_s", "lookback"}, required=False)
     d = PlannerOptions()
     if p is None:
         return d
+    lookback = None
+    if p.has("lookback"):
+        lb = p.data["lookback"]
+        if isinstance(lb, bool) or not isinstance(lb, int) or not 0 <= lb <= 20:
+            raise p.error("lookback", "must be an integer in 0-20", lb)
+        lookback = lb
     return PlannerOptions(step_rad=p.num("step_rad", d.step_rad, minimum=0.05, maximum=math.pi / 2),
                           algorithm=p.choice("algorithm", d.algorithm, ALGORITHMS),
                           time_limit_s=p.num("time_limit_s", d.time_limit_s, positive=True,
-                                             maximum=3600.0))
+                                             maximum=3600.0),
+                          lookback=lookback)
 
 
 def _waypoint_options(root: _Node) -> WaypointOptions:

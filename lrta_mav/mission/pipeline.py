@@ -174,7 +174,7 @@ def build_scenario(mission: Mission, frame: LocalFrame, radius_m: float, margin_
         start=Pose(0.0, 0.0, psi0), step=mission.planner.step_rad,
         footprint=Footprint((mission.sensor.length_m - 2.0 * margin_m) / radius_m,
                             (mission.sensor.width_m - 2.0 * margin_m) / radius_m),
-        turn_radius=1.0)
+        turn_radius=1.0, lookback=mission.planner.lookback)
     return scenario, targets_m
 
 
@@ -268,9 +268,14 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         lead_in = None
         home = (mission.start.home.lat_deg, mission.start.home.lon_deg, mission.start.home.alt_amsl_m)
         assert mission.start.takeoff_leg_m is not None
-        if mission.start.takeoff_leg_m < 2.0 * turn.l1_m:
-            notes.append(f"take-off leg {mission.start.takeoff_leg_m:.0f} m is shorter than 2 L1 = "
-                         f"{2 * turn.l1_m:.0f} m: the aircraft may not be on the start heading yet")
+        leg = mission.start.takeoff_leg_m
+        climb_m = mission.altitude_m / mission.vehicle.climb_rate_m_s * mission.vehicle.airspeed_m_s \
+            if mission.mission.takeoff else 0.0
+        if leg < climb_m + 2.0 * turn.l1_m:
+            notes.append(f"take-off leg {leg:.0f} m is shorter than the climb to {mission.altitude_m:g} m "
+                         f"({climb_m:.0f} m at {mission.vehicle.climb_rate_m_s:g} m/s) + 2 L1 "
+                         f"({2 * turn.l1_m:.0f} m): the aircraft may pass the start before the take-off "
+                         f"completes, or not be on the start heading yet")
     else:
         lead_in = mission.start.lead_in_m if mission.start.lead_in_m is not None else LEAD_IN_L1 * turn.l1_m
         home = (mission.start.lat_deg, mission.start.lon_deg, 0.0)

@@ -38,6 +38,8 @@ class Vehicle:
         Fraction added to the planning radius (0.1 = 10 % larger).
     wind_m_s : float
         Strongest expected wind [m/s]; added to the airspeed for the guidance (L1) distance.
+    climb_rate_m_s : float
+        Climb rate during take-off [m/s] (ArduPlane ``TECS_CLMB_MAX``, default 5).
     """
 
     airspeed_m_s: float
@@ -45,6 +47,7 @@ class Vehicle:
     min_turn_radius_m: float | None
     turn_radius_margin: float = 0.1
     wind_m_s: float = 0.0
+    climb_rate_m_s: float = 5.0
 
 
 @dataclass(frozen=True)
@@ -144,11 +147,15 @@ class Target:
 
 @dataclass(frozen=True)
 class PlannerOptions:
-    """Search options: ``step_rad`` (dpsi), ``algorithm``, ``time_limit_s`` [s]."""
+    """Search options: ``step_rad`` (dpsi), ``algorithm``, ``time_limit_s`` [s], ``lookback``.
+
+    ``lookback`` ``None`` means PLANNER.md's default (2 for ``step_rad < 0.5``, else 0).
+    """
 
     step_rad: float = 0.2
     algorithm: str = "nilrta"
     time_limit_s: float = 20.0
+    lookback: int | None = None
 
 
 @dataclass(frozen=True)

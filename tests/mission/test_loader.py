@@ -71,6 +71,8 @@ BAD = [
     ("waypoints.acceptance_radius_m", 300, "waypoints.acceptance_radius_m", "<="),
     ("vehicle", [1, 2], "vehicle", "mapping"),
     ("start.takeoff_leg_m", 300, "start.takeoff_leg_m", "home"),
+    ("planner.lookback", 1.5, "planner.lookback", "integer"),
+    ("vehicle.climb_rate_m_s", 0, "vehicle.climb_rate_m_s", "positive"),
 ]
 
 
@@ -108,10 +110,10 @@ def test_camera_footprint() -> None:
 
 def test_home_form_puts_start_on_the_takeoff_leg() -> None:
     m = load_mission(MISSIONS / "camera_survey.yaml")
-    assert m.start.home is not None and m.start.takeoff_leg_m == 400
+    assert m.start.home is not None and m.start.takeoff_leg_m == 550
     from lrta_mav.geo import LocalFrame
     e, n = LocalFrame(m.start.home.lat_deg, m.start.home.lon_deg).to_local(m.start.lat_deg, m.start.lon_deg)
-    assert abs(float(e)) < 1e-6 and abs(float(n) - 400.0) < 1e-6
+    assert abs(float(e)) < 1e-6 and abs(float(n) - 550.0) < 1e-6
 
 
 def test_defaults() -> None:

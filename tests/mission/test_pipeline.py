@@ -126,7 +126,7 @@ def test_plan_cli_writes_everything(tmp_path: Path, capsys: pytest.CaptureFixtur
     for a, b in zip(wpl, plan, strict=True):
         assert a.command == b.command and abs(a.lat_deg - b.lat_deg) < 1e-8
     s = read_summary(out / f"{stem}.summary.json")
-    assert len(s.targets) == 5 and s.footprint_length_m == pytest.approx(2 * 150 * math.tan(math.radians(30)))
+    assert len(s.targets) == 5 and s.footprint_length_m == pytest.approx(2 * 120 * math.tan(math.radians(35)))
 
 
 def _mission_dict() -> dict:
@@ -141,6 +141,16 @@ def test_px4_has_no_home_item_and_loiter_end() -> None:
     assert pm.items[0].command == MAV_CMD_NAV_WAYPOINT and pm.items[0].frame == 3
     assert pm.items[-1].command == MAV_CMD_NAV_LOITER_UNLIM
     assert pm.items[-1].param3 == pytest.approx(pm.turn_radius_m)
+
+
+def test_short_takeoff_leg_is_noted_and_lookback_reaches_the_planner() -> None:
+    d = yaml.safe_load((MISSIONS / "camera_survey.yaml").read_text())
+    d["start"]["takeoff_leg_m"] = 200
+    d["planner"]["lookback"] = 3
+    m = mission_from_dict(d)
+    pm = plan_mission(m, time_limit_s=3)
+    assert pm.scenario.effective_lookback == 3
+    assert any("take-off leg 200 m is shorter than the climb" in n for n in pm.notes)
 
 
 def test_path_that_misses_a_target_is_refused() -> None:
