@@ -95,3 +95,12 @@ def test_mock_autopilot_command_runs_and_stops(tmp_path):
     rest = proc.stderr.read() if proc.stderr else ""
     assert "it held 24 items" in rest  # PX4: the home placeholder was dropped
     assert Path(tmp_path / "b.waypoints").exists()
+
+
+def test_upload_mission_yaml_is_planned_first(make_mock, tmp_path, capsys):
+    yaml = Path(__file__).resolve().parents[2] / "missions" / "three_targets.yaml"
+    mock, url = make_mock(mission=())
+    rc = main(["upload", str(yaml), "--connect", url, "--backup", str(tmp_path / "b.waypoints"),
+               *FAST_ARGS])
+    assert rc == 0 and "verified by read-back" in capsys.readouterr().out
+    assert len(mock.mission) > 3 and mock.mission[0].frame == 0  # ArduPilot: home first
