@@ -39,11 +39,11 @@ def run(args: argparse.Namespace) -> int:
 
     if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
         raise InputError("must be a positive number of seconds", field="--time-limit", value=args.time_limit)
-    pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit)
     stem = Path(args.mission).stem
     out = Path(args.output) if args.output else Path(f"{stem}_plan")
     if out.exists() and not out.is_dir():
         raise InputError("output exists and is not a folder", field="--output", value=str(out))
+    pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit)
     # build every output in memory first: a failure leaves no file behind
     m = pm.mission
     files = {
