@@ -24,10 +24,25 @@ from numpy.typing import ArrayLike
 WORDS = ("LSL", "RSR", "LSR", "RSL", "RLR", "LRL")
 
 _TWO_PI = 2.0 * math.pi
+#: Rounding slack of the closed forms: a segment within this of zero (or of a full turn) is a
+#: degenerate zero-length segment, and a square or cosine this far outside its range is on the edge.
+_SLACK = 1e-10
+#: A straight shorter than this (in turn radii) between two same-direction arcs is merged away.
+_MERGE = 1e-6
 
 
 def _mod2pi(a: np.ndarray) -> np.ndarray:
-    return np.mod(a, _TWO_PI)
+    # An angle a rounding error below zero must be 0, not a full circle.
+    r = np.mod(a, _TWO_PI)
+    return np.where(r > _TWO_PI - _SLACK, 0.0, r)
+
+
+def _sqrt_edge(x: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.where((x < 0.0) & (x > -_SLACK), 0.0, x))
+
+
+def _acos_edge(c: np.ndarray) -> np.ndarray:
+    return np.arccos(np.where(np.abs(c) <= 1.0 + _SLACK, np.clip(c, -1.0, 1.0), np.nan))
 
 
 def word_segments(word: str, alpha: ArrayLike, beta: ArrayLike, d: ArrayLike
@@ -65,40 +80,48 @@ def word_segments(word: str, alpha: ArrayLike, beta: ArrayLike, d: ArrayLike
             p_sq = 2.0 + dd * dd - 2.0 * c_ab + 2.0 * dd * (sa - sb)
             tmp = np.arctan2(cb - ca, dd + sa - sb)
             t = _mod2pi(tmp - a)
-            p = np.sqrt(p_sq)
+            p = _sqrt_edge(p_sq)
             q = _mod2pi(b - tmp)
         elif word == "RSR":
             p_sq = 2.0 + dd * dd - 2.0 * c_ab + 2.0 * dd * (sb - sa)
             tmp = np.arctan2(ca - cb, dd - sa + sb)
             t = _mod2pi(a - tmp)
-            p = np.sqrt(p_sq)
+            p = _sqrt_edge(p_sq)
             q = _mod2pi(tmp - b)
         elif word == "LSR":
             p_sq = -2.0 + dd * dd + 2.0 * c_ab + 2.0 * dd * (sa + sb)
-            p = np.sqrt(p_sq)
+            p = _sqrt_edge(p_sq)
             tmp = np.arctan2(-ca - cb, dd + sa + sb) - np.arctan2(-2.0, p)
             t = _mod2pi(tmp - a)
             q = _mod2pi(tmp - b)
         elif word == "RSL":
             p_sq = -2.0 + dd * dd + 2.0 * c_ab - 2.0 * dd * (sa + sb)
-            p = np.sqrt(p_sq)
+            p = _sqrt_edge(p_sq)
             tmp = np.arctan2(ca + cb, dd - sa - sb) - np.arctan2(2.0, p)
             t = _mod2pi(a - tmp)
             q = _mod2pi(b - tmp)
         elif word == "RLR":
             c = (6.0 - dd * dd + 2.0 * c_ab + 2.0 * dd * (sa - sb)) / 8.0
-            p = _mod2pi(_TWO_PI - np.arccos(c))
+            p = _mod2pi(_TWO_PI - _acos_edge(c))
             t = _mod2pi(a - np.arctan2(ca - cb, dd - sa + sb) + 0.5 * p)
             q = _mod2pi(a - b - t + p)
-            p = np.where(np.abs(c) <= 1.0, p, np.nan)
         elif word == "LRL":
             c = (6.0 - dd * dd + 2.0 * c_ab + 2.0 * dd * (sb - sa)) / 8.0
-            p = _mod2pi(_TWO_PI - np.arccos(c))
+            p = _mod2pi(_TWO_PI - _acos_edge(c))
             t = _mod2pi(-a - np.arctan2(ca - cb, dd + sa - sb) + 0.5 * p)
             q = _mod2pi(b - a - t + p)
-            p = np.where(np.abs(c) <= 1.0, p, np.nan)
         else:
             raise ValueError(f"unknown Dubins word {word!r}; expected one of {', '.join(WORDS)}")
+    if word in ("LSL", "RSR"):
+        # When the straight vanishes (both poses on one turning circle) its direction is atan2 of two
+        # rounding errors and t, q are garbage, though their sum is not: t + q = b - a (LSL) or a - b
+        # (RSR). p_sq's rounding error of 1e-16 makes p up to 1e-8, hence the wider threshold; merging
+        # moves the end by at most _MERGE * turn_radius.
+        merge = np.isfinite(p) & (p < _MERGE)
+        total = _mod2pi(b - a) if word == "LSL" else _mod2pi(a - b)
+        t = np.where(merge, total, t)
+        p = np.where(merge, 0.0, p)
+        q = np.where(merge, 0.0, q)
     bad = ~np.isfinite(p)
     t = np.where(bad, np.nan, t)
     q = np.where(bad, np.nan, q)
