@@ -2,7 +2,7 @@
 
 A tlog is a sequence of records: an 8-byte big-endian count of microseconds since the Unix
 epoch, then one raw MAVLink v1/v2 frame (MAVLINK.md). pymavlink parses it
-(``mavutil.mavlink_connection(path, robust_parsing=True)``); this module keeps what replay needs
+(``mavutil.mavlogfile(path, robust_parsing=True)``, the streaming reader); this module keeps what replay needs
 from the *vehicle* (the system that sends the position messages):
 
 - position and ground velocity from ``GLOBAL_POSITION_INT`` (``GPS_RAW_INT`` when the log has no
@@ -20,9 +20,11 @@ from __future__ import annotations
 
 import math
 import os
+import struct
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -135,30 +137,72 @@ class Track:
         return float(np.sum(dt[good]))
 
 
-def truncated_tail_bytes(raw: bytes) -> int | None:
-    """Bytes of a last record cut short, walking the tlog record structure.
+#: Plausible tlog timestamps [µs since the epoch]: 2001-09 to 2096; used to re-synchronise.
+_TS_MIN_US, _TS_MAX_US = 1_000_000_000_000_000, 4_000_000_000_000_000
 
-    Returns the size of the incomplete last record (0 for a file that ends on a record
-    boundary), or ``None`` when the structure cannot be followed (garbage in between; that is
-    reported from the parser's unreadable chunks instead).
+
+@dataclass
+class SplitLog:
+    """A tlog cut into records: ``messages`` = (timestamp [s since the epoch], pymavlink message)."""
+
+    messages: list[tuple[float, Any]]
+    bad_bytes: int = 0
+    bad_chunks: int = 0
+    truncated_bytes: int = 0
+
+
+def split_records(raw: bytes) -> SplitLog:
+    """Decode tlog bytes record by record, re-synchronising after damage.
+
+    A record is accepted when its timestamp is plausible and its frame (MAVLink 1 or 2,
+    signed or not) decodes with a valid CRC as a message of the ``ardupilotmega`` dialect;
+    otherwise the reader moves on by one byte (counted as garbage). A last record cut short
+    right after a good one is reported as truncated, not as garbage.
     """
+    from pymavlink.dialects.v20 import ardupilotmega as dialect
+
+    mav = dialect.MAVLink(None)
+    mav.robust_parsing = True
+    out = SplitLog([])
     i, n = 0, len(raw)
+    in_bad = False
     while i < n:
-        if n - i < 8 + 3:
-            return n - i
-        magic = raw[i + 8]
-        if magic == 0xFD:
-            if n - i < 8 + 3:
-                return n - i
-            flen = 12 + raw[i + 9] + (13 if raw[i + 10] & 1 else 0)
-        elif magic == 0xFE:
-            flen = 8 + raw[i + 9]
-        else:
-            return None
-        if i + 8 + flen > n:
-            return n - i
-        i += 8 + flen
-    return 0
+        flen = 0
+        if n - i >= 10:
+            magic = raw[i + 8]
+            if magic == 0xFD and n - i >= 11:
+                flen = 12 + raw[i + 9] + (13 if raw[i + 10] & 1 else 0)
+            elif magic == 0xFE:
+                flen = 8 + raw[i + 9]
+        if flen and i + 8 + flen > n and not in_bad:
+            out.truncated_bytes = n - i
+            break
+        if flen and n - i < 8 + flen:
+            flen = 0
+        msg = None
+        if flen:
+            (ts,) = struct.unpack_from(">Q", raw, i)
+            if _TS_MIN_US <= ts <= _TS_MAX_US:
+                try:
+                    msg = mav.decode(bytearray(raw[i + 8:i + 8 + flen]))
+                except Exception:  # pymavlink raises MAVError, struct.error, ... on bad frames
+                    msg = None
+                if msg is not None and msg.get_type().startswith("UNKNOWN"):
+                    msg = None
+        if msg is not None:
+            out.messages.append((ts / 1e6, msg))
+            i += 8 + flen
+            in_bad = False
+            continue
+        if not in_bad and n - i < 18:
+            out.truncated_bytes = n - i
+            break
+        out.bad_bytes += 1
+        if not in_bad:
+            out.bad_chunks += 1
+            in_bad = True
+        i += 1
+    return out
 
 
 def _vehicle_system(counts: Counter[tuple[int, str]]) -> int | None:
@@ -193,47 +237,23 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
         raise InputError("no such file", source=src)
     if p.stat().st_size == 0:
         raise InputError("the log is empty", source=src)
-    from pymavlink import mavutil
-
     try:
-        conn = mavutil.mavlink_connection(str(p), robust_parsing=True)
-    except Exception as exc:  # pymavlink raises bare Exceptions on unreadable files
-        raise InputError(f"cannot open as a telemetry log: {exc}", source=src) from None
-    msgs: list[tuple[int, float, object]] = []
-    bad_bytes = 0
-    n_bad = 0
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise InputError(f"cannot read file: {exc.strerror}", source=src) from None
+    split = split_records(raw)
+    msgs: list[tuple[int, float, Any]] = []
     per_sys: Counter[tuple[int, str]] = Counter()
-    try:
-        k = 0
-        while True:
-            try:
-                m = conn.recv_match()
-            except Exception as exc:  # a broken record deep inside pymavlink's parser
-                msgs.append((k, math.nan, exc))
-                break
-            if m is None:
-                break
-            k += 1
-            mtype = m.get_type()
-            if mtype == "BAD_DATA":
-                n_bad += 1
-                bad_bytes += len(getattr(m, "data", b"") or b"")
-                continue
-            per_sys[(m.get_srcSystem(), mtype)] += 1
-            msgs.append((k, float(getattr(m, "_timestamp", math.nan)), m))
-    finally:
-        try:
-            conn.close()
-        except Exception:
-            pass
+    for k, (t, m) in enumerate(split.messages, start=1):
+        per_sys[(m.get_srcSystem(), m.get_type())] += 1
+        msgs.append((k, t, m))
     warnings: list[str] = []
-    parse_error = [x for x in msgs if isinstance(x[2], Exception)]
-    msgs = [x for x in msgs if not isinstance(x[2], Exception)]
-    if parse_error:
-        warnings.append(f"reading stopped early at message {parse_error[0][0]}: {parse_error[0][2]}")
-    if n_bad:
-        warnings.append(f"{n_bad} unreadable chunk(s) ({bad_bytes} bytes) skipped: garbage or corrupted "
-                        "records")
+    if split.bad_chunks:
+        warnings.append(f"{split.bad_chunks} unreadable chunk(s) ({split.bad_bytes} bytes) skipped: garbage "
+                        "or corrupted records")
+    if split.truncated_bytes:
+        warnings.append(f"the log ends in a truncated record ({split.truncated_bytes} bytes of an "
+                        "incomplete last record)")
     sysid = _vehicle_system(per_sys)
     if sysid is None:
         types = sorted({t for (_s, t) in per_sys})
@@ -301,13 +321,6 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     db = np.diff(a[:, 1])
     if np.any(db < -1e-3):
         warnings.append("the autopilot clock (time_boot_ms) goes backwards: a reboot or a spliced log")
-    if not parse_error:
-        try:
-            cut = truncated_tail_bytes(p.read_bytes())
-        except OSError:
-            cut = None
-        if cut:
-            warnings.append(f"the log ends in a truncated record ({cut} bytes of an incomplete last record)")
     return Track(source=src, t_s=a[:, 0], boot_s=a[:, 1], idx=a[:, 2].astype(np.int64),
                  lat_deg=a[:, 3], lon_deg=a[:, 4], alt_amsl_m=a[:, 5], rel_alt_m=a[:, 6],
                  vn_m_s=a[:, 7], ve_m_s=a[:, 8], att_idx=np.array(att_idx, dtype=np.int64),

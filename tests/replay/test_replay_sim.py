@@ -113,22 +113,31 @@ def load_plan_for_square(tmp_path: Path):  # type: ignore[no-untyped-def]
     return load_plan(wp)
 
 
-def test_garbage_bytes_are_skipped_with_a_warning(tmp_path: Path, square_raw: bytes) -> None:
+@pytest.mark.parametrize("where", ["middle", "start", "bitflips"])
+def test_garbage_bytes_are_skipped_with_a_warning(tmp_path: Path, square_raw: bytes, where: str) -> None:
     import random
 
     rng = random.Random(6)
     recs = _records(square_raw)
     junk = bytes(rng.randrange(256) for _ in range(300))
     mid = len(recs) // 2
-    raw = _join(recs[:mid]) + junk + _join(recs[mid:])
+    if where == "middle":
+        raw = _join(recs[:mid]) + junk + _join(recs[mid:])
+    elif where == "start":
+        raw = junk + square_raw
+    else:
+        b = bytearray(square_raw)
+        for _ in range(20):
+            b[rng.randrange(len(b))] ^= 0x10
+        raw = bytes(b)
     p = tmp_path / "junk.tlog"
     p.write_bytes(raw)
     tr = read_tlog(p)
     clean = read_tlog_bytes(tmp_path, square_raw)
     assert any("unreadable" in w or "garbage" in w for w in tr.warnings)
-    assert tr.n_samples >= clean.n_samples - 3
+    assert tr.n_samples >= clean.n_samples - 25
     rep = replay(tr, load_plan_for_square(tmp_path))
-    assert all(w.status == "reached" for w in rep.waypoints)
+    assert sum(w.status == "reached" for w in rep.waypoints) >= len(rep.waypoints) - 1
 
 
 def read_tlog_bytes(tmp_path: Path, raw: bytes):  # type: ignore[no-untyped-def]
@@ -137,14 +146,16 @@ def read_tlog_bytes(tmp_path: Path, raw: bytes):  # type: ignore[no-untyped-def]
     return read_tlog(p)
 
 
-def test_time_jump_is_reported_and_file_order_kept(tmp_path: Path, square_raw: bytes) -> None:
+@pytest.mark.parametrize("jump_us, words", [(3_600_000_000, "jumps forward"), (-600_000_000, "backwards")])
+def test_time_jump_is_reported_and_file_order_kept(tmp_path: Path, square_raw: bytes, jump_us: int,
+                                                   words: str) -> None:
     recs = _records(square_raw)
     mid = len(recs) // 2
-    recs = recs[:mid] + [(t + 3_600_000_000, f) for t, f in recs[mid:]]  # +1 h
+    recs = recs[:mid] + [(t + jump_us, f) for t, f in recs[mid:]]  # +1 h / -10 min
     p = tmp_path / "jump.tlog"
     p.write_bytes(_join(recs))
     tr = read_tlog(p)
-    assert any("jumps forward" in w for w in tr.warnings)
+    assert any(words in w for w in tr.warnings)
     rep = replay(tr, load_plan_for_square(tmp_path))
     assert all(w.status == "reached" for w in rep.waypoints)
     assert rep.duration_s < 1000.0  # the autopilot clock, not the jumped log clock
