@@ -188,7 +188,12 @@ def upload_mission(conn_or_url: Any, items: Sequence[MissionItem], *, verify: bo
     with _Opened(conn_or_url, baud, timing, clock, log) as s:
         to_send = mission_for_autopilot(items, ardupilot=s.is_ardupilot, includes_home=includes_home)
         check_items(to_send)
-        backup = download_items(s, progress=phase("backup"))
+        try:
+            backup = download_items(s, progress=phase("backup"))
+        except MissionError as exc:
+            exc.untouched = True
+            exc.note = "nothing was uploaded: the vehicle's mission was not changed"
+            raise
         if backup_path:
             write_wpl(backup_path, backup)
         report = UploadReport(autopilot=s.autopilot_name, target_system=s.target_system,

@@ -49,7 +49,14 @@ class MissionError(LrtaMavError):
         self.note: str | None = None
         #: True when the previous mission was restored after this failure.
         self.restored = False
+        #: True when the failure came before anything was sent that changes the mission.
+        self.untouched = False
         super().__init__(message)
+
+    @property
+    def previous_mission_kept(self) -> bool:
+        """The vehicle holds the mission it had before (restored, or never changed)."""
+        return self.restored or self.untouched
 
     def __str__(self) -> str:
         text = f"{self.step}: {self.message}"

@@ -153,6 +153,7 @@ def test_failed_backup_download_touches_nothing(make_mock, mission_a, mission_b)
     with pytest.raises(MissionResultError) as ei:
         upload_mission(url, mission_b, timing=FAST)
     assert ei.value.step == "download: item 1"
+    assert ei.value.untouched and not ei.value.restored and "not changed" in str(ei.value)
     assert received(mock, "MISSION_COUNT") == [] and mock.mission == mission_a
 
 

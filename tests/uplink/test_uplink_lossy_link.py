@@ -28,24 +28,30 @@ def _mission(n: int, alt: float) -> tuple[MissionItem, ...]:
     return (home, *wps, rtl)
 
 
-def test_lossy_link_never_false_success() -> None:
-    old = _mission(N_ITEMS, 100.0)
-    new = _mission(N_ITEMS, 150.0)
+def _runs(runs: int, loss: float, n_items: int, timing: Timing, scale: float,
+          stop_after_failures: int | None = None) -> list[str]:
+    """Upload ``n_items`` over a link losing ``loss`` each way; return one outcome per run."""
+    old = _mission(n_items, 100.0)
+    new = _mission(n_items, 150.0)
     outcomes: list[str] = []
-    t0 = time.monotonic()
-    for run in range(RUNS):
-        faults = Faults(uplink=LinkFaults(loss=LOSS), downlink=LinkFaults(loss=LOSS), seed=run)
+    for run in range(runs):
+        faults = Faults(uplink=LinkFaults(loss=loss), downlink=LinkFaults(loss=loss), seed=run)
         with MockAutopilot("udpin:127.0.0.1:0", faults=faults, mission=old,
-                           time_scale=SCALE) as mock:
+                           time_scale=scale) as mock:
             assert mock.address is not None
             url = f"udpout:127.0.0.1:{mock.address[1]}"
             try:
-                rep = upload_mission(url, new, timing=TIMING)
+                rep = upload_mission(url, new, timing=timing)
             except MixedMissionError:
-                outcomes.append("mixed (loud)")
+                # loud; say whether the vehicle really differs from both missions
+                held = mock.readback()
+                really = (compare_missions(mock.readback(old), held, ardupilot=False)[0]
+                          and compare_missions(new, held, ardupilot=True)[0])
+                outcomes.append("loud MixedMissionError (vehicle " +
+                                ("really mixed" if really else "state unknown to the GCS") + ")")
             except MissionError as exc:
                 # a clean failure must tell the truth about what the vehicle holds
-                assert exc.restored, exc
+                assert exc.previous_mission_kept, exc
                 diffs, _ = compare_missions(mock.readback(old), mock.readback(), ardupilot=False)
                 assert diffs == [], f"run {run}: claimed restored but {diffs[:3]}"
                 outcomes.append(f"clean failure: {type(exc).__name__} ({exc.result}) at {exc.step}")
@@ -55,10 +61,31 @@ def test_lossy_link_never_false_success() -> None:
                 diffs, _ = compare_missions(new, mock.readback(), ardupilot=True)
                 assert diffs == [], f"run {run}: false success {diffs[:3]}"
                 outcomes.append("verified")
-    elapsed = time.monotonic() - t0
+            fails = len(outcomes) - outcomes.count("verified")
+            if stop_after_failures is not None and fails >= stop_after_failures and run >= 3:
+                break
+    return outcomes
+
+
+def _summary(label: str, outcomes: list[str], elapsed: float) -> None:
     ok = outcomes.count("verified")
-    print(f"\nlossy link: {RUNS} runs, {LOSS:.0%} loss both ways, {N_ITEMS} items, "
-          f"{elapsed:.1f} s: {ok} verified, {RUNS - ok} clean failures, 0 false successes")
+    print(f"\n{label}, {elapsed:.1f} s: {len(outcomes)} runs, {ok} verified, "
+          f"{len(outcomes) - ok} clean or loud failures, 0 false successes")
     for o in sorted(set(outcomes)):
         print(f"  {outcomes.count(o)} x {o}")
-    assert ok >= RUNS // 2  # the retries must actually work on such a link
+
+
+def test_lossy_link_never_false_success() -> None:
+    t0 = time.monotonic()
+    outcomes = _runs(RUNS, LOSS, N_ITEMS, TIMING, SCALE)
+    _summary(f"lossy link {LOSS:.0%} both ways, {N_ITEMS} items", outcomes, time.monotonic() - t0)
+    assert outcomes.count("verified") >= RUNS // 2  # the retries must actually work on such a link
+
+
+def test_harsh_link_failures_are_clean() -> None:
+    """35 % loss: ArduPilot's upload abort (8 re-requests) fires; every failure says the truth."""
+    t0 = time.monotonic()
+    harsh = Timing(heartbeat_s=2.0, gcs_heartbeat_s=0.05, response_s=0.01, retries=12, max_repeats=40)
+    outcomes = _runs(12, 0.35, 40, harsh, SCALE, stop_after_failures=2)
+    _summary("harsh link 35% both ways, 40 items", outcomes, time.monotonic() - t0)
+    assert any(o != "verified" for o in outcomes)  # the failure path was exercised
