@@ -207,6 +207,7 @@ I_VISITS = 2
 I_ITER = 3
 I_FOUND = 4     # depth of the goal found (0 when none yet; goal at root handled by the driver)
 I_CREATED = 5
+I_NEXT = 6      # smallest f above the bound seen while pruning: the next iteration's bound
 N_ICOUNTERS = 8
 
 
@@ -220,7 +221,8 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
     """One IDA* iteration (depth-first with ``g + h <= bound``), resumable.
 
     Stack level 0 must hold the root. Returns 1 when a goal was found (its moves are
-    ``smove[:ctr[I_FOUND]]``), 2 when the iteration ended without a goal, 0 when the budget ran out.
+    ``smove[:ctr[I_FOUND]]``), 2 when the iteration ended without a goal (then ``ctr[I_NEXT]`` is the
+    smallest ``f`` above the bound that was pruned: no goal lies below it), 0 when the budget ran out.
     """
     stop_visits = ctr[I_VISITS] + visit_budget
     bound = ctr[I_BOUND]
@@ -242,6 +244,8 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
         g = d + 1
         if sb == all_bits:
             if g > bound:
+                if g < ctr[I_NEXT]:
+                    ctr[I_NEXT] = g
                 continue
             smove[d] = m
             ctr[I_VISITS] += 1
@@ -249,9 +253,15 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
             ctr[I_DEPTH] = -1
             return 1
         if g >= bound:
+            # not a goal at the bound: at least one more move, and at least its heuristic
+            f = g + 1
+            if f < ctr[I_NEXT]:
+                ctr[I_NEXT] = f
             continue
         hv = h_moves(hcode, x2, y2, p2, all_bits & ~sb, tx, ty, ds, rho, width, hp, table, origin, cell, cap)
         if g + hv > bound:
+            if g + hv < ctr[I_NEXT]:
+                ctr[I_NEXT] = g + hv
             continue
         ctr[I_VISITS] += 1
         smove[d] = m

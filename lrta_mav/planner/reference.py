@@ -152,8 +152,11 @@ def ida_reference(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, upper:
     """IDA* for a goal shallower than ``upper``; mirrors :func:`compiled.ida_run` and its driver."""
     s0 = scenario.start
     root_sensed = sensed_bits(s0.x, s0.y, s0.heading, g.tx, g.ty, g.half_length, g.half_width, g.eps)
-    counters = {"visits": 0, "created": 0, "iters": 0}
+    counters = {"visits": 0, "created": 0, "iters": 0, "next": INF}
     moves: list[int] = []
+
+    def pruned(f: int) -> None:  # the smallest f above the bound becomes the next bound
+        counters["next"] = min(counters["next"], f)
 
     def dfs(x: float, y: float, psi: float, sensed: int, sl: int, sr: int, depth: int, bound: int) -> bool:
         for m in range(3):
@@ -165,13 +168,17 @@ def ida_reference(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, upper:
             gd = depth + 1
             if sb == g.all_bits:
                 if gd > bound:
+                    pruned(gd)
                     continue
                 moves.append(m)
                 counters["visits"] += 1
                 return True
             if gd >= bound:
+                pruned(gd + 1)
                 continue
-            if gd + _h0(g, hd, x2, y2, p2, sb) > bound:
+            hv = _h0(g, hd, x2, y2, p2, sb)
+            if gd + hv > bound:
+                pruned(gd + hv)
                 continue
             counters["visits"] += 1
             moves.append(m)
@@ -189,10 +196,11 @@ def ida_reference(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, upper:
             return None, bound, why, dict(node_visits=counters["visits"], trials=counters["iters"],
                                           nodes_created=counters["created"], peak_nodes=bound + 1)
         moves.clear()
+        counters["next"] = INF
         if dfs(s0.x, s0.y, s0.heading, root_sensed, g.lookback, g.lookback, 0, bound):
             return list(moves), len(moves), STATUS_CONVERGED, dict(
                 node_visits=counters["visits"], trials=counters["iters"],
                 nodes_created=counters["created"], peak_nodes=bound + 1)
-        bound += 1
+        bound = max(bound + 1, counters["next"])
     return None, upper, STATUS_CONVERGED, dict(node_visits=counters["visits"], trials=counters["iters"],
                                                nodes_created=counters["created"], peak_nodes=upper + 1)

@@ -172,6 +172,7 @@ def _ida_compiled(g: TreeGeometry, hd: HeuristicData, root: tuple[float, float, 
     while bound < upper:
         ctr[C.I_BOUND] = bound
         ctr[C.I_DEPTH] = 0
+        ctr[C.I_NEXT] = C.INF
         ctr[C.I_ITER] += 1
         sx[0], sy[0], spsi[0] = x, y, psi
         ssensed[0], ssl[0], ssr[0], snext[0] = sensed0, sl0, sr0, 0
@@ -195,7 +196,7 @@ def _ida_compiled(g: TreeGeometry, hd: HeuristicData, root: tuple[float, float, 
             k = int(ctr[C.I_FOUND])
             found = [int(v) for v in smove[:k]]
             break
-        bound += 1
+        bound = max(bound + 1, int(ctr[C.I_NEXT]))
     lb = len(found) if found is not None else upper
     stats = dict(node_visits=int(ctr[C.I_VISITS]), trials=int(ctr[C.I_ITER]),
                  nodes_created=int(ctr[C.I_CREATED]), peak_nodes=min(bound, upper) + 1)
