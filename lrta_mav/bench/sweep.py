@@ -211,6 +211,15 @@ def dask_executor(address: str, config: SweepConfig, timeout_s: float = 30.0) ->
         client.close()
 
 
+def saved_command(out_dir: str | os.PathLike[str]) -> str | None:
+    """The command line recorded in ``out_dir/sweep.json`` (None if absent or unreadable)."""
+    try:
+        value = json.loads((Path(out_dir) / SWEEP_JSON).read_text(encoding="utf-8")).get("command")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return value if isinstance(value, str) else None
+
+
 def _check_config(out: Path, config: SweepConfig, resume: bool) -> None:
     csv_path = out / RESULTS_CSV
     has_rows = csv_path.exists() and csv_path.stat().st_size > 0
@@ -234,7 +243,8 @@ def _check_config(out: Path, config: SweepConfig, resume: bool) -> None:
 
 def run_sweep(config: SweepConfig, out_dir: str | os.PathLike[str], *, workers: int = 0,
               scheduler: str | None = None, resume: bool = False, progress_stream: TextIO | None = None,
-              tty: bool | None = None, progress_interval_s: float = 10.0) -> SweepOutcome:
+              tty: bool | None = None, progress_interval_s: float = 10.0, command: str | None = None
+              ) -> SweepOutcome:
     """Run (or continue) a sweep, appending each finished run to ``out_dir/results.csv``.
 
     Parameters
@@ -255,6 +265,8 @@ def run_sweep(config: SweepConfig, out_dir: str | os.PathLike[str], *, workers: 
         Force the bar (True) or plain lines (False); default asks the stream.
     progress_interval_s : float
         Seconds between plain progress lines [s].
+    command : str, optional
+        The command line, kept in ``sweep.json`` for the summary.
 
     Returns
     -------
@@ -275,7 +287,10 @@ def run_sweep(config: SweepConfig, out_dir: str | os.PathLike[str], *, workers: 
     dropped = 0
     if csv_path.exists():
         existing, dropped = read_rows(csv_path)
-    write_atomic(out / SWEEP_JSON, json.dumps(config.to_dict(), indent=2) + "\n")
+    saved = config.to_dict()
+    if command:
+        saved["command"] = command
+    write_atomic(out / SWEEP_JSON, json.dumps(saved, indent=2) + "\n")
     specs = config.specs()
     done_ids = {r["run_id"] for r in existing}
     todo = [s for s in specs if s.run_id not in done_ids]

@@ -106,19 +106,40 @@ def _validate(args: argparse.Namespace) -> None:
                                  value=args.heuristic)
 
 
+def _command(args: argparse.Namespace) -> str:
+    """The sweep as one explicit command line (every result-changing option spelled out)."""
+    parts = ["lrta-mav", "bench", "--scenarios", str(args.scenarios), "--seed", str(args.seed)]
+    if args.targets is not None:
+        parts += ["--targets", ",".join(map(str, args.targets))]
+    if args.steps is not None:
+        parts += ["--steps", ",".join(f"{s:g}" for s in args.steps)]
+    parts += ["--algorithms", ",".join(args.algorithms), "--time-limit", f"{args.time_limit:g}"]
+    if args.heuristic is not None:
+        parts += ["--heuristic", args.heuristic]
+    if args.lookback is not None:
+        parts += ["--lookback", str(args.lookback)]
+    parts += ["--engine", args.engine]
+    if args.scheduler is not None:
+        parts += ["--scheduler", args.scheduler]
+    elif args.workers is not None:
+        parts += ["--workers", str(args.workers)]
+    parts += ["--out", args.out]
+    return " ".join(shlex.quote(p) for p in parts)
+
+
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from lrta_mav.bench.log import read_rows
     from lrta_mav.bench.report import write_report
-    from lrta_mav.bench.sweep import RESULTS_CSV, SweepConfig, paper_settings, run_sweep
+    from lrta_mav.bench.sweep import RESULTS_CSV, SweepConfig, paper_settings, run_sweep, saved_command
 
-    command = "lrta-mav " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else None
+    command = _command(args)
     out = Path(args.out)
     if args.report_only:
         rows, dropped = read_rows(out / RESULTS_CSV)
         notes = [f"{dropped} incomplete line(s) skipped."] if dropped else []
-        for p in write_report(rows, out, notes=notes):
+        for p in write_report(rows, out, command=saved_command(out), notes=notes):
             print(p)
         return 0
     _validate(args)
@@ -128,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
         lookback=args.lookback, engine=args.engine)
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
     outcome = run_sweep(config, out, workers=workers, scheduler=args.scheduler, resume=args.resume,
-                        progress_interval_s=args.progress_interval)
+                        progress_interval_s=args.progress_interval, command=command)
     for run_id, err in outcome.failed:
         print(f"lrta-mav: run {run_id} failed: {err}", file=sys.stderr)
     rows, _ = read_rows(out / RESULTS_CSV)

@@ -84,7 +84,11 @@ def run(args: argparse.Namespace) -> int:
                                           algorithm=args.algorithm, time_limit_s=args.time_limit))
             progress.update()
     progress.finish()
-    command = "lrta-mav " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else None
+    command = " ".join(shlex.quote(p) for p in [
+        "lrta-mav", "validate", "--scenarios", str(args.scenarios), "--seed", str(args.seed), "--targets",
+        str(args.targets), "--steps", ",".join(f"{s:g}" for s in args.steps), "--pin-size", f"{args.pin_size:g}",
+        "--headings", str(args.headings), "--offsets", str(args.offsets), "--algorithm", args.algorithm,
+        "--time-limit", f"{args.time_limit:g}"])
     report = markdown(rows, pin_size=args.pin_size, headings=args.headings, offsets=args.offsets,
                       command=command)
     print(report)

@@ -33,7 +33,7 @@ def test_small_sweep_writes_csv_summary_and_all_three_figures(
     assert "0 runs done, 16 already done" in capsys.readouterr().out
     (out / "summary.md").unlink()
     assert main(["bench", "--out", str(out), "--report-only"]) == 0
-    assert (out / "summary.md").exists()
+    assert "Command: `lrta-mav " in (out / "summary.md").read_text()  # kept from the sweep's own run
 
 
 @pytest.mark.parametrize("argv, needle", [
