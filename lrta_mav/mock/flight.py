@@ -10,16 +10,25 @@ while flying.
 
 A flight starts with :meth:`MockFlight.fly`, or when the ground station sends
 ``COMMAND_LONG`` ``MAV_CMD_MISSION_START`` (300) or an arm command (400, param1 = 1); it is
-answered with ``COMMAND_ACK``. ``speedup`` runs the model faster than real time (telemetry keeps
-its rate in model time, so a 10x flight sends 100 position messages per wall second).
+answered with ``COMMAND_ACK``. With ``autostart_s`` it also starts by itself once a newly
+uploaded mission has stayed unchanged for that long (uploads write items in place as they
+arrive, so a settled list means the upload is over). ``speedup`` runs the model faster than
+real time (telemetry keeps its rate in model time, so a 10x flight sends 100 position messages
+per wall second). With ``record_path`` the vehicle also keeps its own ``.tlog`` of everything the
+flight sent (timestamps in model time from :attr:`SimConfig.start_epoch_s`), written atomically
+when the flight ends.
 """
 
 from __future__ import annotations
 
+import os
+import struct
 import threading
 from typing import Any
 
 from lrta_mav.errors import LrtaMavError
+from lrta_mav.fsutil import write_atomic
+from lrta_mav.items import MissionItem
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.sim.autopilot import Simulator
 from lrta_mav.sim.config import SimConfig
@@ -48,12 +57,20 @@ class MockFlight:
         Model seconds per wall second (> 0).
     tick_s : float
         Wall-clock period of the update [s].
+    autostart_s : float or None
+        Start flying a newly stored mission once it has been unchanged this long [s]; ``None``:
+        only on command. The mission held when this object is made does not count as new.
+    record_path : path-like, optional
+        Write the flight's telemetry here as a ``.tlog`` when the flight ends.
     """
 
     def __init__(self, mock: MockAutopilot, config: SimConfig | None = None, speedup: float = 1.0,
-                 tick_s: float = 0.05) -> None:
+                 tick_s: float = 0.05, autostart_s: float | None = None,
+                 record_path: str | os.PathLike[str] | None = None) -> None:
         if not speedup > 0:
             raise ValueError("speedup must be positive")
+        if autostart_s is not None and not autostart_s >= 0:
+            raise ValueError("autostart_s must be >= 0")
         self.mock = mock
         self.config = config or SimConfig()
         self.speedup = speedup
@@ -65,6 +82,12 @@ class MockFlight:
         self._sample_every = 1.0 / self.config.telemetry_rate_hz
         self.finished = threading.Event()
         self.error: str | None = None
+        self.autostart_s = autostart_s
+        self.record_path = record_path
+        self._records: list[bytes] = []
+        self._rec_enc: TelemetryEncoder | None = None
+        self._last_flown: tuple[MissionItem, ...] = mock.mission
+        self._pending: tuple[tuple[MissionItem, ...], float] | None = None
         mock.add_tick(self._tick, tick_s)
         mock.add_handler(self._on_message)
 
@@ -91,8 +114,11 @@ class MockFlight:
             raise LrtaMavError("the mock autopilot holds no mission to fly")
         sim = Simulator(items, self.config, source="mock autopilot mission")
         with self._lock:
+            self._last_flown = items
             self._sim = sim
             self._enc = TelemetryEncoder(sim.home, self.mock.system_id, self.mock.component_id)
+            self._rec_enc = TelemetryEncoder(sim.home, self.mock.system_id, self.mock.component_id)
+            self._records = []
             self._last_wall = None
             self._next_sample = 0.0
             self.finished.clear()
@@ -128,9 +154,37 @@ class MockFlight:
         hb = self.mock.heartbeat_fields
         hb["base_mode"] = 1
         hb["system_status"] = MAV_STATE_STANDBY
+        if self.record_path is not None and self._records:
+            write_atomic(self.record_path, b"".join(self._records))
         self.finished.set()
 
+    def _record(self, t_s: float, msgs: list[Any]) -> None:
+        if self.record_path is None or self._rec_enc is None:
+            return
+        stamp = struct.pack(">Q", int(round((self.config.start_epoch_s + t_s) * 1e6)))
+        for m in msgs:
+            self._records.append(stamp + self._rec_enc.pack(m))
+
+    def _maybe_autostart(self, now: float) -> None:
+        if self.autostart_s is None or self.flying:
+            return
+        items = self.mock.mission
+        if not items or items == self._last_flown:
+            self._pending = None
+            return
+        if self._pending is None or self._pending[0] != items:
+            self._pending = (items, now)
+            return
+        if now - self._pending[1] >= self.autostart_s:
+            self._pending = None
+            try:
+                self.fly()
+            except LrtaMavError as exc:
+                self.error = str(exc)
+                self._last_flown = items
+
     def _tick(self, mock: MockAutopilot, now: float) -> None:
+        self._maybe_autostart(now)
         with self._lock:
             sim, enc = self._sim, self._enc
             if sim is None or enc is None or sim.done:
@@ -139,19 +193,53 @@ class MockFlight:
                 self._last_wall = now
                 msgs = [m for ev in sim.events for m in enc.event_messages(ev)]
                 msgs += enc.state_messages(sim.state(), heartbeat=False)
+                self._record(sim.t_s, [enc.heartbeat(), *msgs])
                 self._next_sample = sim.t_s + self._sample_every
             else:
                 target = sim.t_s + (now - self._last_wall) * self.speedup
                 self._last_wall = now
                 msgs = []
                 while sim.t_s < target - 1e-9 and not sim.done:
-                    for ev in sim.step():
-                        msgs += enc.event_messages(ev)
+                    t_ev = sim.t_s
+                    new = [m for ev in sim.step() for m in enc.event_messages(ev)]
                     if sim.t_s >= self._next_sample - 1e-9:
-                        msgs += enc.state_messages(sim.state(), heartbeat=False)
+                        state = enc.state_messages(sim.state(), heartbeat=False)
+                        if self.record_path is not None and int(sim.t_s + 1e-6) != int(t_ev + 1e-6):
+                            self._record(sim.t_s, [enc.heartbeat()])
                         self._next_sample += self._sample_every
+                    else:
+                        state = []
+                    self._record(t_ev, new)
+                    self._record(sim.t_s, state)
+                    msgs += new + state
             done = sim.done
         for m in msgs:
             mock.send(m)
         if done:
             self._finish()
+
+
+def attach_flight(mock: MockAutopilot, *, speedup: float = 1.0, record: str | None = None,
+                  wind_speed_m_s: float = 0.0, wind_from_deg: float = 0.0,
+                  autostart_s: float = 2.0) -> MockFlight:
+    """The ``lrta-mav mock-autopilot --fly`` set-up: autostart, optional recording and wind.
+
+    Raises
+    ------
+    InputError
+        A non-positive ``speedup`` or a negative / non-finite wind.
+    """
+    import math
+    from dataclasses import replace
+
+    from lrta_mav.errors import InputError
+    from lrta_mav.sim.config import Wind
+
+    if not (math.isfinite(speedup) and speedup > 0):
+        raise InputError("must be a positive number", field="--speedup", value=speedup)
+    if not (math.isfinite(wind_speed_m_s) and wind_speed_m_s >= 0):
+        raise InputError("must be >= 0", field="--wind-speed", value=wind_speed_m_s)
+    if not math.isfinite(wind_from_deg):
+        raise InputError("must be a finite angle", field="--wind-from", value=wind_from_deg)
+    cfg = replace(SimConfig(), wind=Wind(wind_speed_m_s, wind_from_deg % 360.0))
+    return MockFlight(mock, cfg, speedup=speedup, autostart_s=autostart_s, record_path=record)

@@ -31,7 +31,8 @@ def test_plan_upload_fly_record_replay_sees_every_target(tmp_path: Path) -> None
     cfg = load_sim_mission(MISSION).config
     rtl_seq = pm.items[-1].seq
     mock = MockAutopilot("udpin:127.0.0.1:0")
-    flight = MockFlight(mock, cfg, speedup=25.0)
+    vehicle_log = tmp_path / "vehicle.tlog"
+    flight = MockFlight(mock, cfg, speedup=25.0, record_path=vehicle_log)
     mock.start()
     conn = None
     try:
@@ -45,19 +46,41 @@ def test_plan_upload_fly_record_replay_sees_every_target(tmp_path: Path) -> None
         n = record_tlog(conn, out, timeout_s=40.0,
                         until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == rtl_seq)
         assert n > 1000
+        assert flight.finished.wait(timeout=30.0)  # the RTL circle round home
     finally:
         if conn is not None:
             conn.close()
         mock.stop()
     assert flight.error is None
-    track = read_tlog(out)
-    assert track.warnings == []
-    rep = replay(track, load_plan(MISSION))
-    assert rep.targets_seen == len(pm.mission.targets) == 3
-    assert all(t.margin_m is not None and t.margin_m > 0 for t in rep.targets)
-    statuses = {w.status for w in rep.waypoints}
-    assert statuses == {"reached"}
-    assert rep.xtrack_rms_m < 30.0
+    plan = load_plan(MISSION)
+    for log in (out, vehicle_log):  # what the ground station recorded, what the vehicle kept
+        track = read_tlog(log)
+        assert track.warnings == []
+        rep = replay(track, plan)
+        assert rep.targets_seen == len(pm.mission.targets) == 3
+        assert all(t.margin_m is not None and t.margin_m > 0 for t in rep.targets)
+        statuses = {w.status for w in rep.waypoints}
+        assert statuses == {"reached"}
+        assert rep.xtrack_rms_m < 30.0
+
+
+def test_autostart_flies_a_newly_uploaded_mission(tmp_path: Path) -> None:
+    pm = plan_mission_file(MISSION)
+    mock = MockAutopilot("udpin:127.0.0.1:0")
+    vehicle_log = tmp_path / "vehicle.tlog"
+    flight = MockFlight(mock, load_sim_mission(MISSION).config, speedup=50.0, autostart_s=0.3,
+                        record_path=vehicle_log)
+    mock.start()
+    try:
+        assert mock.address is not None
+        assert not flight.flying  # nothing new stored yet
+        upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", pm.items)
+        assert flight.finished.wait(timeout=30.0)
+    finally:
+        mock.stop()
+    rep = replay(read_tlog(vehicle_log), load_plan(MISSION))
+    assert rep.targets_seen == 3
+    assert rep.duration_s > 100.0  # model time, not the few wall seconds at 50x
 
 
 def test_mission_start_without_a_mission_is_denied() -> None:
@@ -86,5 +109,21 @@ def test_speedup_must_be_positive(speedup: float) -> None:
     try:
         with pytest.raises(ValueError):
             MockFlight(mock, speedup=speedup)
+    finally:
+        mock.transport.close()
+
+
+def test_cli_fly_options_are_checked() -> None:
+    from lrta_mav.errors import InputError
+    from lrta_mav.mock.flight import attach_flight
+
+    mock = MockAutopilot("udpin:127.0.0.1:0")
+    try:
+        with pytest.raises(InputError, match="--speedup"):
+            attach_flight(mock, speedup=0.0)
+        with pytest.raises(InputError, match="--wind-speed"):
+            attach_flight(mock, wind_speed_m_s=-1.0)
+        f = attach_flight(mock, speedup=5.0, wind_speed_m_s=5.0, wind_from_deg=450.0)
+        assert f.config.wind.from_deg == 90.0 and f.autostart_s == 2.0
     finally:
         mock.transport.close()
