@@ -30,6 +30,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mission", metavar="FILE.waypoints", help="mission stored at start")
     parser.add_argument("--sysid", type=int, default=1, help="MAVLink system id (default 1)")
     parser.add_argument("--compid", type=int, default=1, help="MAVLink component id (default 1)")
+    fly = parser.add_argument_group("flight (docs/FLIGHT_MODEL.md)")
+    fly.add_argument("--fly", action="store_true",
+                     help="fly each newly uploaded mission (or on MAV_CMD_MISSION_START) in the flight model "
+                          "and stream telemetry")
+    fly.add_argument("--speedup", type=float, default=1.0, help="model seconds per wall second (default 1)")
+    fly.add_argument("--record", metavar="FLIGHT.tlog", help="with --fly: write the flight's telemetry here")
+    fly.add_argument("--wind-speed", type=float, default=0.0, metavar="M_S", help="with --fly: steady wind [m/s]")
+    fly.add_argument("--wind-from", type=float, default=0.0, metavar="DEG",
+                     help="with --fly: direction the wind blows from [deg]")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -57,6 +66,11 @@ def run(args: argparse.Namespace) -> int:
                              baud=args.baud)
     except (OSError, ValueError) as exc:
         raise InputError(f"cannot listen: {exc}", field="--listen", value=args.listen) from None
+    if args.fly:
+        from lrta_mav.mock.flight import attach_flight
+
+        attach_flight(mock, speedup=args.speedup, record=args.record, wind_speed_m_s=args.wind_speed,
+                      wind_from_deg=args.wind_from)
     where = f" (bound to {mock.address[0]}:{mock.address[1]})" if mock.address else ""
     print(f"mock {mock.personality.name} autopilot, system {args.sysid} component {args.compid}, "
           f"on {args.listen}{where}; faults: {', '.join(args.fault) or 'none'}; Ctrl-C to stop",
