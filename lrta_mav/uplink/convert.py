@@ -53,8 +53,9 @@ def check_items(items: Sequence[MissionItem], source: str = "mission") -> None:
     Raises
     ------
     InputError
-        Empty list, ``seq`` not 0, 1, 2, ..., a non-finite number, latitude outside +-90 deg,
-        longitude outside +-180 deg, or an id that does not fit its MAVLink field.
+        Empty list, ``seq`` not 0, 1, 2, ..., more than one current item, a non-finite number,
+        latitude outside +-90 deg, longitude outside +-180 deg, or an id that does not fit its
+        MAVLink field.
     """
     if not items:
         raise InputError("mission has no items (use 'lrta-mav clear' to clear a vehicle)",
@@ -85,3 +86,7 @@ def check_items(items: Sequence[MissionItem], source: str = "mission") -> None:
         if it.current not in (0, 1) or it.autocontinue not in (0, 1):
             raise InputError("current and autocontinue must be 0 or 1", source=source, field=where,
                              value=(it.current, it.autocontinue))
+    currents = [it.seq for it in items if it.current]
+    if len(currents) > 1:
+        raise InputError("more than one item is marked current", source=source,
+                         field=f"item {currents[1]}.current", value=1)

@@ -193,6 +193,13 @@ class VehicleSession:
                       f"component {self.target_component}")
             return
 
+    def drain(self, limit: int = 1000) -> int:
+        """Drop messages already received (stale answers of an earlier transfer); returns how many."""
+        n = 0
+        while n < limit and self.conn.recv_match(blocking=False) is not None:
+            n += 1
+        return n
+
     def recv(self, timeout: float) -> Any | None:
         """The next mission-protocol message from our autopilot, or None after ``timeout`` [s].
 

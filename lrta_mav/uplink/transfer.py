@@ -107,6 +107,7 @@ def upload_items(s: VehicleSession, items: Sequence[MissionItem], *,
         s.send(s.conn.mav.mission_count_encode(ts, tc, n, mission_type=MAV_MISSION_TYPE_MISSION))
         stats.messages_sent += 1
 
+    s.drain()  # a late ACK of an earlier transfer must not pass for this one's
     send_count()
     count_sends = 1
     requested: set[int] = set()
@@ -237,6 +238,7 @@ def download_items(s: VehicleSession, *, progress: Progress | None = None,
     """
     stats = stats if stats is not None else TransferStats()
     ts, tc = _targets(s)
+    s.drain()
     n = _wait_count(s, stats)
     got: list[MissionItem] = []
     for seq in range(n):

@@ -205,6 +205,7 @@ def test_too_many_repeats_gives_up(make_mock, mission_a, mission_b):
     ("gap", "item 1.seq"),
     ("nan", "item 2.lat_deg"),
     ("lat", "item 2.lat_deg"),
+    ("current", "item 3.current"),
 ])
 def test_bad_local_list_rejected_before_sending(make_mock, mission_a, bad, field):
     mock, url = make_mock(mission=mission_a)
@@ -215,6 +216,8 @@ def test_bad_local_list_rejected_before_sending(make_mock, mission_a, bad, field
         items[2] = replace(items[2], lat_deg=float("nan"))
     elif bad == "lat":
         items[2] = replace(items[2], lat_deg=91.0)
+    elif bad == "current":
+        items[3] = replace(items[3], current=1)
     elif bad == ():
         items = []
     with pytest.raises(InputError) as ei:
@@ -361,3 +364,35 @@ def test_item_int_rounds_not_truncates():
     assert int(-102.024217 * 1e7) == -1020242169  # what truncation would send
     f = item_fields(MissionItem(seq=0, command=16, lat_deg=-35.3632610, lon_deg=149.16523))
     assert f["x"] == -353632610 and f["y"] == 1491652300 and f["mission_type"] == 0
+
+
+def test_links_speak_mavlink2_so_mission_type_is_on_the_wire(make_mock):
+    """``mission_type`` is a MAVLink 2 extension: a MAVLink 1 frame would silently drop it."""
+    from lrta_mav.uplink.link import open_connection
+
+    _mock, url = make_mock()
+    conn = open_connection(url)
+    try:
+        frame = conn.mav.mission_count_encode(1, 1, 3, mission_type=0).pack(conn.mav)
+        assert frame[0] == 0xFD  # MAVLink 2 magic
+        assert conn.WIRE_PROTOCOL_VERSION == "2.0"
+    finally:
+        conn.close()
+
+
+def test_progress_printer_bar_on_tty_lines_otherwise():
+    import io
+
+    from lrta_mav.uplink.cliutil import ProgressPrinter
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    tty, plain = Tty(), io.StringIO()
+    for stream in (tty, plain):
+        pp = ProgressPrinter(stream)
+        for i in range(1, 5):
+            pp("upload", i, 4)
+    assert "\r  upload [" in tty.getvalue() and "4/4" in tty.getvalue()
+    assert plain.getvalue() == "upload: 4 items\n"
