@@ -98,6 +98,20 @@ def aggregate(rows: Iterable[Mapping[str, Any]]) -> dict[tuple[str, int, float],
     return out
 
 
+def complete_scenarios(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """Only the rows of seeds that have a row for every (algorithm, targets, step) present.
+
+    An interrupted sweep (scenario index outermost) leaves the last scenario done for some settings
+    only; dropping it keeps every setting on the very same scenarios (paired comparisons).
+    """
+    combos = {(r["algorithm"], r["n_targets"], round(float(r["step"]), 4)) for r in rows}
+    by_seed: dict[int, set[tuple[Any, Any, float]]] = defaultdict(set)
+    for r in rows:
+        by_seed[int(r["seed"])].add((r["algorithm"], r["n_targets"], round(float(r["step"]), 4)))
+    keep = {seed for seed, have in by_seed.items() if have == combos}
+    return [r for r in rows if int(r["seed"]) in keep]
+
+
 def _fmt_int(x: float | None) -> str:
     if x is None or x != x:
         return "—"

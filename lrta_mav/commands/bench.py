@@ -61,6 +61,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="continue the sweep in --out, skipping finished runs")
     parser.add_argument("--report-only", action="store_true",
                         help="only (re)write summary.md and the plots from --out/results.csv")
+    parser.add_argument("--complete-only", action="store_true",
+                        help="with --report-only: report only scenarios finished for every setting and "
+                             "algorithm (after an interrupted sweep)")
     parser.add_argument("--progress-interval", type=float, default=10.0, metavar="S",
                         help="seconds between progress lines when not on a terminal (default 10)")
 
@@ -139,6 +142,14 @@ def run(args: argparse.Namespace) -> int:
     if args.report_only:
         rows, dropped = read_rows(out / RESULTS_CSV)
         notes = [f"{dropped} incomplete line(s) skipped."] if dropped else []
+        if args.complete_only:
+            from lrta_mav.bench.report import complete_scenarios
+
+            kept = complete_scenarios(rows)
+            seeds = sorted({int(r["seed"]) for r in kept})
+            notes.append(f"Only scenarios finished for every setting and algorithm: {len(seeds)} scenarios "
+                         f"({len(kept)} of {len(rows)} runs in results.csv).")
+            rows = kept
         for p in write_report(rows, out, command=saved_command(out), notes=notes):
             print(p)
         return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lrta_mav.bench.report import aggregate, headline, summary_markdown
+from lrta_mav.bench.report import aggregate, complete_scenarios, headline, summary_markdown
 
 
 def _rows(seed: int) -> list[dict]:
@@ -53,3 +53,11 @@ def test_summary_lists_paper_figures_beside_ours() -> None:
     assert "`lrta-mav bench --scenarios 20`" in md and "test machine" in md
     assert "| LRTA* mean node visits, 3 targets, dpsi 0.20 | 8,000,000 (10 s) |" in md
     assert "| NILRTA* | 3 | 0.65 | 20 |" in md
+
+
+def test_complete_scenarios_drops_seeds_missing_a_setting() -> None:
+    rows = _rows(4)
+    cut = [r for r in rows if not (r["seed"] == 7 and r["algorithm"] == "nilrta" and r["step"] == 0.65)]
+    kept = complete_scenarios(cut)
+    assert {r["seed"] for r in kept} == set(range(20)) - {7}
+    assert len(kept) == len(rows) - 6  # seed 7's six runs (2 algorithms x 3 steps) go
