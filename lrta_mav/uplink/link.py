@@ -83,6 +83,8 @@ def open_connection(url: str, *, baud: int = 57600, source_system: int = GCS_SYS
     return conn
 
 
+_RECV_TYPES = sorted(MISSION_MESSAGES | {"STATUSTEXT"})
+
 _NET_PREFIXES = ("udpin:", "udpout:", "udp:", "udpbcast:", "tcp:", "tcpin:")
 
 
@@ -196,9 +198,18 @@ class VehicleSession:
     def drain(self, limit: int = 1000) -> int:
         """Drop messages already received (stale answers of an earlier transfer); returns how many."""
         n = 0
-        while n < limit and self.conn.recv_match(blocking=False) is not None:
+        while n < limit:
+            msg = self.conn.recv_match(blocking=False)
+            if msg is None:
+                break
             n += 1
+            if msg.get_type() == "STATUSTEXT" and msg.get_srcSystem() == self.target_system:
+                self._statustext(msg)
         return n
+
+    def _statustext(self, msg: Any) -> None:
+        text = msg.text if isinstance(msg.text, str) else bytes(msg.text).decode(errors="replace")
+        self.note(f"vehicle says: {text.rstrip(chr(0))}")
 
     def recv(self, timeout: float) -> Any | None:
         """The next mission-protocol message from our autopilot, or None after ``timeout`` [s].
@@ -212,11 +223,14 @@ class VehicleSession:
             left = deadline - self.clock()
             if left <= 0:
                 return None
-            msg = self.conn.recv_match(type=list(MISSION_MESSAGES), blocking=True,
+            msg = self.conn.recv_match(type=_RECV_TYPES, blocking=True,
                                        timeout=min(left, self.timing.gcs_heartbeat_s))
             if msg is None:
                 continue
             if msg.get_srcSystem() != self.target_system:
+                continue
+            if msg.get_type() == "STATUSTEXT":
+                self._statustext(msg)
                 continue
             if self.target_component and msg.get_srcComponent() != self.target_component:
                 continue

@@ -396,3 +396,29 @@ def test_progress_printer_bar_on_tty_lines_otherwise():
             pp("upload", i, 4)
     assert "\r  upload [" in tty.getvalue() and "4/4" in tty.getvalue()
     assert plain.getvalue() == "upload: 4 items\n"
+
+
+def test_uploader_listening_on_udpin(mission_a, mission_b):
+    """The other UDP direction: the vehicle sends to us (like SITL --out), we listen."""
+    import socket
+
+    from uplink_helpers import MOCK_SCALE
+
+    from lrta_mav.mock import MockAutopilot
+
+    probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    probe.bind(("127.0.0.1", 0))
+    port = probe.getsockname()[1]
+    probe.close()
+    with MockAutopilot(f"udpout:127.0.0.1:{port}", mission=mission_a, time_scale=MOCK_SCALE) as mock:
+        rep = upload_mission(f"udpin:127.0.0.1:{port}", mission_b, timing=FAST)
+        assert rep.verified and mock.mission[1:] == mission_b[1:]
+
+
+def test_vehicle_statustext_is_reported(make_mock, mission_a, mission_b):
+    lines: list[str] = []
+    _mock, url = make_mock(mission=mission_a, faults=Faults(ignore_items_from=4))
+    with pytest.raises(MissionResultError):
+        upload_mission(url, mission_b, timing=replace(FAST, retries=50, max_repeats=100),
+                       log=lines.append)
+    assert "vehicle says: Mission upload timeout" in lines
