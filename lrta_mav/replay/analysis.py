@@ -28,6 +28,9 @@ from lrta_mav.replay.plan import ReplayPlan
 from lrta_mav.replay.telemetry import Track
 
 _PATH_ROLES = ("start", "arc", "leg_end", "sense", "waypoint")
+#: A waypoint reported reached this far from the vehicle [m] suggests a log of another mission
+#: (ArduPlane accepted waypoints up to 87 m away in the recorded cut arcs, sitl_recordings/README.md).
+MISMATCH_M = 250.0
 
 
 @dataclass(frozen=True)
@@ -51,17 +54,23 @@ class TargetResult:
 
 @dataclass(frozen=True)
 class WaypointResult:
-    """One planned waypoint: ``status`` is ``reached``, ``skipped`` or ``not reached``."""
+    """One planned waypoint: ``status`` is ``reached``, ``skipped`` or ``not reached``.
+
+    ``reached_dist_m`` is the vehicle's distance from the waypoint when the autopilot reported it
+    reached [m] (ArduPlane accepts early: turn anticipation, finish line).
+    """
 
     seq: int | None
     role: str
     status: str
     reached_s: float | None
     closest_m: float
+    reached_dist_m: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"seq": self.seq, "role": self.role, "status": self.status,
                 "reached_s": None if self.reached_s is None else round(self.reached_s, 2),
+                "reached_dist_m": None if self.reached_dist_m is None else round(self.reached_dist_m, 2),
                 "closest_m": round(self.closest_m, 2)}
 
 
@@ -208,13 +217,18 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
     for w in plan.waypoints:
         closest = float(np.min(np.hypot(x - w.x_m, y - w.y_m)))
         if w.seq is not None and w.seq in when:
-            k = when[w.seq][0]
-            ts = float(t_rel[min(track.sample_at(k), track.n_samples - 1)])
-            wres.append(WaypointResult(w.seq, w.role, "reached", ts, closest))
+            i = min(track.sample_at(when[w.seq][0]), track.n_samples - 1)
+            wres.append(WaypointResult(w.seq, w.role, "reached", float(t_rel[i]), closest,
+                                       float(math.hypot(x[i] - w.x_m, y[i] - w.y_m))))
         elif w.seq is not None and w.seq < last_reached:
             wres.append(WaypointResult(w.seq, w.role, "skipped", None, closest))
         else:
             wres.append(WaypointResult(w.seq, w.role, "not reached", None, closest))
+    far = [w for w in wres if w.reached_dist_m is not None and w.reached_dist_m > MISMATCH_M]
+    if far:
+        warnings.append(f"{len(far)} waypoint(s) reported reached more than {MISMATCH_M:g} m away from the "
+                        f"planned position (seq {', '.join(str(w.seq) for w in far[:5])}"
+                        f"{', ...' if len(far) > 5 else ''}): is this log a flight of this plan?")
     # cross-track and length over the path window
     i0, i1 = _window(track, plan, x, y, warnings)
     d = distance_to_polyline(x[i0:i1], y[i0:i1], plan.path_xy_m)

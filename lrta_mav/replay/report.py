@@ -39,6 +39,9 @@ def format_report(rep: ReplayReport) -> str:
     n_s = [w for w in rep.waypoints if w.status == "skipped"]
     n_n = [w for w in rep.waypoints if w.status == "not reached"]
     line = f"waypoints: {n_r} of {len(rep.waypoints)} reached"
+    dists = [w.reached_dist_m for w in rep.waypoints if w.reached_dist_m is not None]
+    if dists:
+        line += f" (reported up to {max(dists):.0f} m before/beside the waypoint)"
     if n_s:
         line += f", skipped: {', '.join(str(w.seq) for w in n_s)}"
     if n_n:

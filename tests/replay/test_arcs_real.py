@@ -41,3 +41,12 @@ def test_replay_of_a_real_flight_against_its_waypoints() -> None:
     # circles at R = 23 m were flown at ~65-77 m: the track is far off the planned polygon
     assert 30.0 < d["cross_track_m"]["max"] < 120.0
     assert d["length_m"]["flown"] > d["length_m"]["planned"]
+
+
+def test_log_of_another_mission_is_flagged() -> None:
+    plan = load_plan(FIXTURES / "arc_roll65_wprad90.waypoints")
+    # the 25-item lawn-mower of the protocol recordings: seq 2-23 exist in the arc flight too
+    other = load_plan(FIXTURES.parent / "protocol" / "mission_25.waypoints")
+    track = read_tlog(FIXTURES / "arc_roll65_wprad90.tlog")
+    assert not any("this plan" in w for w in replay(track, plan).warnings)
+    assert any("is this log a flight of this plan" in w for w in replay(track, other).warnings)
