@@ -221,6 +221,13 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], *, command: str | None =
     out += [f"Runs: {len(rows)}; heuristic(s): {', '.join(heur) or '—'}; time limit per run [s]: "
             f"{', '.join(limits) or '—'}; engine: {', '.join(engines) or '—'}.", ""]
     out += [*notes, ""] if notes else []
+    from lrta_mav.planner.heuristics import ADMISSIBLE
+
+    loose = [h for h in heur if h not in ADMISSIBLE]
+    if loose:
+        out += [f"Heuristic {', '.join(loose)} is not admissible (PLANNER.md): for those runs 'converged' is the "
+                "paper's stopping condition, not a proof of optimality, and lengths may exceed the tree optimum.",
+                ""]
     out += ["## Headline figures: paper (Athlon XP 1.33 GHz, 2000 scenarios per setting) and ours", "",
             "| figure | paper | ours |", "|---|---|---|"]
     out += [f"| {a} | {b} | {c} |" for a, b, c in headline(groups)]

@@ -53,6 +53,9 @@ def test_summary_lists_paper_figures_beside_ours() -> None:
     assert "`lrta-mav bench --scenarios 20`" in md and "test machine" in md
     assert "| LRTA* mean node visits, 3 targets, dpsi 0.20 | 8,000,000 (10 s) |" in md
     assert "| NILRTA* | 3 | 0.65 | 20 |" in md
+    assert "not admissible" not in md
+    paper_rows = [{**r, "heuristic": "paper"} for r in _rows(3)]
+    assert "Heuristic paper is not admissible" in summary_markdown(paper_rows)
 
 
 def test_complete_scenarios_drops_seeds_missing_a_setting() -> None:
