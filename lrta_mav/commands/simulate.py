@@ -95,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"  wrote {args.out} ({nbytes} bytes, {len(log.samples)} samples at "
               f"{cfg.telemetry_rate_hz:g} Hz)")
     if log.end_reason == "max_time":
+        import sys
+
         print(f"lrta-mav: warning: the flight was stopped at --max-time {args.max_time:g} s before the "
-              "mission ended")
+              "mission ended", file=sys.stderr)
     return 0

@@ -1,0 +1,36 @@
+"""``lrta-mav simulate`` on a .waypoints file with overrides, as a console command."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from lrta_mav.replay.telemetry import read_tlog
+from tests.sim.helpers import FIXTURES
+
+
+def test_simulate_waypoints_with_overrides_and_wind(tmp_path: Path) -> None:
+    out = tmp_path / "f.tlog"
+    r = subprocess.run([sys.executable, "-m", "lrta_mav", "simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"),
+                        "--out", str(out), "--navl1-period", "10", "--wp-radius", "30", "--roll-limit", "45",
+                        "--airspeed", "23.6", "--wind-speed", "5", "--wind-from", "630", "--json"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    info = json.loads(r.stdout)
+    assert info["kind"] == "waypoints" and info["end"] == "rtl"
+    assert info["navl1_period_s"] == 10.0 and info["wind"] == {"speed_m_s": 5.0, "from_deg": 270.0}
+    assert info["items_reached"] == 53  # takeoff + 52 waypoints, as ArduPlane reported in the recording
+    tr = read_tlog(out)
+    assert tr.warnings == [] and tr.n_samples == info["samples"]
+    assert [s for _k, _t, s in tr.reached] == list(range(1, 54))
+
+
+def test_simulate_stops_at_max_time_with_a_warning(tmp_path: Path) -> None:
+    out = tmp_path / "short.tlog"
+    r = subprocess.run([sys.executable, "-m", "lrta_mav", "simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"),
+                        "--out", str(out), "--max-time", "30"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0
+    assert "stopped at --max-time 30" in r.stderr
+    assert read_tlog(out).duration_s() <= 30.5
