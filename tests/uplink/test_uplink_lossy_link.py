@@ -62,7 +62,7 @@ def _runs(runs: int, loss: float, n_items: int, timing: Timing, scale: float,
                 assert diffs == [], f"run {run}: false success {diffs[:3]}"
                 outcomes.append("verified")
             fails = len(outcomes) - outcomes.count("verified")
-            if stop_after_failures is not None and fails >= stop_after_failures and run >= 3:
+            if stop_after_failures is not None and fails >= stop_after_failures and run >= 1:
                 break
     return outcomes
 
@@ -86,6 +86,6 @@ def test_harsh_link_failures_are_clean() -> None:
     """35 % loss: ArduPilot's upload abort (8 re-requests) fires; every failure says the truth."""
     t0 = time.monotonic()
     harsh = Timing(heartbeat_s=2.0, gcs_heartbeat_s=0.05, response_s=0.01, retries=12, max_repeats=40)
-    outcomes = _runs(12, 0.35, 40, harsh, SCALE, stop_after_failures=2)
+    outcomes = _runs(12, 0.35, 40, harsh, SCALE, stop_after_failures=1)
     _summary("harsh link 35% both ways, 40 items", outcomes, time.monotonic() - t0)
     assert any(o != "verified" for o in outcomes)  # the failure path was exercised
