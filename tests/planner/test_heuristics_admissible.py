@@ -1,0 +1,126 @@
+"""Every heuristic named admissible never exceeds the true remaining depth, found by exact search.
+
+The truth comes from the exact IDA* run with the ``reach`` heuristic (``max_i (|d_i| - rho)``, a
+lower bound by the triangle inequality alone), at nodes along optimal paths (where the remaining
+depth is ``k* - depth``) and at random nodes of the tree (with their own turn history).
+Scenarios are small (2-3 targets, ``dpsi`` 0.3-0.5) so that exact search is fast.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from lrta_mav.bench.scenarios import paper_scenario
+from lrta_mav.planner import Limits, Pose, Scenario, solve
+from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, evaluate, first_leg, prepare
+from lrta_mav.planner.reach import build_table
+from lrta_mav.planner.result import STATUS_CONVERGED
+from lrta_mav.planner.search import _ida_compiled
+from lrta_mav.planner.tree import child_pose, geometry, next_since, replay_moves, sensed_bits, turn_allowed
+
+STEPS = (0.3, 0.4, 0.5)
+SEEDS = range(8)
+#: Node visits allowed to one exact sub-search (a node whose truth costs more is not counted).
+MAX_VISITS = 3_000_000
+
+
+def _truth(scenario: Scenario, node: tuple[float, float, float, int, int, int], upper: int) -> int | None:
+    """Exact fewest remaining moves from ``node`` = (x, y, psi, sensed, since_left, since_right)."""
+    g = geometry(scenario)
+    if node[3] == g.all_bits:
+        return 0
+    found, _, status, _ = _ida_compiled(g, prepare(scenario, "reach"), node, upper, None,
+                                        max_visits=MAX_VISITS)
+    if status != STATUS_CONVERGED or found is None:
+        return None
+    return len(found)
+
+
+def _random_node(scenario: Scenario, rng: np.random.Generator, depth: int
+                 ) -> tuple[float, float, float, int, int, int]:
+    g = geometry(scenario)
+    x, y, psi = scenario.start.x, scenario.start.y, scenario.start.heading
+    sl = sr = g.lookback
+    sensed = int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
+    for _ in range(depth):
+        allowed = [m for m in range(3) if turn_allowed(m, sl, sr, g.lookback)]
+        m = int(rng.choice(allowed))
+        x, y, psi = child_pose(x, y, psi, m, g.dpsi, g.chord, g.ds)
+        sl, sr = next_since(m, sl, sr, g.lookback)
+        sensed |= int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
+    return x, y, psi, sensed, sl, sr
+
+
+@pytest.mark.parametrize("step", STEPS)
+def test_admissible_heuristics_never_exceed_exact_remaining_depth(step: float) -> None:
+    rng = np.random.default_rng(1234)
+    prepared = {}
+    checked_path = checked_random = 0
+    for seed in SEEDS:
+        s = paper_scenario(500 + seed, 2 + seed % 2, step)
+        exact = solve(s, "astar", heuristic="reach", limits=Limits(node_visits=20_000_000))
+        assert exact.converged
+        k = exact.steps
+        prepared = {name: prepare(s, name) for name in ADMISSIBLE}
+        g = geometry(s)
+        # nodes along the optimal path: the remaining depth is exactly k - d
+        rp = replay_moves(s, exact.moves)
+        sensed = 0
+        for d in range(k + 1):
+            sensed |= int(rp.sensed[d])
+            x, y, psi = rp.poses[d]
+            for name, hd in prepared.items():
+                h = evaluate(hd, x, y, psi, g.all_bits & ~sensed)
+                assert h <= k - d, (name, seed, step, d, h, k)
+            checked_path += 1
+        # random nodes, with their own turn history
+        for _ in range(6):
+            node = _random_node(s, rng, int(rng.integers(0, k + 1)))
+            truth = _truth(s, node, 3 * k + 12)
+            if truth is None:
+                continue
+            for name, hd in prepared.items():
+                h = evaluate(hd, node[0], node[1], node[2], g.all_bits & ~node[3])
+                assert h <= truth, (name, seed, step, node, h, truth)
+            checked_random += 1
+    assert checked_path >= 8 * len(SEEDS)
+    assert checked_random >= 4 * len(SEEDS)  # most random nodes got an exact answer
+
+
+@pytest.mark.parametrize("step", STEPS)
+def test_default_heuristic_gives_the_same_optimum_as_reach(step: float) -> None:
+    for seed in SEEDS:
+        s = paper_scenario(700 + seed, 3, step)
+        ref = solve(s, "astar", heuristic="reach", limits=Limits(node_visits=20_000_000))
+        new = solve(s, "astar", heuristic=DEFAULT_HEURISTIC)
+        assert ref.converged and new.converged
+        assert new.steps == ref.steps, (seed, step)
+
+
+def test_extended_first_sensing_table_is_a_lower_bound_beyond_its_enumerated_depth() -> None:
+    """A small table (enumerated to depth K = 8, extended from depth-5 frontier nodes) against
+    exact single-target search from a node with no turn history, on points that need more than K moves."""
+    step, lookback = 0.3, 2
+    tab = build_table(step, 1.2, 0.5, lookback, budget=2_000, frontier_budget=100)
+    assert tab.depth == 8
+    assert int(tab.table.max()) > tab.cap + 4  # the extension raised cells well past K + 1
+    rng = np.random.default_rng(99)
+    rho = math.hypot(0.6, 0.25)
+    deep = 0
+    for _ in range(60):
+        r = rng.uniform(0.2, 2.0)
+        a = rng.uniform(0.0, 2 * math.pi)
+        tx, ty = r * math.sin(a), r * math.cos(a)
+        s = Scenario(targets=((tx, ty),), start=Pose(0.0, 0.0, 0.0), step=step, lookback=lookback)
+        g = geometry(s)
+        truth = _truth(s, (0.0, 0.0, 0.0, int(sensed_bits(0.0, 0.0, 0.0, g.tx, g.ty, g.half_length,
+                                                             g.half_width, g.eps)), lookback, lookback),
+                       60)
+        assert truth is not None
+        f = first_leg(tx, ty, 0.0, step, rho, tab.table, tab.origin, tab.cell, tab.cap, True)
+        assert f <= truth, (tx, ty, f, truth)
+        deep += f > tab.cap
+    assert deep >= 5  # the test exercised values the extension produced
