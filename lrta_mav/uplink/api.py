@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from lrta_mav.errors import InputError
 from lrta_mav.formats.wpl import write_wpl
 from lrta_mav.items import MissionItem, renumber
 from lrta_mav.uplink.convert import check_items
@@ -195,7 +196,11 @@ def upload_mission(conn_or_url: Any, items: Sequence[MissionItem], *, verify: bo
             exc.note = "nothing was uploaded: the vehicle's mission was not changed"
             raise
         if backup_path:
-            write_wpl(backup_path, backup)
+            try:
+                write_wpl(backup_path, backup)
+            except OSError as exc:
+                raise InputError(f"cannot write the backup file ({exc.strerror}); nothing was "
+                                 "uploaded", source=str(backup_path)) from None
         report = UploadReport(autopilot=s.autopilot_name, target_system=s.target_system,
                               target_component=s.target_component, items=to_send, verified=False,
                               backup=backup, backup_path=backup_path)

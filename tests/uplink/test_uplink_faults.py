@@ -422,3 +422,12 @@ def test_vehicle_statustext_is_reported(make_mock, mission_a, mission_b):
         upload_mission(url, mission_b, timing=replace(FAST, retries=50, max_repeats=100),
                        log=lines.append)
     assert "vehicle says: Mission upload timeout" in lines
+
+
+def test_unwritable_backup_stops_before_upload(make_mock, mission_a, mission_b, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    mock, url = make_mock(mission=mission_a)
+    with pytest.raises(InputError, match="cannot write the backup file"):
+        upload_mission(url, mission_b, timing=FAST, backup_path=str(blocker / "b.waypoints"))
+    assert received(mock, "MISSION_COUNT") == [] and mock.mission == mission_a
