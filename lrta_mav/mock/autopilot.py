@@ -28,6 +28,8 @@ Extension point (for a flight model, e.g. ``lrta_mav/mock/flight.py``)
   the mission protocol does not consume (COMMAND_LONG, SET_MODE, ...).
 * :attr:`MockAutopilot.heartbeat_fields` -- dict of the HEARTBEAT fields (``base_mode``,
   ``custom_mode``, ``system_status``) a flight model may change.
+* A callback that raises does not stop the mock: the exception is printed and kept in
+  :attr:`MockAutopilot.errors` (tests should assert it is empty).
 
 Use from tests::
 
@@ -41,6 +43,7 @@ from __future__ import annotations
 import heapq
 import itertools
 import random
+import sys
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -201,7 +204,9 @@ class MockAutopilot:
         self._handlers: list[Callable[[MockAutopilot, Any], None]] = []
         self._upload: _Upload | None = None
         self._last_complete: tuple[tuple[int, int], int] | None = None
-        self._peers: set[tuple[int, int]] = set()
+        self._last_hb = -1e9
+        #: Exceptions raised by tick callbacks and handlers (the mock keeps running).
+        self.errors: list[BaseException] = []
         self._next_hb = 0.0
         self._items_received = 0
         self._silent = self.faults.silent_after == 0
@@ -370,10 +375,14 @@ class MockAutopilot:
         for t in ticks:
             if now >= t[1]:
                 t[1] = now + t[0]
-                t[2](self, now)
+                try:
+                    t[2](self, now)
+                except Exception as exc:  # noqa: BLE001 - a broken callback must not kill the link
+                    self._callback_failed(exc)
 
     # ------------------------------------------------------------------ encoders
     def _heartbeat(self) -> None:
+        self._last_hb = self.clock()
         f = self.heartbeat_fields
         self.send(self.mav.heartbeat_encode(MAV_TYPE_FIXED_WING, self.personality.autopilot,
                                             f["base_mode"], f["custom_mode"], f["system_status"]))
@@ -421,8 +430,8 @@ class MockAutopilot:
         if gcs[0] == self.system_id:
             return  # our own echo (a terminal in cooked mode) or a sibling component
         if name == "HEARTBEAT":
-            if gcs not in self._peers:
-                self._peers.add(gcs)
+            # answer a ground station at once (a new one need not wait a whole period)
+            if self.clock() - self._last_hb >= 0.25 * self.personality.heartbeat_s:
                 self._heartbeat()
             self._call_handlers(msg)
             return
@@ -453,7 +462,16 @@ class MockAutopilot:
 
     def _call_handlers(self, msg: Any) -> None:
         for h in list(self._handlers):
-            h(self, msg)
+            try:
+                h(self, msg)
+            except Exception as exc:  # noqa: BLE001 - a broken handler must not kill the link
+                self._callback_failed(exc)
+
+    def _callback_failed(self, exc: BaseException) -> None:
+        import traceback
+
+        self.errors.append(exc)
+        traceback.print_exception(exc, file=sys.stderr)
 
     def _on_count(self, gcs: tuple[int, int], n: int, now: float) -> None:
         f = self.faults

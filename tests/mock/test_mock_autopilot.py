@@ -59,7 +59,18 @@ def test_extension_point_tick_send_handler_mission(mission_a):
         for t in threads:
             t.join()
         assert mock.mission == mission_a and isinstance(mock.mission, tuple)
-    assert len(ticks) >= 3 and "COMMAND_LONG" in got
+    assert len(ticks) >= 3 and "COMMAND_LONG" in got and mock.errors == []
+
+
+def test_broken_callback_does_not_kill_the_mock(mission_a, capsys):
+    with MockAutopilot("udpin:127.0.0.1:0", mission=mission_a, time_scale=0.05) as mock:
+        mock.add_tick(lambda m, now: 1 / 0, 0.01)
+        time.sleep(0.05)
+        assert mock.address is not None
+        rep = upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", mission_a, timing=FAST)
+        assert rep.verified
+    assert mock.errors and isinstance(mock.errors[0], ZeroDivisionError)
+    assert "ZeroDivisionError" in capsys.readouterr().err
 
 
 def test_px4_commits_only_complete_missions(mission_a):
