@@ -75,6 +75,12 @@ def run(args: argparse.Namespace) -> int:
     print(f"mock {mock.personality.name} autopilot, system {args.sysid} component {args.compid}, "
           f"on {args.listen}{where}; faults: {', '.join(args.fault) or 'none'}; Ctrl-C to stop",
           file=sys.stderr, flush=True)
+    import signal
+
+    def _terminate(_signum: int, _frame: object) -> None:
+        raise KeyboardInterrupt  # SIGTERM stops as cleanly as Ctrl-C
+
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         mock.serve_forever()
     except KeyboardInterrupt:

@@ -72,7 +72,7 @@ def test_upload_plan_file(make_mock, mission_a, tmp_path):
 
 
 def test_mock_autopilot_command_runs_and_stops(tmp_path):
-    """The real CLI process: start, upload to it, stop it with SIGINT (by its pid)."""
+    """The real CLI process: start, upload to it, stop it with SIGTERM (by its pid)."""
     env = dict(os.environ)
     proc = subprocess.Popen([sys.executable, "-m", "lrta_mav", "mock-autopilot", "--listen",
                              "udpin:127.0.0.1:0", "--personality", "px4", "--fault",
@@ -88,7 +88,7 @@ def test_mock_autopilot_command_runs_and_stops(tmp_path):
                    "--timeout", "0.2", "-q"])
         assert rc == 0
     finally:
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signal.SIGTERM)  # stops as cleanly as Ctrl-C
         t0 = time.monotonic()
         proc.wait(timeout=10)
     assert time.monotonic() - t0 < 10
