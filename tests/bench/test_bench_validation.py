@@ -101,3 +101,18 @@ def test_validate_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert len((tmp_path / "validation.csv").read_text().splitlines()) == 3
     assert main(["validate", "--pin-size", "0"]) == 2
     assert "--pin-size" in capsys.readouterr().err
+
+
+def test_dubins_through_the_trees_own_sensing_poses_is_never_longer_than_the_tree() -> None:
+    # The tree's branch is a flyable arc path through its nodes, so the shortest Dubins path through
+    # the nodes where it first senses each target can only be shorter: a cross-check of the Dubins
+    # code against the tree formulas (tree.py), independent of the validation's sampling.
+    for seed, step in ((21, 0.65), (22, 0.45), (3, 0.3)):
+        sc = pinpoint(paper_scenario(seed, 3, step), 0.2)
+        res = solve(sc, algorithm="lrta")
+        rep = replay_moves(sc, res.moves)
+        depths = sorted({d for d in rep.first_sensed_depth if d})
+        poses = [tuple(rep.poses[0])] + [tuple(rep.poses[d]) for d in depths]
+        dub = sum(float(shortest_lengths(*a, *b)) for a, b in itertools.pairwise(poses))
+        assert dub <= depths[-1] * sc.ds + 1e-9
+        assert dub >= math.dist(poses[0][:2], poses[1][:2])  # and Dubins is no shorter than straight lines
