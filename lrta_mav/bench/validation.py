@@ -18,10 +18,12 @@ The footprint benefit is the saving of the paper footprint's tree optimum over t
 from __future__ import annotations
 
 import dataclasses
+import io
 import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -275,3 +277,97 @@ def markdown(rows: Sequence[ValidationRow], *, pin_size: float, headings: int, o
                          f"{100 * d.p10:.1f} % | {100 * d.p90:.1f} % | {100 * d.min:.1f} % | {100 * d.max:.1f} % |")
     lines += [""]
     return "\n".join(lines)
+
+
+def _footprint_corners(x: float, y: float, psi: float, length: float, width: float) -> np.ndarray:
+    hl, hw = length / 2, width / 2
+    pts = []
+    for a, c in ((hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw), (hl, hw)):
+        pts.append((x + a * math.sin(psi) + c * math.cos(psi), y + a * math.cos(psi) - c * math.sin(psi)))
+    return np.array(pts)
+
+
+def write_plots(rows: Sequence[ValidationRow], out_dir: str | Path, *, example_seed: int = 1,
+                example_step: float = 0.2, n_targets: int = 3, pin_size: float = 0.1, headings: int = 36,
+                time_limit_s: float | None = 10.0) -> list[Path]:
+    """``fig10_example.png`` (one scenario, like the paper's Figure 10) and ``fig10_distributions.png``.
+
+    Returns the files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from lrta_mav.dubins import shortest_path
+    from lrta_mav.fsutil import write_atomic
+    from lrta_mav.planner import solve
+    from lrta_mav.planner.result import Limits
+    from lrta_mav.planner.tree import replay_moves
+
+    out = Path(out_dir)
+    written = []
+
+    def save(fig: Any, name: str) -> None:
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        write_atomic(out / name, buf.getvalue())
+        written.append(out / name)
+
+    sc = paper_scenario(example_seed, n_targets, example_step)
+    pin_sc = pinpoint(sc, pin_size)
+    fly = flyover_dubins(sc, headings)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5.2))
+    chain = [(sc.start.x, sc.start.y, sc.start.heading), *fly.poses]
+    dub = np.vstack([shortest_path(a, b, sc.turn_radius).sample(0.02) for a, b in itertools.pairwise(chain)])
+    for ax, scen, title in ((axes[0], pin_sc, f"(a) pin-point footprint {pin_size:g} x {pin_size:g}"),
+                            (axes[1], sc, "(b) paper footprint 1.2 x 0.5")):
+        res = solve(scen, algorithm="astar", limits=Limits(time_s=time_limit_s))
+        rep = replay_moves(scen, res.moves)
+        ax.plot(dub[:, 0], dub[:, 1], "--", color="grey", lw=1.2,
+                label=f"Dubins exactly through the targets ({fly.length:.2f} R_t)")
+        ax.plot(rep.poses[:, 0], rep.poses[:, 1], ".-", color="tab:blue", ms=3, lw=1.2,
+                label=f"tree optimum ({res.length:.2f} R_t{'' if res.converged else ', unproven'})")
+        for d in sorted({d for d in rep.first_sensed_depth if d is not None}):
+            x, y, psi = (float(v) for v in rep.poses[d])
+            c = _footprint_corners(x, y, psi, scen.footprint.length, scen.footprint.width)
+            ax.fill(c[:, 0], c[:, 1], color="tab:green", alpha=0.25)
+        tx = [t[0] for t in sc.targets]
+        ty = [t[1] for t in sc.targets]
+        ax.plot(tx, ty, "x", color="tab:red", ms=9, mew=2, label="targets")
+        ax.plot([sc.start.x], [sc.start.y], "o", color="k", label="start")
+        ax.set_aspect("equal")
+        ax.set_title(title)
+        ax.set_xlabel("East [R_t]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    axes[0].set_ylabel("North [R_t]")
+    fig.suptitle(f"Fig. 10 analogue: scenario seed {example_seed}, dpsi = {example_step:g} rad "
+                 "(green: footprint where targets are first sensed)")
+    save(fig, "fig10_example.png")
+
+    s = summarise(rows)
+    steps = sorted({r.step for r in rows})
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    data = [[r.pin_tree / r.dubins_pin for r in rows if r.step == st and r.pin_tree is not None] for st in steps]
+    axes[0].boxplot(data, positions=steps, widths=0.03, manage_ticks=False)
+    axes[0].plot(steps, [s["ratio_pin"][st].mean for st in steps], "o-", color="tab:blue", label="mean")
+    axes[0].axhline(1.005, color="k", ls=":", label="paper (one example): 1.005")
+    axes[0].set_xlabel("step size dpsi [rad]")
+    axes[0].set_ylabel("pin-point tree / Dubins through the pin footprint")
+    axes[0].set_title("(a) tree optimum over brute-force Dubins")
+    axes[0].legend(fontsize=8)
+    axes[0].grid(alpha=0.3)
+    save_pin = [100 * (1 - r.paper_tree / r.pin_tree) for r in rows if r.paper_tree is not None and r.pin_tree]
+    save_dub = [100 * (1 - r.paper_tree / r.dubins_exact) for r in rows if r.paper_tree is not None]
+    bins = np.linspace(-10, 100, 23)
+    axes[1].hist([save_pin, save_dub], bins=bins, label=["vs pin-point tree", "vs Dubins exactly through"])
+    axes[1].axvline(33, color="k", ls=":", label="paper (one example): 33 %")
+    axes[1].set_xlabel("saving of the paper footprint over the fly-over path [%]")
+    axes[1].set_ylabel("scenarios x steps")
+    axes[1].set_title("(b) footprint benefit")
+    axes[1].legend(fontsize=8)
+    axes[1].grid(alpha=0.3)
+    save(fig, "fig10_distributions.png")
+    return written

@@ -16,7 +16,8 @@ DESCRIPTION = (
     "(a PIN_SIZE square) against the shortest Dubins path through the targets (every order, sampled "
     "pass-through headings, six words; exactly through them and through the pin footprint), and "
     "the saving of the paper's 1.2 x 0.5 footprint over the "
-    "fly-over path. Prints a Markdown report; --out also writes validation.md and validation.csv.")
+    "fly-over path. Prints a Markdown report; --out also writes validation.md, validation.csv, "
+    "fig10_example.png (one scenario at the smallest step) and fig10_distributions.png.")
 
 
 def _floats(text: str) -> list[float]:
@@ -42,7 +43,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="exact search for the tree optima (default astar)")
     parser.add_argument("--time-limit", type=float, default=10.0, metavar="S",
                         help="per search [s]; unproven optima are left out of the ratios and counted")
-    parser.add_argument("--out", default=None, metavar="FOLDER", help="also write validation.md and .csv here")
+    parser.add_argument("--example-seed", type=int, default=None,
+                        help="seed of the scenario drawn in fig10_example.png (default --seed)")
+    parser.add_argument("--out", default=None, metavar="FOLDER",
+                        help="also write validation.md, validation.csv and the Figure 10 plots here")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -103,4 +107,11 @@ def run(args: argparse.Namespace) -> int:
             w.writerow({k: ("" if v is None else repr(v) if isinstance(v, float) else v)
                         for k, v in r.as_dict().items()})
         write_atomic(out / "validation.csv", buf.getvalue())
+        from lrta_mav.bench.validation import write_plots
+
+        example = args.seed if args.example_seed is None else args.example_seed
+        for p in write_plots(rows, out, example_seed=example, example_step=min(args.steps),
+                             n_targets=args.targets, pin_size=args.pin_size, headings=args.headings,
+                             time_limit_s=args.time_limit):
+            print(p, file=sys.stderr)
     return 0

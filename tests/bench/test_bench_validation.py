@@ -99,6 +99,8 @@ def test_validate_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert "Pin-point tree optimum over brute-force Dubins" in out
     assert (tmp_path / "validation.md").read_text().strip() == out.strip()
     assert len((tmp_path / "validation.csv").read_text().splitlines()) == 3
+    for name in ("fig10_example.png", "fig10_distributions.png"):
+        assert (tmp_path / name).read_bytes()[:4] == b"\x89PNG"
     assert main(["validate", "--pin-size", "0"]) == 2
     assert "--pin-size" in capsys.readouterr().err
 
