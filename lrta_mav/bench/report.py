@@ -181,6 +181,10 @@ def headline(groups: Mapping[tuple[str, int, float], Group]) -> list[tuple[str, 
         rows.append((f"{ALGORITHM_NAMES[alg]} share of node visits after the best path "
                      "(3 targets, all steps)",
                      f"about {_pct(P.PAPER_SHARE_AFTER_BEST[alg], 0)}", _pct(share)))
+    lr = g("lrta", 3, 0.20)
+    rate = None if lr is None or not lr.mean_wall_s else lr.mean_visits / lr.mean_wall_s
+    rows.append(("LRTA* node visits per second of run time, 3 targets, dpsi 0.20 (machine and code speed)",
+                 "about 800,000 (8,000,000 in 10 s)", "—" if rate is None else f"{_fmt_int(rate)}"))
     return rows
 
 
