@@ -22,10 +22,12 @@ Names and status (PLANNER.md, "Heuristics"):
     over the unsensed set ``U`` starting at ``i`` with edge weights
     ``ceil(max(0, |t_i - t_j| - 2 rho) / dS)`` (precomputed for every subset). Admissible.
 ``mhp-reach`` (the default)
-    ``mhp`` with ``F_i`` taken from the exact first-sensing table of the tree
-    (:mod:`lrta_mav.planner.reach`): the fewest moves any branch of the tree needs before its
-    footprint can contain a point of the target's cell, in the vehicle's own frame. This accounts
-    for the turn radius (a target close behind needs a turn-around). Admissible.
+    ``mhp`` with ``F_i`` also bounded by the first-sensing table of the tree
+    (:mod:`lrta_mav.planner.reach`): a lower bound on the moves any branch of the tree needs
+    before its footprint can contain a point of the target's cell, in the vehicle's own frame,
+    exact (to the cell) up to the enumerated depth ``K`` and extended past it by frontier passes
+    (proof in :func:`lrta_mav.planner.reach.build_table`). This accounts for the turn radius and
+    look-back (a target close behind or beside needs a loop). Admissible.
 
 The evaluation functions are compiled with numba and callable from plain Python too.
 """
