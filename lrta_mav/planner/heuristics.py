@@ -171,13 +171,21 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC) -> HeuristicData:
 def first_leg(dx: float, dy: float, psi: float, ds: float, rho: float, table: np.ndarray,
               origin: float, cell: float, cap: int, use_table: bool) -> int:
     """Fewest moves before a target at offset ``(dx, dy)`` from a vehicle with heading ``psi`` can be sensed."""
+    return _first_leg_sc(dx, dy, math.sin(psi), math.cos(psi), ds, rho, table, origin, cell, cap,
+                         use_table)
+
+
+@njit(cache=True)
+def _first_leg_sc(dx: float, dy: float, s: float, c: float, ds: float, rho: float, table: np.ndarray,
+                  origin: float, cell: float, cap: int, use_table: bool) -> int:
+    """:func:`first_leg` with the heading given by its sine ``s`` and cosine ``c``."""
     d = math.sqrt(dx * dx + dy * dy)
     f = 0
     if d > rho:
         f = int(math.ceil((d - rho) / ds - ROUND_SLACK))
     if use_table:
-        along = dx * math.sin(psi) + dy * math.cos(psi)
-        cross = dx * math.cos(psi) - dy * math.sin(psi)
+        along = dx * s + dy * c
+        cross = dx * c - dy * s
         ia = int(math.floor((along - origin) / cell))
         ic = int(math.floor((cross - origin) / cell))
         n = table.shape[0]
@@ -226,9 +234,11 @@ def h_moves(code: int, x: float, y: float, psi: float, unsensed: int, tx: np.nda
     use_table = code == 5
     best_max = 0
     best_path = 1 << 30
+    s = math.sin(psi)
+    c = math.cos(psi)
     for i in range(n):
         if (unsensed >> i) & 1:
-            f = first_leg(tx[i] - x, ty[i] - y, psi, ds, rho, table, origin, cell, cap, use_table)
+            f = _first_leg_sc(tx[i] - x, ty[i] - y, s, c, ds, rho, table, origin, cell, cap, use_table)
             if f > best_max:
                 best_max = f
             if code >= 4:
