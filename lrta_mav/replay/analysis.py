@@ -6,12 +6,20 @@
   at least. Its *margin* is the mission layer's (:func:`lrta_mav.mission.coverage.target_coverage`):
   how much the footprint could shrink on every side and still see it (negative: by how much it
   was missed). Telemetry at 10 Hz and 23 m/s samples the track every ~2.3 m.
-- **Cross-track**: distance of every sample in the path window (from reaching the first path
-  waypoint to reaching the last one; by proximity when the log has no MISSION_ITEM_REACHED) to
-  the planned path polyline; RMS, 95th percentile and maximum.
+- **Cross-track**: measured only while the vehicle flies the planned path: from reaching its
+  first waypoint (``start``) to reaching its last one (the last sensing node; the lead-in, the
+  exit leg, RTL or a loiter are outside). At every sample the leg being flown is known from the
+  log (the latest ``MISSION_CURRENT``, or ``MISSION_ITEM_REACHED`` of the previous waypoint,
+  whichever came last), and the sample's distance is taken to the planned path between the
+  waypoint before the leg's start and the leg's target (the leg and the one just completed: the
+  autopilot switches legs early by its acceptance radius), so where the path crosses itself a
+  sample is never measured against a branch flown at another time. RMS, 95th percentile and
+  maximum, with the window (sequence numbers, times, how the legs were known) in the report.
+  Only a log with neither message falls back to the nearest point of the whole path, between
+  the closest approaches to its start and end (with a warning).
 - **Waypoints**: each planned waypoint's ``MISSION_ITEM_REACHED`` (time), *skipped* when a later
   one was reached but not it, *not reached* when the log ends before it.
-- **Length**: flown length over the path window against the planned path length.
+- **Length**: flown length over the same window against the planned path length.
 """
 
 from __future__ import annotations
@@ -24,10 +32,9 @@ import numpy as np
 
 from lrta_mav.mission.coverage import target_coverage
 from lrta_mav.planner.tree import SENSE_EPS, sensed_bits
-from lrta_mav.replay.plan import ReplayPlan
+from lrta_mav.replay.plan import PlanWaypoint, ReplayPlan
 from lrta_mav.replay.telemetry import Track
 
-_PATH_ROLES = ("start", "arc", "leg_end", "sense", "waypoint")
 #: A waypoint reported reached this far from the vehicle [m] suggests a log of another mission
 #: (ArduPlane accepted waypoints up to 87 m away in the recorded cut arcs, sitl_recordings/README.md).
 MISMATCH_M = 250.0
@@ -75,6 +82,44 @@ class WaypointResult:
 
 
 @dataclass(frozen=True)
+class PathWindow:
+    """Where cross-track and flown length were measured.
+
+    Attributes
+    ----------
+    method : str
+        How the leg being flown was known: ``MISSION_CURRENT`` (with ``MISSION_ITEM_REACHED``
+        where it is newer), ``MISSION_ITEM_REACHED`` (no ``MISSION_CURRENT`` in the log),
+        ``closest approach`` (neither: nearest point of the whole path), or ``none``.
+    from_seq, to_seq : int or None
+        Mission ``seq`` of the path's first and last waypoint.
+    from_role, to_role : str or None
+        Their roles (``start``, ``sense``, ...).
+    start_s, end_s : float or None
+        Time of the first and last sample in the window [s from the first position sample].
+    complete : bool
+        The last path waypoint was reported reached, or the autopilot went on past it (the whole
+        path was flown).
+    """
+
+    method: str
+    from_seq: int | None = None
+    to_seq: int | None = None
+    from_role: str | None = None
+    to_role: str | None = None
+    start_s: float | None = None
+    end_s: float | None = None
+    complete: bool = False
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"method": self.method, "from_seq": self.from_seq, "from_role": self.from_role,
+                "to_seq": self.to_seq, "to_role": self.to_role,
+                "start_s": None if self.start_s is None else round(self.start_s, 2),
+                "end_s": None if self.end_s is None else round(self.end_s, 2),
+                "complete": self.complete}
+
+
+@dataclass(frozen=True)
 class ReplayReport:
     """Everything ``lrta-mav replay`` reports (lengths [m], times [s])."""
 
@@ -94,6 +139,8 @@ class ReplayReport:
     max_roll_deg: float
     mission_current_backwards: int
     warnings: tuple[str, ...] = field(default=())
+    window: PathWindow = field(default=PathWindow("none"))
+    plan_mismatch: bool = False
 
     @property
     def targets_seen(self) -> int:
@@ -108,7 +155,8 @@ class ReplayReport:
             "targets_seen": self.targets_seen, "targets_total": len(self.targets),
             "targets": [t.to_dict() for t in self.targets],
             "cross_track_m": {"rms": r(self.xtrack_rms_m), "p95": r(self.xtrack_p95_m),
-                              "max": r(self.xtrack_max_m), "samples": self.window_samples},
+                              "max": r(self.xtrack_max_m), "samples": self.window_samples,
+                              "window": self.window.to_dict()},
             "length_m": {"flown": r(self.flown_length_m), "planned": r(self.planned_length_m)},
             "waypoints": [w.to_dict() for w in self.waypoints],
             "waypoints_reached": sum(1 for w in self.waypoints if w.status == "reached"),
@@ -116,6 +164,7 @@ class ReplayReport:
             "waypoints_not_reached": sum(1 for w in self.waypoints if w.status == "not reached"),
             "max_roll_deg": r(self.max_roll_deg),
             "mission_current_backwards": self.mission_current_backwards,
+            "plan_mismatch": self.plan_mismatch,
             "warnings": list(self.warnings),
         }
 
@@ -135,28 +184,103 @@ def distance_to_polyline(px: np.ndarray, py: np.ndarray, line: np.ndarray) -> np
     return best
 
 
-def _window(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarray,
-            warnings: list[str]) -> tuple[int, int]:
-    """Sample range [i0, i1) over which the planned path is flown."""
-    when = track.reached_index()
-    path_wps = [w for w in plan.waypoints if w.role in _PATH_ROLES and w.seq is not None]
-    if path_wps:
-        k0 = when.get(path_wps[0].seq)  # type: ignore[arg-type]
-        k1 = when.get(path_wps[-1].seq)  # type: ignore[arg-type]
-        if k0 is not None:
-            i0 = track.sample_at(k0)
-            i1 = track.sample_at(k1) if k1 is not None else track.n_samples
-            if i1 > i0:
-                return i0, i1
-    # no usable MISSION_ITEM_REACHED: closest approach to the path's start and end
-    start, end = plan.path_xy_m[0], plan.path_xy_m[-1]
-    d0 = np.hypot(x - start[0], y - start[1])
-    i0 = int(np.argmin(d0))
-    d1 = np.hypot(x[i0:] - end[0], y[i0:] - end[1])
-    i1 = i0 + int(np.argmin(d1)) + 1
-    warnings.append("path window found by closest approach to the path's start and end (no "
-                    "MISSION_ITEM_REACHED for its waypoints)")
-    return i0, i1
+def sub_polyline(line: np.ndarray, cum: np.ndarray, s0: float, s1: float) -> np.ndarray:
+    """The part of polyline ``line`` from distance ``s0`` to ``s1`` along it [m], shape (m, 2).
+
+    ``cum`` is the distance along the line of each of its points (increasing from 0).
+    """
+    s0, s1 = max(0.0, min(s0, s1)), min(float(cum[-1]), max(s0, s1))
+    a = int(np.searchsorted(cum, s0, side="right"))
+    b = int(np.searchsorted(cum, s1, side="left"))
+    p0 = (float(np.interp(s0, cum, line[:, 0])), float(np.interp(s0, cum, line[:, 1])))
+    p1 = (float(np.interp(s1, cum, line[:, 0])), float(np.interp(s1, cum, line[:, 1])))
+    return np.array([p0, *[tuple(p) for p in line[a:b]], p1], dtype=np.float64)
+
+
+def active_legs(track: Track, path: tuple[PlanWaypoint, ...]) -> tuple[np.ndarray, str]:
+    """Leg of the planned path being flown at every position sample.
+
+    Leg ``j`` (1 .. len(path) - 1) runs from ``path[j - 1]`` to ``path[j]``; 0 = before the
+    first path waypoint was reached (take-off, lead-in), ``len(path)`` = after the last one (exit,
+    RTL, loiter). The target waypoint at a sample is the ``seq`` of the latest
+    ``MISSION_CURRENT``, or the one after the latest ``MISSION_ITEM_REACHED`` when that came
+    later in the file; an item between two path waypoints (a camera command) counts as the next
+    path waypoint. Returns the legs and the method (``MISSION_CURRENT``,
+    ``MISSION_ITEM_REACHED`` or ``none`` when the log has neither: all legs 0).
+    """
+    events = [(k, seq) for k, _t, seq in track.mission_current]
+    events += [(k, seq + 1) for k, _t, seq in track.reached]
+    if not events:
+        return np.zeros(track.n_samples, dtype=np.int64), "none"
+    events.sort(key=lambda e: e[0])
+    ek = np.array([k for k, _s in events], dtype=np.int64)
+    es = np.array([s for _k, s in events], dtype=np.int64)
+    j = np.searchsorted(ek, track.idx, side="right") - 1
+    target = np.where(j >= 0, es[np.clip(j, 0, None)], -1)
+    seqs = np.array([w.seq for w in path], dtype=np.int64)
+    legs = np.searchsorted(seqs, target, side="left").astype(np.int64)
+    legs[target < 0] = 0
+    method = "MISSION_CURRENT" if track.mission_current else "MISSION_ITEM_REACHED"
+    return legs, method
+
+
+def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarray, t_rel: np.ndarray,
+                     warnings: list[str]) -> tuple[np.ndarray, np.ndarray, PathWindow]:
+    """Cross-track distance [m] of the samples flown on the planned path (module docstring).
+
+    Returns
+    -------
+    d : numpy.ndarray
+        Distance of each sample in the window to the planned path [m].
+    in_window : numpy.ndarray of bool
+        Which samples are in the window (length ``track.n_samples``).
+    window : PathWindow
+        The window as stated in the report.
+    """
+    n = track.n_samples
+    line, cum = plan.path_xy_m, plan.path_cum_m
+    path = plan.path_waypoints
+    legs, method = (active_legs(track, path) if len(path) >= 2
+                    else (np.zeros(n, dtype=np.int64), "none"))
+    in_win = (legs >= 1) & (legs <= len(path) - 1)
+    if method != "none" and not in_win.any():
+        warnings.append("the log never shows the planned path being flown (MISSION_CURRENT / "
+                        "MISSION_ITEM_REACHED never past its first waypoint): no cross-track")
+    if method != "none":
+        d = np.empty(int(np.sum(in_win)))
+        pos = np.flatnonzero(in_win)
+        lv = legs[in_win]
+        for leg in np.unique(lv):
+            sel = lv == leg
+            w_lo = path[max(int(leg) - 2, 0)]
+            w_hi = path[int(leg)]
+            piece = sub_polyline(line, cum, float(w_lo.path_s_m), float(w_hi.path_s_m))  # type: ignore[arg-type]
+            d[sel] = distance_to_polyline(x[pos[sel]], y[pos[sel]], piece)
+        when = track.reached_index()
+        first, last = path[0], path[-1]
+        done = last.seq in when or bool(np.any(legs >= len(path)))
+        win = PathWindow(method, first.seq, last.seq, first.role, last.role,
+                         float(t_rel[pos[0]]) if pos.size else None,
+                         float(t_rel[pos[-1]]) if pos.size else None, done)
+        if pos.size and not win.complete:
+            warnings.append(f"the log ends before the last path waypoint (seq {last.seq}) was reached: "
+                            "cross-track and flown length cover the part of the path flown")
+        return d, in_win, win
+    # neither MISSION_CURRENT nor MISSION_ITEM_REACHED: closest approach to the path's ends
+    start, end = line[0], line[-1]
+    i0 = int(np.argmin(np.hypot(x - start[0], y - start[1])))
+    i1 = i0 + int(np.argmin(np.hypot(x[i0:] - end[0], y[i0:] - end[1]))) + 1
+    in_win = np.zeros(n, dtype=bool)
+    in_win[i0:i1] = True
+    warnings.append("no MISSION_CURRENT or MISSION_ITEM_REACHED in the log: cross-track window found by "
+                    "closest approach to the path's start and end, distance to the nearest point of "
+                    "the whole path (a path that crosses itself is measured too kindly)")
+    first_w = path[0] if path else None
+    last_w = path[-1] if path else None
+    win = PathWindow("closest approach", first_w.seq if first_w else None, last_w.seq if last_w else None,
+                     first_w.role if first_w else None, last_w.role if last_w else None,
+                     float(t_rel[i0]), float(t_rel[i1 - 1]), False)
+    return distance_to_polyline(x[i0:i1], y[i0:i1], line), in_win, win
 
 
 def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
@@ -230,14 +354,13 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
                         f"planned position (seq {', '.join(str(w.seq) for w in far[:5])}"
                         f"{', ...' if len(far) > 5 else ''}): is this log a flight of this plan?")
     # cross-track and length over the path window
-    i0, i1 = _window(track, plan, x, y, warnings)
-    d = distance_to_polyline(x[i0:i1], y[i0:i1], plan.path_xy_m)
+    d, in_win, win = path_cross_track(track, plan, x, y, t_rel, warnings)
     if d.size:
         rms, p95, mx = float(np.sqrt(np.mean(d * d))), float(np.percentile(d, 95)), float(np.max(d))
     else:
         rms = p95 = mx = math.nan
-    seg = np.hypot(np.diff(x[i0:i1]), np.diff(y[i0:i1]))
-    flown = float(np.sum(seg))
+    both = in_win[:-1] & in_win[1:]
+    flown = float(np.sum(np.hypot(np.diff(x), np.diff(y))[both]))
     back = 0
     for (_k0, _t0, s0), (_k1, _t1, s1) in zip(track.mission_current[:-1], track.mission_current[1:],
                                               strict=True):
@@ -246,6 +369,9 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
     if back:
         warnings.append(f"MISSION_CURRENT went backwards {back} time(s)")
     roll = float(np.degrees(np.max(np.abs(track.att_roll_rad)))) if track.att_roll_rad.size else math.nan
+    path = plan.path_waypoints
+    planned = (float(path[-1].path_s_m) - float(path[0].path_s_m)  # type: ignore[arg-type]
+               if len(path) >= 2 else plan.planned_length_m)
     return ReplayReport(plan.name, plan.kind, track.source, track.n_samples, float(t_rel[-1] - t_rel[0]),
                         tuple(results), tuple(wres), int(d.size), rms, p95, mx, flown,
-                        plan.planned_length_m, roll, back, tuple(warnings))
+                        planned, roll, back, tuple(warnings), win, bool(far))

@@ -13,9 +13,11 @@
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -35,12 +37,18 @@ class PlanTarget:
 
 @dataclass(frozen=True)
 class PlanWaypoint:
-    """A planned waypoint: mission ``seq`` (None if unknown), role, East/North [m]."""
+    """A planned waypoint: mission ``seq`` (None if unknown), role, East/North [m].
+
+    ``path_s_m`` is the waypoint's distance along :attr:`ReplayPlan.path_xy_m` from its first
+    point [m], ``None`` for a waypoint off the planned path (lead-in, exit). Replay uses it to
+    know which piece of the path the autopilot is flying while this waypoint is its target.
+    """
 
     seq: int | None
     role: str
     x_m: float
     y_m: float
+    path_s_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -84,18 +92,79 @@ class ReplayPlan:
         d = np.diff(self.path_xy_m, axis=0)
         return float(np.sum(np.hypot(d[:, 0], d[:, 1])))
 
+    @property
+    def path_cum_m(self) -> np.ndarray:
+        """Distance along :attr:`path_xy_m` of each of its points [m] (0 at the first)."""
+        return cumulative_length_m(self.path_xy_m)
+
+    @property
+    def path_waypoints(self) -> tuple[PlanWaypoint, ...]:
+        """The waypoints on the planned path with a known ``seq``, in flight order."""
+        return tuple(w for w in self.waypoints if w.seq is not None and w.path_s_m is not None)
+
+
+def cumulative_length_m(line: np.ndarray) -> np.ndarray:
+    """Distance along the polyline ``line`` (n, 2) of each of its points [m]."""
+    d = np.diff(line, axis=0)
+    return np.concatenate([[0.0], np.cumsum(np.hypot(d[:, 0], d[:, 1]))])
+
+
+def _s_of_depth(depth: float, depths: np.ndarray, cum: np.ndarray) -> float:
+    """Distance along the path [m] of a point given as a node depth (fractional inside arcs)."""
+    return float(np.interp(depth, depths, cum))
+
+
+def _project_in_order(line: np.ndarray, cum: np.ndarray, pts: list[tuple[float, float]],
+                      tol_m: float = 5.0) -> list[float]:
+    """Distance along ``line`` [m] of points that lie on it in flight order.
+
+    Each point goes to the closest point of the first branch of the line (not before the
+    previous point's place) that passes within ``tol_m`` of the point's own closest distance, so a
+    point where the path crosses itself is not put on the later branch.
+    """
+    out: list[float] = []
+    s_prev = 0.0
+    for px, py in pts:
+        a, b = line[:-1], line[1:]
+        dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+        ll = dx * dx + dy * dy
+        f = np.clip(((px - a[:, 0]) * dx + (py - a[:, 1]) * dy) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+        d = np.hypot(px - (a[:, 0] + f * dx), py - (a[:, 1] + f * dy))
+        s = cum[:-1] + f * np.sqrt(ll)
+        ok = s >= s_prev - 1e-9
+        if not np.any(ok):
+            out.append(s_prev)
+            continue
+        close = ok & (d <= float(np.min(d[ok])) + tol_m)
+        k0 = int(np.flatnonzero(close)[0])
+        run_end = k0
+        while run_end + 1 < close.size and close[run_end + 1]:
+            run_end += 1
+        k = k0 + int(np.argmin(d[k0:run_end + 1]))  # the closest point of that first branch
+        s_prev = float(s[k])
+        out.append(s_prev)
+    return out
+
 
 def _from_mission(path: str) -> ReplayPlan:
     from lrta_mav.mission import plan_mission_file
+    from lrta_mav.waypoints import path_points
 
     pm = plan_mission_file(path)
     m = pm.mission
     targets = tuple(PlanTarget(t.name, float(x), float(y))
                     for t, (x, y) in zip(m.targets, pm.targets_m, strict=True))
-    wps = tuple(PlanWaypoint(int(s), w.role, float(w.x_m), float(w.y_m))
+    # the exact arcs and straights as a fine polyline (as PlannedMission.dense_path_m), with the
+    # node depth of every point so each waypoint's depth gives its place along the path
+    pts = path_points(pm.poses_m, pm.moves, pm.turn.radius_m, math.radians(2.0), set())
+    line = np.array([pm.poses_m[0, :2]] + [(p[0], p[1]) for p in pts], dtype=np.float64)
+    depths = np.array([0.0] + [p[2] for p in pts], dtype=np.float64)
+    cum = cumulative_length_m(line)
+    wps = tuple(PlanWaypoint(int(s), w.role, float(w.x_m), float(w.y_m),
+                             None if w.depth is None else _s_of_depth(float(w.depth), depths, cum))
                 for s, w in zip(pm.waypoint_seqs, pm.waypoints, strict=True))
     return ReplayPlan(m.name or Path(path).stem, "mission", pm.frame, targets, float(m.sensor.length_m),
-                      float(m.sensor.width_m), float(pm.turn_radius_m), pm.dense_path_m(), wps)
+                      float(m.sensor.width_m), float(pm.turn_radius_m), line, wps)
 
 
 def _from_summary(path: str) -> ReplayPlan:
@@ -104,12 +173,38 @@ def _from_summary(path: str) -> ReplayPlan:
     s = read_summary(path)
     frame = LocalFrame(s.origin_lat_deg, s.origin_lon_deg)
     targets = tuple(PlanTarget(t.name, t.x_m, t.y_m) for t in s.targets)
-    wps = tuple(PlanWaypoint(w.seq, w.role, w.x_m, w.y_m) for w in s.waypoints)
     if s.path_local_m.shape[0] < 2:
         raise InputError("the summary's planned path has fewer than 2 points", source=path,
                          field="path.local_m")
+    line = s.path_local_m[:, :2].copy()
+    cum = cumulative_length_m(line)
     return ReplayPlan(s.name or Path(path).stem, "summary", frame, targets, s.footprint_length_m,
-                      s.footprint_width_m, s.turn_radius_m, s.path_local_m[:, :2].copy(), wps)
+                      s.footprint_width_m, s.turn_radius_m, line, _summary_waypoints(s.waypoints, s.raw, line, cum))
+
+
+def _summary_waypoints(wps: Any, raw: dict[str, Any], line: np.ndarray, cum: np.ndarray
+                       ) -> tuple[PlanWaypoint, ...]:
+    """The summary's waypoints with their place along the path: from ``depth`` (node index,
+    fractional inside arcs; ``null`` off the path), or by projection when the file has none."""
+    raw_wps = raw.get("waypoints") if isinstance(raw, dict) else None
+    depths = np.arange(line.shape[0], dtype=np.float64)
+    out: list[PlanWaypoint] = []
+    missing: list[int] = []
+    for i, w in enumerate(wps):
+        rw = raw_wps[i] if isinstance(raw_wps, list) and i < len(raw_wps) and isinstance(raw_wps[i], dict) else {}
+        dep = rw.get("depth", "absent")
+        s: float | None = None
+        if isinstance(dep, (int, float)) and not isinstance(dep, bool) and math.isfinite(dep):
+            s = _s_of_depth(float(dep), depths, cum)
+        elif dep == "absent" and w.role not in ("lead_in", "exit"):
+            missing.append(i)
+        out.append(PlanWaypoint(w.seq, w.role, w.x_m, w.y_m, s))
+    if missing:
+        ss = _project_in_order(line, cum, [(out[i].x_m, out[i].y_m) for i in missing])
+        for i, s_m in zip(missing, ss, strict=True):
+            w0 = out[i]
+            out[i] = PlanWaypoint(w0.seq, w0.role, w0.x_m, w0.y_m, s_m)
+    return tuple(out)
 
 
 def _from_waypoints(path: str) -> ReplayPlan:
@@ -131,6 +226,8 @@ def _from_waypoints(path: str) -> ReplayPlan:
         raise InputError("a .waypoints plan needs at least 2 positioned NAV_WAYPOINT items after take-off",
                          source=path)
     xy = np.array([(w.x_m, w.y_m) for w in wps], dtype=np.float64)
+    cum = cumulative_length_m(xy)
+    wps = [PlanWaypoint(w.seq, w.role, w.x_m, w.y_m, float(c)) for w, c in zip(wps, cum, strict=True)]
     return ReplayPlan(Path(path).stem, "waypoints", frame, (), None, None, 1.0, xy, tuple(wps))
 
 

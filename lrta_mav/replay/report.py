@@ -8,13 +8,29 @@ import os
 import numpy as np
 
 from lrta_mav.fsutil import write_atomic
-from lrta_mav.replay.analysis import ReplayReport
+from lrta_mav.replay.analysis import PathWindow, ReplayReport
 from lrta_mav.replay.plan import ReplayPlan
 from lrta_mav.replay.telemetry import Track
 
 
 def _f(v: float | None, fmt: str = "{:.1f}") -> str:
     return "-" if v is None or not np.isfinite(v) else fmt.format(v)
+
+
+def window_text(w: PathWindow) -> str:
+    """One line saying over which part of the flight cross-track and flown length were measured."""
+    def wp(seq: int | None, role: str | None) -> str:
+        return "?" if seq is None else f"seq {seq}" + (f" ({role})" if role else "")
+
+    if w.method == "none":
+        return "none (no planned path waypoints with a mission seq, or no position samples)"
+    span = f"{_f(w.start_s)}-{_f(w.end_s)} s" if w.start_s is not None else "no sample"
+    if w.method == "closest approach":
+        return (f"closest approach to the path's start and end, {span} (no MISSION_CURRENT or "
+                "MISSION_ITEM_REACHED in the log)")
+    end = "reached" if w.complete else "not reached"
+    return (f"path from {wp(w.from_seq, w.from_role)} reached to {wp(w.to_seq, w.to_role)} {end}, {span}; "
+            f"leg flown from {w.method}")
 
 
 def format_report(rep: ReplayReport) -> str:
@@ -33,7 +49,9 @@ def format_report(rep: ReplayReport) -> str:
     else:
         out.append("targets: none in this plan (a .waypoints file): track against the legs only")
     out.append(f"cross-track to the planned path ({rep.window_samples} samples): RMS {_f(rep.xtrack_rms_m)} m, "
-               f"p95 {_f(rep.xtrack_p95_m)} m, max {_f(rep.xtrack_max_m)} m")
+               f"p95 {_f(rep.xtrack_p95_m)} m, max {_f(rep.xtrack_max_m)} m"
+               + ("  [log and plan do not match: see warning]" if rep.plan_mismatch else ""))
+    out.append(f"  window: {window_text(rep.window)}")
     out.append(f"length: flown {_f(rep.flown_length_m, '{:.0f}')} m, planned {_f(rep.planned_length_m, '{:.0f}')} m")
     n_r = sum(1 for w in rep.waypoints if w.status == "reached")
     n_s = [w for w in rep.waypoints if w.status == "skipped"]

@@ -174,9 +174,21 @@ def test_missing_message_types(tmp_path: Path, square_raw: bytes) -> None:
     p2.write_bytes(_join([r for r in recs if _msgid(r[1]) not in (30, 46)]))
     tr2 = read_tlog(p2)
     assert any("ATTITUDE" in w for w in tr2.warnings) and any("MISSION_ITEM_REACHED" in w for w in tr2.warnings)
-    rep = replay(tr2, load_plan_for_square(tmp_path))
+    plan = load_plan_for_square(tmp_path)
+    rep = replay(tr2, plan)
     assert all(w.status == "not reached" for w in rep.waypoints)
-    assert any("closest approach" in w for w in rep.warnings)
+    # the legs are still known from MISSION_CURRENT: same window as the whole log
+    full = replay(read_tlog_bytes(tmp_path, square_raw), plan)
+    assert rep.window.method == "MISSION_CURRENT" and rep.window.complete
+    assert not any("closest approach" in w for w in rep.warnings)
+    assert rep.window_samples == full.window_samples
+    assert rep.xtrack_max_m == pytest.approx(full.xtrack_max_m, abs=0.5)
+    # without MISSION_CURRENT (42) as well: closest approach to the path's ends, with a warning
+    p2b = tmp_path / "nocur.tlog"
+    p2b.write_bytes(_join([r for r in recs if _msgid(r[1]) not in (30, 46, 42)]))
+    rep2 = replay(read_tlog(p2b), plan)
+    assert rep2.window.method == "closest approach"
+    assert any("closest approach" in w for w in rep2.warnings)
     # no position at all: one clear error
     p3 = tmp_path / "nopos.tlog"
     p3.write_bytes(_join([r for r in recs if _msgid(r[1]) not in (33, 24)]))
