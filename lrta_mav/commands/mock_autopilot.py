@@ -27,7 +27,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--personality", choices=("ardupilot", "px4"), default="ardupilot")
     parser.add_argument("--fault", action="append", default=[], metavar="SPEC", help=FAULT_HELP)
     parser.add_argument("--baud", type=int, default=57600, help="serial baud rate")
-    parser.add_argument("--mission", metavar="FILE.waypoints", help="mission stored at start")
+    parser.add_argument("--mission", action="append", default=[], metavar="FILE",
+                        help="FILE.waypoints: mission stored at start; FILE.yaml (with --fly): a mission file "
+                             "whose vehicle/guidance settings (airspeed, bank limit, NAVL1_PERIOD, "
+                             "NAVL1_DAMPING, WP_RADIUS) the flight model uses (nothing is stored: upload the "
+                             "planned mission). May be given twice, once of each kind")
     parser.add_argument("--sysid", type=int, default=1, help="MAVLink system id (default 1)")
     parser.add_argument("--compid", type=int, default=1, help="MAVLink component id (default 1)")
     fly = parser.add_argument_group("flight (docs/FLIGHT_MODEL.md)")
@@ -39,6 +43,36 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     fly.add_argument("--wind-speed", type=float, default=0.0, metavar="M_S", help="with --fly: steady wind [m/s]")
     fly.add_argument("--wind-from", type=float, default=0.0, metavar="DEG",
                      help="with --fly: direction the wind blows from [deg]")
+    fly.add_argument("--airspeed", type=float, metavar="M_S",
+                     help="with --fly: true airspeed [m/s] (overrides --mission FILE.yaml; default 22)")
+    fly.add_argument("--roll-limit", type=float, metavar="DEG", help="with --fly: ROLL_LIMIT_DEG [deg] (default 45)")
+    fly.add_argument("--navl1-period", type=float, metavar="S", help="with --fly: NAVL1_PERIOD [s] (default 17)")
+    fly.add_argument("--wp-radius", type=float, metavar="M", help="with --fly: WP_RADIUS [m] (default 90)")
+
+_FLY_ONLY = ("airspeed", "roll_limit", "navl1_period", "wp_radius", "record")
+
+
+def _missions(paths: list[str], fly: bool) -> tuple[str | None, str | None]:
+    """Split ``--mission`` values into (items to store, settings YAML); at most one of each."""
+    from pathlib import Path
+
+    from lrta_mav.errors import InputError
+
+    store: str | None = None
+    settings: str | None = None
+    for p in paths:
+        if Path(p).suffix.lower() in (".yaml", ".yml"):
+            if settings is not None:
+                raise InputError("give at most one mission YAML", field="--mission", value=p)
+            if not fly:
+                raise InputError("a mission YAML only sets the flight model's settings: add --fly "
+                                 "(to store a mission at start give its .waypoints)", field="--mission", value=p)
+            settings = p
+        else:
+            if store is not None:
+                raise InputError("give at most one mission to store", field="--mission", value=p)
+            store = p
+    return store, settings
 
 
 def run(args: argparse.Namespace) -> int:
@@ -55,11 +89,22 @@ def run(args: argparse.Namespace) -> int:
             faults = parse_fault(spec, faults)
         except ValueError as exc:
             raise InputError(str(exc), field="--fault", value=spec) from None
+    store, settings = _missions(args.mission, args.fly)
+    if not args.fly:
+        for name in _FLY_ONLY:
+            if getattr(args, name) is not None:
+                raise InputError("only with --fly", field="--" + name.replace("_", "-"), value=getattr(args, name))
+    cfg = None
+    if args.fly:
+        from lrta_mav.mock.flight import flight_settings
+
+        cfg = flight_settings(settings, airspeed_m_s=args.airspeed, roll_limit_deg=args.roll_limit,
+                              navl1_period_s=args.navl1_period, wp_radius_m=args.wp_radius)
     mission: tuple[MissionItem, ...] = ()
-    if args.mission:
+    if store:
         from lrta_mav.formats.wpl import read_wpl
 
-        mission = read_wpl(args.mission)
+        mission = read_wpl(store)
     try:
         mock = MockAutopilot(args.listen, personality=args.personality, faults=faults,
                              system_id=args.sysid, component_id=args.compid, mission=mission,
@@ -67,14 +112,23 @@ def run(args: argparse.Namespace) -> int:
     except (OSError, ValueError) as exc:
         raise InputError(f"cannot listen: {exc}", field="--listen", value=args.listen) from None
     if args.fly:
-        from lrta_mav.mock.flight import attach_flight
+        from lrta_mav.mock.flight import attach_flight, settings_text
 
-        attach_flight(mock, speedup=args.speedup, record=args.record, wind_speed_m_s=args.wind_speed,
-                      wind_from_deg=args.wind_from)
+        try:
+            flight = attach_flight(mock, speedup=args.speedup, record=args.record,
+                                   wind_speed_m_s=args.wind_speed, wind_from_deg=args.wind_from, config=cfg)
+        except InputError:
+            mock.transport.close()
+            raise
     where = f" (bound to {mock.address[0]}:{mock.address[1]})" if mock.address else ""
     print(f"mock {mock.personality.name} autopilot, system {args.sysid} component {args.compid}, "
           f"on {args.listen}{where}; faults: {', '.join(args.fault) or 'none'}; Ctrl-C to stop",
           file=sys.stderr, flush=True)
+    if args.fly:
+        src = f"from {settings}" if settings else "ArduPlane defaults"
+        if any(getattr(args, n) is not None for n in _FLY_ONLY[:4]):
+            src += " + command line"
+        print(f"flight model ({src}): {settings_text(flight.config)}", file=sys.stderr, flush=True)
     import signal
 
     def _terminate(_signum: int, _frame: object) -> None:

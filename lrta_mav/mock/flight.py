@@ -219,10 +219,96 @@ class MockFlight:
             self._finish()
 
 
+def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
+                    airspeed_m_s: float | None = None, roll_limit_deg: float | None = None,
+                    navl1_period_s: float | None = None, wp_radius_m: float | None = None,
+                    base: SimConfig | None = None) -> SimConfig:
+    """Vehicle and guidance settings of a mock flight: a mission file, then explicit values.
+
+    Parameters
+    ----------
+    mission_path : path-like, optional
+        A mission YAML: read with the mission layer's loader
+        (:func:`lrta_mav.mission.load_mission`, the same validation as ``lrta-mav plan``; no
+        planning), whose ``vehicle.airspeed_m_s`` [m/s], ``vehicle.bank_limit_deg`` [deg] (when
+        given; a ``min_turn_radius_m`` file keeps the model's bank limit),
+        ``guidance.NAVL1_PERIOD`` [s], ``NAVL1_DAMPING`` and ``WP_RADIUS`` [m] set the model, as
+        ``lrta-mav simulate`` does for a YAML.
+    airspeed_m_s, roll_limit_deg, navl1_period_s, wp_radius_m : float, optional
+        Explicit values [m/s, deg, s, m]; they override the file's (as ``simulate``'s
+        ``--airspeed --roll-limit --navl1-period --wp-radius``).
+    base : SimConfig, optional
+        Everything else (ArduPlane's firmware defaults unless given).
+
+    Returns
+    -------
+    SimConfig
+
+    Raises
+    ------
+    InputError
+        A bad mission file (naming the field), a mission file that is not YAML, or a value out
+        of range (naming the option).
+    """
+    import math
+    from dataclasses import replace
+    from pathlib import Path
+
+    from lrta_mav.errors import InputError
+
+    cfg = base or SimConfig()
+    ac, g = cfg.aircraft, cfg.guidance
+    if mission_path is not None:
+        p = str(mission_path)
+        if Path(p).suffix.lower() not in (".yaml", ".yml"):
+            raise InputError("flight settings come from a mission YAML (vehicle:, guidance:)", source=p,
+                             value=Path(p).suffix)
+        from lrta_mav.mission import load_mission
+
+        m = load_mission(p)
+        ac = replace(ac, airspeed_m_s=m.vehicle.airspeed_m_s)
+        if m.vehicle.bank_limit_deg is not None:
+            ac = replace(ac, roll_limit_deg=m.vehicle.bank_limit_deg)
+        g = replace(g, navl1_period_s=m.guidance.navl1_period_s, navl1_damping=m.guidance.navl1_damping,
+                    wp_radius_m=m.guidance.wp_radius_m)
+    checks = (("--airspeed", airspeed_m_s, 0.0, math.inf, False),
+              ("--roll-limit", roll_limit_deg, 0.0, 89.0, False),
+              ("--navl1-period", navl1_period_s, 0.0, math.inf, False),
+              ("--wp-radius", wp_radius_m, 0.0, math.inf, True))
+    for name, v, lo, hi, zero_ok in checks:
+        if v is None:
+            continue
+        if not math.isfinite(v) or v < lo or (v == lo and not zero_ok) or v >= hi:
+            what = "must be >= 0" if zero_ok else "must be a positive number"
+            if name == "--roll-limit":
+                what = "must be above 0 and below 89 degrees"
+            raise InputError(what, field=name, value=v)
+    if airspeed_m_s is not None:
+        ac = replace(ac, airspeed_m_s=airspeed_m_s)
+    if roll_limit_deg is not None:
+        ac = replace(ac, roll_limit_deg=roll_limit_deg)
+    if navl1_period_s is not None:
+        g = replace(g, navl1_period_s=navl1_period_s)
+    if wp_radius_m is not None:
+        g = replace(g, wp_radius_m=wp_radius_m)
+    return replace(cfg, aircraft=ac, guidance=g)
+
+
+def settings_text(cfg: SimConfig) -> str:
+    """The flight settings in one line (units as ArduPlane's parameters)."""
+    ac, g, w = cfg.aircraft, cfg.guidance, cfg.wind
+    return (f"airspeed {ac.airspeed_m_s:g} m/s, roll limit {ac.roll_limit_deg:g} deg, NAVL1_PERIOD "
+            f"{g.navl1_period_s:g} s, NAVL1_DAMPING {g.navl1_damping:g}, WP_RADIUS {g.wp_radius_m:g} m, "
+            f"wind {w.speed_m_s:g} m/s from {w.from_deg:g} deg")
+
+
 def attach_flight(mock: MockAutopilot, *, speedup: float = 1.0, record: str | None = None,
                   wind_speed_m_s: float = 0.0, wind_from_deg: float = 0.0,
-                  autostart_s: float = 2.0) -> MockFlight:
+                  autostart_s: float = 2.0, config: SimConfig | None = None) -> MockFlight:
     """The ``lrta-mav mock-autopilot --fly`` set-up: autostart, optional recording and wind.
+
+    ``config`` carries the vehicle and guidance settings (:func:`flight_settings`; ArduPlane's
+    firmware defaults when omitted); the wind given here replaces its wind.
 
     Raises
     ------
@@ -241,5 +327,5 @@ def attach_flight(mock: MockAutopilot, *, speedup: float = 1.0, record: str | No
         raise InputError("must be >= 0", field="--wind-speed", value=wind_speed_m_s)
     if not math.isfinite(wind_from_deg):
         raise InputError("must be a finite angle", field="--wind-from", value=wind_from_deg)
-    cfg = replace(SimConfig(), wind=Wind(wind_speed_m_s, wind_from_deg % 360.0))
+    cfg = replace(config or SimConfig(), wind=Wind(wind_speed_m_s, wind_from_deg % 360.0))
     return MockFlight(mock, cfg, speedup=speedup, autostart_s=autostart_s, record_path=record)

@@ -1,0 +1,132 @@
+"""``mock-autopilot --fly`` flies with the mission's vehicle/guidance settings, or explicit ones."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from lrta_mav.cli import main
+from lrta_mav.errors import InputError
+from lrta_mav.mission import load_mission, plan_mission_file
+from lrta_mav.mock.autopilot import MockAutopilot
+from lrta_mav.mock.flight import attach_flight, flight_settings
+from lrta_mav.replay.telemetry import read_tlog
+from lrta_mav.sim.config import SimConfig
+from lrta_mav.sim.missionfile import load_sim_mission
+from lrta_mav.sim.run import simulate
+from lrta_mav.sim.telemetry import write_tlog
+from lrta_mav.uplink import upload_mission
+
+ROOT = Path(__file__).resolve().parents[2]
+CAMERA = ROOT / "missions" / "camera_survey.yaml"
+THREE = ROOT / "missions" / "three_targets.yaml"
+
+
+@pytest.mark.parametrize("path", [CAMERA, THREE])
+def test_settings_come_from_the_mission_file(path: Path) -> None:
+    m = load_mission(path)
+    cfg = flight_settings(path)
+    assert cfg.aircraft.airspeed_m_s == m.vehicle.airspeed_m_s
+    assert cfg.aircraft.roll_limit_deg == m.vehicle.bank_limit_deg
+    assert cfg.guidance.navl1_period_s == m.guidance.navl1_period_s
+    assert cfg.guidance.navl1_damping == m.guidance.navl1_damping
+    assert cfg.guidance.wp_radius_m == m.guidance.wp_radius_m
+    # exactly what `lrta-mav simulate MISSION.yaml` flies with
+    assert cfg == load_sim_mission(path).config
+    # and not the model's defaults (the examples were chosen with SITL's settings)
+    assert cfg != SimConfig()
+
+
+def test_explicit_values_override_the_file_and_the_defaults() -> None:
+    cfg = flight_settings(CAMERA, airspeed_m_s=25.0, navl1_period_s=12.0)
+    m = load_mission(CAMERA)
+    assert (cfg.aircraft.airspeed_m_s, cfg.guidance.navl1_period_s) == (25.0, 12.0)
+    assert cfg.guidance.wp_radius_m == m.guidance.wp_radius_m  # not overridden: from the file
+    d = flight_settings(roll_limit_deg=30.0, wp_radius_m=0.0)
+    assert (d.aircraft.roll_limit_deg, d.guidance.wp_radius_m) == (30.0, 0.0)
+    assert d.guidance.navl1_period_s == SimConfig().guidance.navl1_period_s
+
+
+@pytest.mark.parametrize("kw, option", [({"airspeed_m_s": 0.0}, "--airspeed"),
+                                        ({"roll_limit_deg": 89.0}, "--roll-limit"),
+                                        ({"navl1_period_s": float("nan")}, "--navl1-period"),
+                                        ({"wp_radius_m": -1.0}, "--wp-radius")])
+def test_bad_values_name_the_option(kw: dict[str, float], option: str) -> None:
+    with pytest.raises(InputError, match=option):
+        flight_settings(**kw)  # type: ignore[arg-type]
+
+
+def test_bad_mission_file_names_file_and_field(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(CAMERA.read_text().replace("airspeed_m_s: 18", "airspeed_m_s: -18"))
+    with pytest.raises(InputError) as ei:
+        flight_settings(bad)
+    assert "bad.yaml" in str(ei.value) and "vehicle.airspeed_m_s" in str(ei.value)
+    with pytest.raises(InputError, match="mission YAML"):
+        flight_settings(ROOT / "sitl_fixtures" / "flights" / "arc_roll65_wprad90.waypoints")
+
+
+def test_attach_flight_keeps_the_settings_and_sets_the_wind() -> None:
+    mock = MockAutopilot("udpin:127.0.0.1:0")
+    try:
+        f = attach_flight(mock, speedup=5.0, wind_speed_m_s=5.0, wind_from_deg=270.0,
+                          config=flight_settings(CAMERA))
+        assert f.config.guidance.navl1_period_s == load_mission(CAMERA).guidance.navl1_period_s
+        assert (f.config.wind.speed_m_s, f.config.wind.from_deg) == (5.0, 270.0)
+    finally:
+        mock.transport.close()
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--mission", str(CAMERA)], "add --fly"),
+    (["--airspeed", "20"], "--airspeed"),
+    (["--fly", "--navl1-period", "-3"], "--navl1-period"),
+    (["--fly", "--mission", str(CAMERA), "--mission", str(THREE)], "at most one mission YAML"),
+])
+def test_cli_rejects_bad_fly_options(argv: list[str], words: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["mock-autopilot", "--listen", "udpin:127.0.0.1:0", *argv]) == 2
+    err = capsys.readouterr().err
+    assert words in err and err.strip().count("\n") == 0
+
+
+def test_cli_flies_the_upload_with_the_mission_settings(tmp_path: Path) -> None:
+    """The real command: --fly --mission camera_survey.yaml; upload; the vehicle's log is the
+    flight ``simulate`` makes of the same mission file, not the one at the model's defaults."""
+    record = tmp_path / "vehicle.tlog"
+    proc = subprocess.Popen([sys.executable, "-m", "lrta_mav", "mock-autopilot", "--listen", "udpin:127.0.0.1:0",
+                             "--fly", "--mission", str(CAMERA), "--speedup", "100", "--record", str(record)],
+                            stderr=subprocess.PIPE, text=True, env=dict(os.environ))
+    try:
+        assert proc.stderr is not None
+        line = proc.stderr.readline()
+        port = int(line.split("bound to 127.0.0.1:")[1].split(")")[0])
+        settings_line = proc.stderr.readline()
+        m = load_mission(CAMERA)
+        assert f"from {CAMERA}" in settings_line
+        assert f"NAVL1_PERIOD {m.guidance.navl1_period_s:g} s" in settings_line
+        assert f"airspeed {m.vehicle.airspeed_m_s:g} m/s" in settings_line
+        pm = plan_mission_file(CAMERA)
+        assert upload_mission(f"udpout:127.0.0.1:{port}", pm.items).verified
+        deadline = time.monotonic() + 60.0
+        while not record.exists() and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.2)
+        assert record.exists()
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=10)
+    flown = read_tlog(record)
+    ref = tmp_path / "ref.tlog"
+    write_tlog(ref, simulate(pm.items, load_sim_mission(CAMERA).config))
+    dflt = tmp_path / "default.tlog"
+    write_tlog(dflt, simulate(pm.items, SimConfig()))
+    want, other = read_tlog(ref), read_tlog(dflt)
+    # the same model with the same settings: the same flight (to the telemetry sample)
+    assert abs(flown.duration_s() - want.duration_s()) <= 0.2
+    assert [s for _k, _t, s in flown.reached] == [s for _k, _t, s in want.reached]
+    assert abs(flown.duration_s() - other.duration_s()) > 5.0
