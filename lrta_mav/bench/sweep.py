@@ -280,7 +280,10 @@ def run_sweep(config: SweepConfig, out_dir: str | os.PathLike[str], *, workers: 
         The local pool kept breaking (workers killed) or the scheduler is unreachable.
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the output folder: {exc.strerror}", source=str(out)) from None
     _check_config(out, config, resume)
     csv_path = out / RESULTS_CSV
     existing: list[dict[str, Any]] = []

@@ -78,6 +78,12 @@ def run(args: argparse.Namespace) -> int:
     from lrta_mav.bench.validation import ValidationRow, markdown, validate_scenario
     from lrta_mav.fsutil import write_atomic
 
+    if args.out:
+        out_dir = Path(args.out)
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError(f"cannot create the output folder: {exc.strerror}", source=str(out_dir)) from None
     progress = Progress(args.scenarios * len(args.steps), sys.stderr)
     rows: list[ValidationRow] = []
     for step in args.steps:

@@ -58,3 +58,14 @@ def test_report_only_without_results_names_the_file(tmp_path: Path,
                                                     capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["bench", "--out", str(tmp_path / "none"), "--report-only"]) == 2
     assert "results.csv" in capsys.readouterr().err
+
+
+def test_out_that_is_a_file_is_one_clear_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "file"
+    f.write_text("x")
+    assert main(["bench", "--scenarios", "1", "--steps", "0.6", "--targets", "1", "--workers", "0",
+                 "--out", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "cannot create the output folder" in err and str(f) in err
+    assert main(["validate", "--scenarios", "1", "--steps", "0.6", "--out", str(f / "sub")]) == 2
+    assert "cannot create the output folder" in capsys.readouterr().err
