@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Mapping
+from typing import Any
 import os
 import shlex
 import sys
@@ -142,6 +144,7 @@ def run(args: argparse.Namespace) -> int:
     if args.report_only:
         rows, dropped = read_rows(out / RESULTS_CSV)
         notes = [f"{dropped} incomplete line(s) skipped."] if dropped else []
+        kept: list[Mapping[str, Any]]
         if args.complete_only:
             from lrta_mav.bench.report import complete_scenarios
 
@@ -149,8 +152,9 @@ def run(args: argparse.Namespace) -> int:
             seeds = sorted({int(r["seed"]) for r in kept})
             notes.append(f"Only scenarios finished for every setting and algorithm: {len(seeds)} scenarios "
                          f"({len(kept)} of {len(rows)} runs in results.csv).")
-            rows = kept
-        for p in write_report(rows, out, command=saved_command(out), notes=notes):
+        else:
+            kept = list(rows)
+        for p in write_report(kept, out, command=saved_command(out), notes=notes):
             print(p)
         return 0
     _validate(args)
