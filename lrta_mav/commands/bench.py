@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Mapping
-from typing import Any
 import os
 import shlex
 import sys
+from collections.abc import Mapping
+from typing import Any
 
 from lrta_mav.errors import InputError
 
