@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from lrta_mav.bench.scenarios import paper_scenario
-from lrta_mav.planner import Limits, Pose, Scenario, solve
+from lrta_mav.planner import Footprint, Limits, Pose, Scenario, solve
 from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, evaluate, first_leg, prepare
 from lrta_mav.planner.reach import build_table
 from lrta_mav.planner.result import STATUS_CONVERGED
@@ -22,6 +22,12 @@ from lrta_mav.planner.search import _ida_compiled
 from lrta_mav.planner.tree import child_pose, geometry, next_since, replay_moves, sensed_bits, turn_allowed
 
 STEPS = (0.3, 0.4, 0.5)
+#: (step, paper_scenario options): the paper's setting at three steps (look-back 2, 2, 0), a
+#: turn radius of 50 length units (footprint scaled with it) and a wide footprint with look-back 1.
+CASES = [(step, {}) for step in STEPS] + [
+    (0.4, {"turn_radius": 50.0}),
+    (0.45, {"footprint": Footprint(0.6, 0.9), "lookback": 1}),
+]
 SEEDS = range(8)
 #: Node visits allowed to one exact sub-search (a node whose truth costs more is not counted).
 MAX_VISITS = 3_000_000
@@ -54,13 +60,13 @@ def _random_node(scenario: Scenario, rng: np.random.Generator, depth: int
     return x, y, psi, sensed, sl, sr
 
 
-@pytest.mark.parametrize("step", STEPS)
-def test_admissible_heuristics_never_exceed_exact_remaining_depth(step: float) -> None:
+@pytest.mark.parametrize(("step", "options"), CASES)
+def test_admissible_heuristics_never_exceed_exact_remaining_depth(step: float, options: dict) -> None:
     rng = np.random.default_rng(1234)
     prepared = {}
     checked_path = checked_random = 0
     for seed in SEEDS:
-        s = paper_scenario(500 + seed, 2 + seed % 2, step)
+        s = paper_scenario(500 + seed, 2 + seed % 2, step, **options)
         exact = solve(s, "astar", heuristic="reach", limits=Limits(node_visits=20_000_000))
         assert exact.converged
         k = exact.steps
@@ -90,10 +96,10 @@ def test_admissible_heuristics_never_exceed_exact_remaining_depth(step: float) -
     assert checked_random >= 4 * len(SEEDS)  # most random nodes got an exact answer
 
 
-@pytest.mark.parametrize("step", STEPS)
-def test_default_heuristic_gives_the_same_optimum_as_reach(step: float) -> None:
+@pytest.mark.parametrize(("step", "options"), CASES)
+def test_default_heuristic_gives_the_same_optimum_as_reach(step: float, options: dict) -> None:
     for seed in SEEDS:
-        s = paper_scenario(700 + seed, 3, step)
+        s = paper_scenario(700 + seed, 3, step, **options)
         ref = solve(s, "astar", heuristic="reach", limits=Limits(node_visits=20_000_000))
         new = solve(s, "astar", heuristic=DEFAULT_HEURISTIC)
         assert ref.converged and new.converged
