@@ -267,7 +267,7 @@ def _save(fig: Any, path: Path) -> None:
 def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[str]) -> list[Path]:
     """Figures 11, 12 and 13 as PNG files in ``out_dir``; returns the paths written.
 
-    A figure whose series has no rows is not written.
+    A figure whose series has fewer than two points (step sizes, target counts) is not written.
     """
     import matplotlib
 
@@ -286,7 +286,7 @@ def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[st
 
     def step_pick(k: tuple[str, int, float]) -> bool:
         return k[1] == 3
-    if any(step_pick(k) for k in groups):
+    if len({k[2] for k in groups if step_pick(k)}) >= 2:  # a curve needs two step sizes
         # Figure 11: mean path length vs step size.
         fig, ax = plt.subplots(figsize=(6, 4))
         for alg in algs:
@@ -342,7 +342,7 @@ def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[st
 
     def tgt_pick(k: tuple[str, int, float]) -> bool:
         return abs(k[2] - P.PAPER_TARGET_SERIES_STEP) < 1e-9
-    if any(tgt_pick(k) for k in groups):
+    if len({k[1] for k in groups if tgt_pick(k)}) >= 2:  # a curve needs two target counts
         fig, axes = plt.subplots(1, 2, figsize=(11, 4))
         for alg in algs:
             xs, gs = series(alg, tgt_pick, 1)

@@ -148,4 +148,5 @@ def test_ctrl_c_keeps_finished_runs_and_resume_completes(tmp_path: Path) -> None
     rows2, _ = read_rows(csv)
     assert len(rows2) == 30
     assert _results(rows) == {k: v for k, v in _results(rows2).items() if k in _results(rows)}
-    assert (out / "summary.md").exists() and (out / "fig12_node_visits.png").exists()
+    assert (out / "summary.md").exists()
+    assert not (out / "fig12_node_visits.png").exists()  # one step size: no curve to draw
