@@ -32,6 +32,8 @@ C_V2B = 7           # node visits when the best was found
 C_NOIMP = 8         # consecutive trials without improvement
 C_IMPROVED = 9      # set to 1 when a call improved the best path
 C_BACKUPS = 10      # h updates made while backing values up a trial's path
+C_PAIR_VISITS = 11  # node visits spent by the pair-bound IDA* runs (included in C_VISITS)
+C_PAIR_NODES = 12   # tree nodes whose h was given a pair bound
 N_COUNTERS = 16
 
 # return codes
@@ -78,6 +80,15 @@ def _free_subtree(node: int, child: np.ndarray, freelist: np.ndarray, stack: np.
 
 
 @njit(cache=True)
+def _popcount(v: int) -> int:
+    n = 0
+    while v:
+        v &= v - 1
+        n += 1
+    return n
+
+
+@njit(cache=True)
 def lrta_run(px: np.ndarray, py: np.ndarray, ppsi: np.ndarray, sensed: np.ndarray, h: np.ndarray,
              child: np.ndarray, freelist: np.ndarray, stack: np.ndarray, ctr: np.ndarray,
              best_moves: np.ndarray, path_nodes: np.ndarray, path_moves: np.ndarray,
@@ -85,14 +96,29 @@ def lrta_run(px: np.ndarray, py: np.ndarray, ppsi: np.ndarray, sensed: np.ndarra
              half_length: float, half_width: float, eps: float, lookback: int, all_bits: int,
              hcode: int, rho: float, width: float, hp: np.ndarray, table: np.ndarray,
              origin: float, cell: float, cap: int,
-             visit_budget: int, ni_limit: int, trial_limit: int) -> int:
+             visit_budget: int, ni_limit: int, trial_limit: int,
+             pflag: np.ndarray, pair_depth: int, pair_after: int, pair_budget: int,
+             exact_within: int, exact_budget: int, exact_left: int,
+             work: np.ndarray, iwork: np.ndarray, ictr: np.ndarray) -> int:
     """Run LRTA* trials until convergence, a limit, or ``visit_budget`` more node visits.
 
     Node 0 is the root (block 0). ``ni_limit > 0`` makes it NILRTA* (stop after that many
     consecutive trials without a shorter path). Returns one of the ``R_*`` codes.
+
+    Exact bounds (``pair_depth >= 0`` or ``exact_within > 0``): once ``pair_after`` node visits have
+    been made, a trial that reaches a node not yet bounded (``pflag == 0``) raises its ``h``, once,
+    to :func:`pair_bound` if the node's depth is ``<= pair_depth`` (at most ``pair_budget`` IDA*
+    visits), else to the :func:`subset_bound` of all its unsensed targets (the exact remaining
+    depth, at most ``exact_budget`` IDA* visits) if it is within ``exact_within`` moves of the best
+    depth and has at most ``exact_left`` targets left; IDA* visits are counted in ``C_VISITS`` and
+    in ``C_PAIR_VISITS``. From then on every expanded node also passes ``h - 1`` down to its
+    children (pathmax: a child needs at least one move less than its parent), so a raised bound
+    reaches the whole subtree. ``work`` (3 rows),
+    ``iwork`` (5 rows) and ``ictr`` are IDA* scratch space of at least ``best + 2`` columns.
     """
     cap_blocks = h.shape[0] // 3
     stop_visits = ctr[C_VISITS] + visit_budget
+    bounds_on = pair_depth >= 0 or exact_within > 0
     while True:
         best = ctr[C_BEST]
         if h[0] >= best:
@@ -122,6 +148,27 @@ def lrta_run(px: np.ndarray, py: np.ndarray, ppsi: np.ndarray, sensed: np.ndarra
                         best_moves[k] = path_moves[k]
                     improved = True
                 break
+            if bounds_on and pflag[node] == 0 and ctr[C_VISITS] >= pair_after and (
+                    depth <= pair_depth or (best - depth <= exact_within
+                                            and _popcount(all_bits & ~sensed[node]) <= exact_left)):
+                pflag[node] = 1
+                ctr[C_PAIR_NODES] += 1
+                if depth <= pair_depth:  # pair_depth < 0: no pair bounds
+                    pb, pv = pair_bound(px[node], py[node], ppsi[node], sensed[node], sl, sr,
+                                        all_bits & ~sensed[node], h[node], best - depth, pair_budget,
+                                        work, iwork, ictr, tx, ty, dpsi, chord, ds, half_length,
+                                        half_width, eps, lookback, hcode, rho, width, hp, table, origin,
+                                        cell, cap)
+                else:
+                    pb, pv = subset_bound(px[node], py[node], ppsi[node], sensed[node], sl, sr,
+                                          all_bits & ~sensed[node], h[node], best - depth, exact_budget,
+                                          work, iwork, ictr, tx, ty, dpsi, chord, ds, half_length,
+                                          half_width, eps, lookback, hcode, rho, width, hp, table,
+                                          origin, cell, cap)
+                ctr[C_VISITS] += pv
+                ctr[C_PAIR_VISITS] += pv
+                if pb > h[node]:
+                    h[node] = pb
             if depth + h[node] >= best:
                 break
             if child[node] < 0:
@@ -132,6 +179,7 @@ def lrta_run(px: np.ndarray, py: np.ndarray, ppsi: np.ndarray, sensed: np.ndarra
                 for m in range(3):
                     c = 3 * b + m
                     child[c] = -1
+                    pflag[c] = 0
                     if not turn_allowed(m, sl, sr, lookback):
                         h[c] = INF
                         sensed[c] = 0
@@ -153,6 +201,12 @@ def lrta_run(px: np.ndarray, py: np.ndarray, ppsi: np.ndarray, sensed: np.ndarra
                 if held > ctr[C_PEAK]:
                     ctr[C_PEAK] = held
             first = child[node]
+            if bounds_on and ctr[C_VISITS] >= pair_after:
+                # pathmax downwards: a child needs at least one move less than its parent
+                hp1 = h[node] - 1
+                for m in range(3):
+                    if h[first + m] < hp1:
+                        h[first + m] = hp1
             fmin = INF
             arg = 0
             for m in range(3):
@@ -220,9 +274,11 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
             origin: float, cell: float, cap: int, visit_budget: int) -> int:
     """One IDA* iteration (depth-first with ``g + h <= bound``), resumable.
 
-    Stack level 0 must hold the root. Returns 1 when a goal was found (its moves are
-    ``smove[:ctr[I_FOUND]]``), 2 when the iteration ended without a goal (then ``ctr[I_NEXT]`` is the
-    smallest ``f`` above the bound that was pruned: no goal lies below it), 0 when the budget ran out.
+    The goal is a node that has sensed every target of ``all_bits`` (a subset of the targets when
+    bounding a pair; targets outside it are ignored). Stack level 0 must hold the root. Returns 1
+    when a goal was found (its moves are ``smove[:ctr[I_FOUND]]``), 2 when the iteration ended
+    without a goal (then ``ctr[I_NEXT]`` is the smallest ``f`` above the bound that was pruned: no
+    goal lies below it), 0 when the budget ran out.
     """
     stop_visits = ctr[I_VISITS] + visit_budget
     bound = ctr[I_BOUND]
@@ -239,7 +295,7 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
         if not turn_allowed(m, ssl[d], ssr[d], lookback):
             continue
         x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, dpsi, chord, ds)
-        sb = ssensed[d] | sensed_bits(x2, y2, p2, tx, ty, half_length, half_width, eps)
+        sb = ssensed[d] | (sensed_bits(x2, y2, p2, tx, ty, half_length, half_width, eps) & all_bits)
         ctr[I_CREATED] += 1
         g = d + 1
         if sb == all_bits:
@@ -276,3 +332,108 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
         snext[d] = 0
     ctr[I_DEPTH] = -1
     return 2
+
+
+@njit(cache=True)
+def subset_bound(x: float, y: float, psi: float, sensed: int, sl: int, sr: int, mask: int, lo: int,
+                 upper: int, budget: int, work: np.ndarray, iwork: np.ndarray, ictr: np.ndarray,
+                 tx: np.ndarray, ty: np.ndarray, dpsi: float, chord: float, ds: float,
+                 half_length: float, half_width: float, eps: float, lookback: int, hcode: int,
+                 rho: float, width: float, hp: np.ndarray, table: np.ndarray, origin: float,
+                 cell: float, cap: int) -> tuple[int, int]:
+    """Lower bound on the moves, from the node ``(x, y, psi, sensed, sl, sr)``, to sense every target of ``mask``.
+
+    IDA* (:func:`ida_run` with the goal "every target of ``mask`` sensed") starting at the bound
+    ``max(1, lo, h)``, deepened until a goal is found, the bound reaches ``upper`` or ``budget``
+    visits are spent. Returns ``(r, visits)`` with ``lo <= r <= max(lo, exact)`` (``r = exact`` when
+    ``lo <= exact < upper`` and the budget sufficed; ``r = upper`` when no branch shallower than
+    ``upper`` senses ``mask``), so ``max(lo, r)`` is a lower bound whenever ``lo`` is one.
+    """
+    s0 = sensed & mask
+    if s0 == mask:
+        return 0, 0
+    hv = h_moves(hcode, x, y, psi, mask & ~s0, tx, ty, ds, rho, width, hp, table, origin, cell, cap)
+    b = max(1, max(lo, hv))
+    for k in range(ictr.shape[0]):
+        ictr[k] = 0
+    while True:
+        if b >= upper:
+            return upper, int(ictr[I_VISITS])
+        ictr[I_BOUND] = b
+        ictr[I_DEPTH] = 0
+        ictr[I_NEXT] = INF
+        work[0, 0] = x
+        work[1, 0] = y
+        work[2, 0] = psi
+        iwork[0, 0] = s0
+        iwork[1, 0] = sl
+        iwork[2, 0] = sr
+        iwork[3, 0] = 0
+        code = ida_run(work[0], work[1], work[2], iwork[0], iwork[1], iwork[2], iwork[3], iwork[4],
+                       ictr, tx, ty, dpsi, chord, ds, half_length, half_width, eps, lookback, mask,
+                       hcode, rho, width, hp, table, origin, cell, cap, budget - ictr[I_VISITS])
+        if code != 2:  # a goal at this bound (no shallower one), or the budget ran out
+            return b, int(ictr[I_VISITS])
+        b = max(b + 1, int(ictr[I_NEXT]))
+
+
+@njit(cache=True)
+def pair_bound(x: float, y: float, psi: float, sensed: int, sl: int, sr: int, unsensed: int,
+               lo: int, upper: int, budget: int, work: np.ndarray, iwork: np.ndarray, ictr: np.ndarray,
+               tx: np.ndarray, ty: np.ndarray, dpsi: float, chord: float, ds: float,
+               half_length: float, half_width: float, eps: float, lookback: int, hcode: int,
+               rho: float, width: float, hp: np.ndarray, table: np.ndarray, origin: float,
+               cell: float, cap: int) -> tuple[int, int]:
+    """Exact-pair lower bound [moves] at a node: the most moves any pair of unsensed targets needs.
+
+    Returns ``max(lo, that)``, where ``lo`` is any lower bound on the node's remaining depth (its
+    current ``h``): every IDA* starts at the bound ``lo``, which skips the iterations below it.
+    With one or two targets left it is the exact remaining depth. Pairs are tried hardest first by
+    their heuristic (ties by index, ``i < j`` lexicographic); each IDA* starts at the bound reached
+    so far, so an easier pair only costs the proof that it is no harder. Stops at ``upper`` (the
+    node cannot beat the best path) and after ``budget`` IDA* visits in all (the bound reached so
+    far stays a lower bound). Returns ``(bound, visits)``.
+    """
+    n = tx.shape[0]
+    cnt = 0
+    for i in range(n):
+        if (unsensed >> i) & 1:
+            cnt += 1
+    if cnt == 0:
+        return 0, 0
+    if cnt <= 2:
+        return subset_bound(x, y, psi, sensed, sl, sr, unsensed, lo, upper, budget, work, iwork, ictr,
+                            tx, ty, dpsi, chord, ds, half_length, half_width, eps, lookback, hcode,
+                            rho, width, hp, table, origin, cell, cap)
+    npairs = cnt * (cnt - 1) // 2
+    masks = np.zeros(npairs, dtype=np.int64)
+    hs = np.zeros(npairs, dtype=np.int64)
+    k = 0
+    for i in range(n):
+        if (unsensed >> i) & 1:
+            for j in range(i + 1, n):
+                if (unsensed >> j) & 1:
+                    masks[k] = (1 << i) | (1 << j)
+                    hs[k] = h_moves(hcode, x, y, psi, masks[k], tx, ty, ds, rho, width, hp, table,
+                                    origin, cell, cap)
+                    k += 1
+    low = lo
+    visits = 0
+    done = np.zeros(npairs, dtype=np.bool_)
+    for _ in range(npairs):
+        arg = -1
+        for q in range(npairs):
+            if not done[q] and (arg < 0 or hs[q] > hs[arg]):
+                arg = q
+        done[arg] = True
+        if visits >= budget:
+            break
+        r, v = subset_bound(x, y, psi, sensed, sl, sr, masks[arg], low, upper, budget - visits, work,
+                            iwork, ictr, tx, ty, dpsi, chord, ds, half_length, half_width, eps,
+                            lookback, hcode, rho, width, hp, table, origin, cell, cap)
+        visits += v
+        if r > low:
+            low = r
+        if low >= upper:
+            break
+    return low, visits

@@ -38,6 +38,41 @@ DEFAULT_NI_TRIALS = 10_000
 CHUNK_VISITS = 200_000
 
 
+@dataclass(frozen=True)
+class PairBounds:
+    """When and how LRTA* raises node ``h`` values to bounds found by exact IDA* (see :func:`solve`).
+
+    Attributes
+    ----------
+    depth : int
+        Nodes at most this deep get the exact pair bound (-1: none).
+    after : int
+        Node visits made before the first bound (scenarios that converge before are searched
+        exactly as by the plain LRTA*).
+    budget : int
+        IDA* node visits allowed per pair-bounded node (all its pairs together).
+    exact_within : int
+        Deeper nodes at most this many moves above the best depth found get the exact remaining
+        depth of all their unsensed targets (0: none).
+    exact_budget : int
+        IDA* node visits allowed per such node.
+    exact_left : int
+        Only nodes with at most this many unsensed targets get the exact remaining depth (an
+        IDA* visit costs several LRTA* visits of wall time, and more with many targets).
+    """
+
+    depth: int = 3
+    after: int = 1_000_000
+    budget: int = 300_000
+    exact_within: int = 14
+    exact_budget: int = 100_000
+    exact_left: int = 3
+
+
+#: No bounds: the paper's plain LRTA* / NILRTA*.
+NO_PAIR_BOUNDS = PairBounds(depth=-1, exact_within=0)
+
+
 @dataclass
 class _Clock:
     limits: Limits
@@ -80,7 +115,8 @@ def _root_h(g: TreeGeometry, hd: HeuristicData, x: float, y: float, psi: float, 
 
 # --------------------------------------------------------------------------------------- LRTA*
 def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_moves: str,
-                   limits: Limits, clock: _Clock, ni_limit: int) -> tuple[str, int, str, dict]:
+                   limits: Limits, clock: _Clock, ni_limit: int,
+                   pairs: PairBounds = NO_PAIR_BOUNDS) -> tuple[str, int, str, dict]:
     best = len(best_moves)
     cap_slots = 3 * max(1024, min(limits.max_nodes // 3, 1 << 16))
     px = np.zeros(cap_slots)
@@ -89,6 +125,10 @@ def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_
     sensed = np.zeros(cap_slots, dtype=np.int64)
     h = np.zeros(cap_slots, dtype=np.int32)
     child = np.full(cap_slots, -1, dtype=np.int32)
+    pflag = np.zeros(cap_slots, dtype=np.int8)
+    work = np.zeros((3, best + 2))
+    iwork = np.zeros((5, best + 2), dtype=np.int64)
+    ictr = np.zeros(C.N_ICOUNTERS, dtype=np.int64)
     freelist = np.zeros(cap_slots // 3, dtype=np.int32)
     stack = np.zeros(cap_slots // 3, dtype=np.int32)
     ctr = np.zeros(C.N_COUNTERS, dtype=np.int64)
@@ -110,7 +150,9 @@ def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_
         code = C.lrta_run(  # type: ignore[call-arg]
             px, py, ppsi, sensed, h, child, freelist, stack, ctr, bm, path_nodes, path_moves,
                           *_gargs(g), *_hargs(hd), clock.chunk(int(ctr[C.C_VISITS])), ni_limit,
-                          limits.trials or 0)
+                          limits.trials or 0, pflag, pairs.depth, pairs.after, pairs.budget,
+                          pairs.exact_within, pairs.exact_budget, pairs.exact_left,
+                          work, iwork, ictr)
         if ctr[C.C_IMPROVED]:
             ctr[C.C_IMPROVED] = 0
             t_best = time.perf_counter() - clock.t0
@@ -133,6 +175,7 @@ def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_
             sensed = np.resize(sensed, size)
             h = np.resize(h, size)
             child = np.concatenate([child, np.full(size - n, -1, dtype=np.int32)])
+            pflag = np.resize(pflag, size)
             freelist = np.resize(freelist, size // 3)
             stack = np.resize(stack, size // 3)
         why = clock.exceeded(int(ctr[C.C_VISITS]), int(ctr[C.C_TRIALS]))
@@ -144,7 +187,8 @@ def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_
     lb = best if status == STATUS_CONVERGED else min(best, int(h[0]))
     stats = dict(node_visits=int(ctr[C.C_VISITS]), node_visits_to_best=int(ctr[C.C_V2B]),
                  trials=int(ctr[C.C_TRIALS]), nodes_created=int(ctr[C.C_CREATED]),
-                 peak_nodes=int(ctr[C.C_PEAK]), time_to_best_s=t_best)
+                 peak_nodes=int(ctr[C.C_PEAK]), time_to_best_s=t_best,
+                 pair_visits=int(ctr[C.C_PAIR_VISITS]), pair_nodes=int(ctr[C.C_PAIR_NODES]))
     return moves, lb, status, stats
 
 
@@ -227,7 +271,7 @@ def single_target_leg(scenario: Scenario, moves_prefix: list[int], target: int, 
 # ---------------------------------------------------------------------------------------- solve
 def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = None,
           heuristic: str | None = None, engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS,
-          initial_moves: str | None = None) -> SearchResult:
+          initial_moves: str | None = None, pair_bounds: bool | PairBounds = True) -> SearchResult:
     """Search the scenario's tree for the shortest branch that senses every target.
 
     Parameters
@@ -248,6 +292,20 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         NILRTA*'s non-improving trial count.
     initial_moves : str, optional
         A feasible branch to start from instead of the built-in initial path.
+    pair_bounds : bool or PairBounds
+        LRTA* / NILRTA* only, admissible heuristics only (ignored otherwise). When the search has
+        not converged after ``PairBounds.after`` node visits, each node a trial then reaches gets,
+        once, its ``h`` raised by an exact IDA* run from that node's pose, sensed set and look-back
+        counters, cut at the best depth found: at depth ``<= PairBounds.depth``, to the moves the
+        hardest pair of its unsensed targets needs (sensing every target needs at least sensing
+        that pair; with one or two left it is the exact remaining depth); deeper, within
+        ``PairBounds.exact_within`` moves of the best depth and with at most
+        ``PairBounds.exact_left`` targets left, to the exact remaining depth. Every
+        expanded node then also passes ``h - 1`` down to its children. All bounds stay lower
+        bounds, so convergence still proves optimality. The IDA* visits are moves from node to
+        node too and are **counted in** ``node_visits``. ``True`` uses the :class:`PairBounds`
+        defaults (scenarios that converge within ``after`` visits are searched exactly as
+        without); ``False`` runs the paper's plain LRTA*.
 
     Returns
     -------
@@ -309,12 +367,17 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
             lb = len(moves)
     else:
         ni = ni_trials if algorithm == "nilrta" else 0
+        pairs = NO_PAIR_BOUNDS
+        if heuristic in ADMISSIBLE and pair_bounds is not False:
+            pairs = pair_bounds if isinstance(pair_bounds, PairBounds) else PairBounds()
         if engine == "compiled":
-            moves, lb, status, extra = _lrta_compiled(scenario, g, hd, initial_moves, limits, clock, ni)
+            moves, lb, status, extra = _lrta_compiled(scenario, g, hd, initial_moves, limits, clock, ni,
+                                                      pairs)
         else:
             from lrta_mav.planner.reference import lrta_reference
 
-            moves, lb, status, extra = lrta_reference(scenario, g, hd, initial_moves, limits, clock, ni)
+            moves, lb, status, extra = lrta_reference(scenario, g, hd, initial_moves, limits, clock, ni,
+                                                      pairs)
     elapsed = time.perf_counter() - t0
     rp = replay_moves(scenario, moves)
     if not rp.all_sensed:  # a broken search must never hand out a path that misses a target

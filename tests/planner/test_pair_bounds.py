@@ -1,0 +1,118 @@
+"""Pair bounds in LRTA* (``solve(..., pair_bounds=...)``): admissible, exact, same in both engines.
+
+The pair bound of a node is checked against the exact remaining depth found by IDA* with the
+``reach`` heuristic (a different, plainly admissible bound); LRTA* with pair bounds switched on
+from the first visit must still converge to the exact ``k*``; and the compiled and plain-Python
+engines must agree visit for visit, with a budget small enough that IDA* runs are cut short.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lrta_mav.bench.scenarios import paper_scenario
+from lrta_mav.planner import Limits, solve
+from lrta_mav.planner import compiled as C
+from lrta_mav.planner.check import check_result
+from lrta_mav.planner.heuristics import prepare
+from lrta_mav.planner.reference import pair_bound_reference
+from lrta_mav.planner.result import STATUS_CONVERGED
+from lrta_mav.planner.search import PairBounds, _ida_compiled
+from lrta_mav.planner.tree import child_pose, geometry, next_since, sensed_bits, turn_allowed
+
+#: Pair bounds on from the first visit, so that small scenarios exercise them.
+EAGER = PairBounds(depth=3, after=0, budget=300_000)
+#: A budget so small that IDA* runs stop early (the bound reached so far is used).
+TIGHT = PairBounds(depth=4, after=0, budget=40, exact_within=20, exact_budget=30)
+#: Only the exact remaining-depth bounds near the best depth.
+NEAR = PairBounds(depth=-1, after=0, exact_within=12, exact_budget=5_000)
+
+
+def _node(scn, rng, depth):
+    g = geometry(scn)
+    x, y, psi = scn.start.x, scn.start.y, scn.start.heading
+    sl = sr = g.lookback
+    sensed = int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
+    for _ in range(depth):
+        m = int(rng.choice([m for m in range(3) if turn_allowed(m, sl, sr, g.lookback)]))
+        x, y, psi = child_pose(x, y, psi, m, g.dpsi, g.chord, g.ds)
+        sl, sr = next_since(m, sl, sr, g.lookback)
+        sensed |= int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
+    return x, y, psi, sensed, sl, sr
+
+
+def _pair_args(g, hd, upper):
+    work = np.zeros((3, upper + 2))
+    iwork = np.zeros((5, upper + 2), dtype=np.int64)
+    ictr = np.zeros(C.N_ICOUNTERS, dtype=np.int64)
+    return (work, iwork, ictr, g.tx, g.ty, g.dpsi, g.chord, g.ds, g.half_length, g.half_width, g.eps,
+            g.lookback, hd.code, hd.rho, hd.width, hd.hp, hd.table, hd.table_origin, hd.table_cell,
+            hd.table_cap)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_pair_bound_never_exceeds_exact_remaining_depth(seed):
+    scn = paper_scenario(900 + seed, 3, 0.4)
+    g = geometry(scn)
+    hd = prepare(scn)
+    rng = np.random.default_rng(seed)
+    checked = 0
+    for depth in (0, 2, 5, 9):
+        node = _node(scn, rng, depth)
+        if node[3] == g.all_bits:
+            continue
+        upper = 60
+        found, _, status, _ = _ida_compiled(g, prepare(scn, "reach"), node, upper, None, max_visits=3_000_000)
+        if status != STATUS_CONVERGED or found is None:
+            continue
+        exact = len(found)
+        x, y, psi, sensed, sl, sr = node
+        pb, _ = C.pair_bound(x, y, psi, sensed, sl, sr, g.all_bits & ~sensed, 0, upper, 10**9,
+                             *_pair_args(g, hd, upper))
+        assert pb <= exact
+        pr, _ = pair_bound_reference(g, hd, x, y, psi, sensed, sl, sr, g.all_bits & ~sensed, 0, upper, 10**9)
+        assert pr == pb
+        if bin(g.all_bits & ~sensed).count("1") <= 2:  # one or two targets left: the exact depth
+            assert pb == exact
+        checked += 1
+    assert checked >= 2
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_lrta_with_pair_bounds_converges_to_the_exact_depth(seed):
+    scn = paper_scenario(950 + seed, 3, 0.3)
+    exact = solve(scn, "astar", limits=Limits(time_s=30))
+    assert exact.converged
+    for pairs in (EAGER, TIGHT, NEAR):
+        r = solve(scn, "lrta", limits=Limits(time_s=30), pair_bounds=pairs)
+        check_result(r)
+        assert r.converged
+        assert r.steps == exact.steps
+
+
+@pytest.mark.parametrize("seed,n,step", [(s, n, st) for s in range(4) for n, st in ((3, 0.45), (3, 0.6))])
+@pytest.mark.parametrize("algorithm", ["lrta", "nilrta"])
+@pytest.mark.parametrize("pairs", [EAGER, TIGHT, NEAR], ids=["eager", "tight", "near"])
+def test_engines_agree_with_pair_bounds(seed, n, step, algorithm, pairs):
+    scn = paper_scenario(500 + seed, n, step)
+    lim = Limits(node_visits=200_000)
+    a = solve(scn, algorithm, limits=lim, ni_trials=200, pair_bounds=pairs)
+    b = solve(scn, algorithm, limits=lim, ni_trials=200, pair_bounds=pairs, engine="python")
+    check_result(a)
+    assert (a.moves, a.status, a.lower_bound_steps) == (b.moves, b.status, b.lower_bound_steps)
+    sa, sb = a.stats, b.stats
+    assert (sa.node_visits, sa.trials, sa.nodes_created, sa.node_visits_to_best, sa.peak_nodes) == (
+        sb.node_visits, sb.trials, sb.nodes_created, sb.node_visits_to_best, sb.peak_nodes)
+
+
+def test_pair_bounds_off_is_the_plain_lrta():
+    scn = paper_scenario(10007, 3, 0.2)
+    plain = solve(scn, "lrta", pair_bounds=False)
+    late = solve(scn, "lrta", pair_bounds=PairBounds(after=10**12))
+    assert (plain.moves, plain.stats.node_visits, plain.stats.trials) == (
+        late.moves, late.stats.node_visits, late.stats.trials)
+    for pairs in (EAGER, NEAR):
+        r = solve(scn, "lrta", pair_bounds=pairs)
+        assert r.converged and r.steps == plain.steps
+        assert r.stats.node_visits != plain.stats.node_visits  # the option does change the search
