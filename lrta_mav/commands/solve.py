@@ -28,6 +28,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="cap on tree nodes held in memory (default 20,000,000)")
     p.add_argument("--ni-trials", type=int, default=10_000, metavar="N",
                    help="NILRTA*: trials without improvement before stopping (default 10,000)")
+    p.add_argument("--no-pair-bounds", action="store_true",
+                   help="LRTA*/NILRTA*: the paper's plain LRTA*, without the exact IDA* bounds that start "
+                        "after 1,000,000 node visits")
     p.add_argument("--json", action="store_true", help="print one JSON object (PLANNER.md result format)")
     p.add_argument("--plot", metavar="FILE.png", help="draw the path, footprints and targets")
 
@@ -56,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     limits = Limits(time_s=args.time_limit, node_visits=args.node_limit, trials=args.trial_limit,
                     max_nodes=args.max_nodes)
     result = solve(scenario, args.algorithm, limits=limits, heuristic=args.heuristic, engine=args.engine,
-                   ni_trials=args.ni_trials)
+                   ni_trials=args.ni_trials, pair_bounds=not args.no_pair_bounds)
     if args.plot:
         from lrta_mav.planner.plot import plot_result
 
@@ -73,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"  moves          {result.moves}")
     order = ", ".join(f"T{i}@{result.first_sensed_depth[i]}" for i in result.order)
     print(f"  sensing order  {order}  (target@depth)")
-    print(f"  work           {s.node_visits:,} node visits ({s.node_visits_to_best:,} to best), "
+    bound = f", {s.bound_visits:,} of them in exact bounds" if s.bound_visits else ""
+    print(f"  work           {s.node_visits:,} node visits{bound} ({s.node_visits_to_best:,} to best), "
           f"{s.trials:,} trials, {s.nodes_created:,} nodes created, peak {s.peak_nodes:,} held")
     print(f"  time           {s.time_s:.3f} s ({s.time_to_best_s:.3f} s to best); heuristic "
           f"{result.heuristic}, engine {result.engine}")

@@ -66,6 +66,9 @@ class SearchStats:
         Wall time until the best path was found [s].
     initial_steps : int
         Length of the initial feasible path [moves].
+    bound_visits : int
+        Of ``node_visits``, those made by the exact IDA* runs that raise LRTA*'s bounds
+        (``pair_bounds``); 0 for the plain LRTA*.
     """
 
     node_visits: int = 0
@@ -76,6 +79,7 @@ class SearchStats:
     time_s: float = 0.0
     time_to_best_s: float = 0.0
     initial_steps: int = 0
+    bound_visits: int = 0
 
 
 @dataclass(frozen=True)
@@ -163,6 +167,7 @@ class SearchResult:
             "nodes_created": s.nodes_created,
             "peak_nodes": s.peak_nodes,
             "initial_steps": s.initial_steps,
+            "bound_visits": s.bound_visits,
             "time_s": s.time_s,
             "time_to_best_s": s.time_to_best_s,
             "poses": self.poses.tolist(),

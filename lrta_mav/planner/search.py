@@ -387,7 +387,8 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
                         node_visits_to_best=extra.get("node_visits_to_best", 0),
                         trials=extra.get("trials", 0), nodes_created=extra.get("nodes_created", 0),
                         peak_nodes=extra.get("peak_nodes", 0), time_s=elapsed,
-                        time_to_best_s=extra.get("time_to_best_s", 0.0), initial_steps=initial_steps)
+                        time_to_best_s=extra.get("time_to_best_s", 0.0), initial_steps=initial_steps,
+                        bound_visits=extra.get("pair_visits", 0))
     first = tuple(int(d) for d in rp.first_sensed_depth if d is not None)
     return SearchResult(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
                         moves=moves, poses=rp.poses, first_sensed_depth=first, order=rp.order,
