@@ -58,3 +58,10 @@ def test_bad_options_are_clear(scenario_file, capsys):
     assert "--time-limit" in capsys.readouterr().err
     assert main(["solve", str(scenario_file), "--heuristic", "magic"]) == 2
     assert main(["solve", str(scenario_file), "-a", "astar", "--heuristic", "paper"]) == 2
+
+
+def test_plain_lrta_switch_and_bound_visits(scenario_file, capsys):
+    assert main(["solve", str(scenario_file), "--no-pair-bounds", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["bound_visits"] == 0 and res["converged"]
+    assert res["bound_visits"] <= res["node_visits"]
