@@ -12,11 +12,13 @@ path known (a terminated branch, a dead end, or a culled node, as in the paper).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
-from lrta_mav.planner.heuristics import h_moves
-from lrta_mav.planner.tree import child_pose, next_since, sensed_bits, turn_allowed
+from lrta_mav.planner.heuristics import h_moves, h_moves_sc
+from lrta_mav.planner.tree import child_pose, next_since, sensed_bits_sc, turn_allowed
 
 INF = 1 << 30
 
@@ -188,12 +190,14 @@ def lrta_run(px: np.ndarray, py: np.ndarray, ppsi: np.ndarray, sensed: np.ndarra
                     px[c] = x2
                     py[c] = y2
                     ppsi[c] = p2
-                    sb = sensed[node] | sensed_bits(x2, y2, p2, tx, ty, half_length, half_width, eps)
+                    s2 = math.sin(p2)
+                    c2 = math.cos(p2)
+                    sb = sensed[node] | sensed_bits_sc(x2, y2, s2, c2, tx, ty, half_length, half_width, eps)
                     sensed[c] = sb
                     if sb == all_bits:
                         h[c] = 0
                     else:
-                        h[c] = h_moves(hcode, x2, y2, p2, all_bits & ~sb, tx, ty, ds, rho, width, hp,
+                        h[c] = h_moves_sc(hcode, x2, y2, s2, c2, all_bits & ~sb, tx, ty, ds, rho, width, hp,
                                        table, origin, cell, cap)
                     ctr[C_CREATED] += 1
                 child[node] = 3 * b
@@ -295,7 +299,9 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
         if not turn_allowed(m, ssl[d], ssr[d], lookback):
             continue
         x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, dpsi, chord, ds)
-        sb = ssensed[d] | (sensed_bits(x2, y2, p2, tx, ty, half_length, half_width, eps) & all_bits)
+        s2 = math.sin(p2)
+        c2 = math.cos(p2)
+        sb = ssensed[d] | (sensed_bits_sc(x2, y2, s2, c2, tx, ty, half_length, half_width, eps) & all_bits)
         ctr[I_CREATED] += 1
         g = d + 1
         if sb == all_bits:
@@ -314,7 +320,8 @@ def ida_run(sx: np.ndarray, sy: np.ndarray, spsi: np.ndarray, ssensed: np.ndarra
             if f < ctr[I_NEXT]:
                 ctr[I_NEXT] = f
             continue
-        hv = h_moves(hcode, x2, y2, p2, all_bits & ~sb, tx, ty, ds, rho, width, hp, table, origin, cell, cap)
+        hv = h_moves_sc(hcode, x2, y2, s2, c2, all_bits & ~sb, tx, ty, ds, rho, width, hp, table, origin, cell,
+                        cap)
         if g + hv > bound:
             if g + hv < ctr[I_NEXT]:
                 ctr[I_NEXT] = g + hv

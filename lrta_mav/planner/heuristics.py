@@ -203,6 +203,15 @@ def h_moves(code: int, x: float, y: float, psi: float, unsensed: int, tx: np.nda
             ds: float, rho: float, width: float, hp: np.ndarray, table: np.ndarray, origin: float,
             cell: float, cap: int) -> int:
     """Initial heuristic [moves] at pose ``(x, y, psi)`` with ``unsensed`` targets (bit mask) left."""
+    return h_moves_sc(code, x, y, math.sin(psi), math.cos(psi), unsensed, tx, ty, ds, rho, width, hp, table,
+                      origin, cell, cap)
+
+
+@njit(cache=True)
+def h_moves_sc(code: int, x: float, y: float, s: float, c: float, unsensed: int, tx: np.ndarray,
+               ty: np.ndarray, ds: float, rho: float, width: float, hp: np.ndarray, table: np.ndarray,
+               origin: float, cell: float, cap: int) -> int:
+    """:func:`h_moves` with the heading given by ``s = sin psi``, ``c = cos psi`` (shared with sensing)."""
     if unsensed == 0 or code == 0:
         return 0
     n = tx.shape[0]
@@ -234,8 +243,6 @@ def h_moves(code: int, x: float, y: float, psi: float, unsensed: int, tx: np.nda
     use_table = code == 5
     best_max = 0
     best_path = 1 << 30
-    s = math.sin(psi)
-    c = math.cos(psi)
     for i in range(n):
         if (unsensed >> i) & 1:
             f = _first_leg_sc(tx[i] - x, ty[i] - y, s, c, ds, rho, table, origin, cell, cap, use_table)

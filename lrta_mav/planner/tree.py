@@ -52,15 +52,13 @@ def child_pose(x: float, y: float, psi: float, move: int, dpsi: float, chord: fl
 
 
 @njit(cache=True)
-def sensed_bits(x: float, y: float, psi: float, tx: np.ndarray, ty: np.ndarray,
+def sensed_bits_sc(x: float, y: float, s: float, c: float, tx: np.ndarray, ty: np.ndarray,
                 half_length: float, half_width: float, eps: float) -> int:
-    """Bit mask of the targets inside the footprint at pose ``(x, y, psi)``.
+    """Bit mask of the targets inside the footprint at ``(x, y)``, heading given by ``s = sin psi``, ``c = cos psi``.
 
     A target is sensed when ``|along| <= length/2 + eps`` and ``|cross| <= width/2 + eps`` with
     ``along = dx sin psi + dy cos psi`` and ``cross = dx cos psi - dy sin psi``.
     """
-    s = math.sin(psi)
-    c = math.cos(psi)
     bits = 0
     hl = half_length + eps
     hw = half_width + eps
@@ -72,6 +70,13 @@ def sensed_bits(x: float, y: float, psi: float, tx: np.ndarray, ty: np.ndarray,
         if abs(along) <= hl and abs(cross) <= hw:
             bits |= 1 << i
     return bits
+
+
+@njit(cache=True)
+def sensed_bits(x: float, y: float, psi: float, tx: np.ndarray, ty: np.ndarray,
+                half_length: float, half_width: float, eps: float) -> int:
+    """Bit mask of the targets inside the footprint at pose ``(x, y, psi)`` (see :func:`sensed_bits_sc`)."""
+    return sensed_bits_sc(x, y, math.sin(psi), math.cos(psi), tx, ty, half_length, half_width, eps)
 
 
 @njit(cache=True)
