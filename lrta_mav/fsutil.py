@@ -40,3 +40,21 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
         except FileNotFoundError:
             pass
         raise
+
+
+def read_text(path: str | os.PathLike[str]) -> str:
+    """Read a UTF-8 text file for the user.
+
+    Raises
+    ------
+    InputError
+        Naming the file: it cannot be read (with the system's reason) or is not UTF-8 text.
+    """
+    from lrta_mav.errors import InputError
+
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"cannot read file: {exc.strerror or exc}", source=str(path)) from None
+    except UnicodeDecodeError:
+        raise InputError("not a UTF-8 text file", source=str(path)) from None

@@ -19,11 +19,10 @@ import json
 import math
 import os
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 from lrta_mav.errors import InputError
-from lrta_mav.fsutil import write_atomic
+from lrta_mav.fsutil import read_text, write_atomic
 from lrta_mav.items import MAV_FRAME_GLOBAL, MissionItem, renumber
 
 MAV_AUTOPILOT_ARDUPILOTMEGA = 3
@@ -184,10 +183,4 @@ def parse_plan(text: str, source: str = "<string>") -> tuple[MissionItem, ...]:
 
 def read_plan(path: str | os.PathLike[str]) -> tuple[MissionItem, ...]:
     """Read a ``.plan`` file (see :func:`parse_plan`); errors name the file and field."""
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror}", source=str(path)) from None
-    except UnicodeDecodeError:
-        raise InputError("not a UTF-8 text file", source=str(path)) from None
-    return parse_plan(text, source=str(path))
+    return parse_plan(read_text(path), source=str(path))

@@ -12,13 +12,12 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from lrta_mav.errors import InputError
-from lrta_mav.fsutil import write_atomic
+from lrta_mav.fsutil import read_text, write_atomic
 
 if TYPE_CHECKING:
     from lrta_mav.mission.pipeline import PlannedMission
@@ -226,12 +225,7 @@ def parse_summary(data: Any, source: str = "<summary>") -> MissionSummary:
 
 def read_summary(path: str | os.PathLike[str]) -> MissionSummary:
     """Read a summary file written by ``lrta-mav plan`` (see :func:`parse_summary`)."""
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror}", source=str(path)) from None
-    except UnicodeDecodeError:
-        raise InputError("not a UTF-8 text file", source=str(path)) from None
+    text = read_text(path)
     try:
         data = json.loads(text)
     except ValueError as exc:

@@ -11,10 +11,9 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable
-from pathlib import Path
 
 from lrta_mav.errors import InputError
-from lrta_mav.fsutil import write_atomic
+from lrta_mav.fsutil import read_text, write_atomic
 from lrta_mav.items import MissionItem
 
 HEADER = "QGC WPL 110"
@@ -89,11 +88,4 @@ def parse_wpl(text: str, source: str = "<string>") -> tuple[MissionItem, ...]:
 
 def read_wpl(path: str | os.PathLike[str]) -> tuple[MissionItem, ...]:
     """Read a QGC WPL 110 file; errors name the file and line."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror}", source=str(path)) from None
-    except UnicodeDecodeError:
-        raise InputError("not a text file", source=str(path)) from None
-    return parse_wpl(text, source=str(path))
+    return parse_wpl(read_text(path), source=str(path))

@@ -17,6 +17,7 @@ from typing import Any
 import yaml
 
 from lrta_mav.errors import InputError
+from lrta_mav.fsutil import read_text
 from lrta_mav.geo import MAX_LOCAL_RANGE_M, LocalFrame, check_lat_lon
 from lrta_mav.mission.schema import (
     ALGORITHMS,
@@ -320,12 +321,7 @@ def load_mission(path: str | os.PathLike[str]) -> Mission:
         The file cannot be read or parsed, or any field is bad.
     """
     src = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror}", source=src) from None
-    except UnicodeDecodeError:
-        raise InputError("not a UTF-8 text file", source=src) from None
+    text = read_text(path)
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:

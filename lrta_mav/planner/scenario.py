@@ -19,6 +19,7 @@ from typing import Any
 import yaml
 
 from lrta_mav.errors import InputError
+from lrta_mav.fsutil import read_text
 
 #: Paper default footprint [R_t]: 1.2 along the heading, 0.5 across.
 PAPER_FOOTPRINT_LENGTH = 1.2
@@ -228,12 +229,7 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         The file cannot be read or parsed, or a field is bad (see :func:`scenario_from_dict`).
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror}", source=str(path)) from None
-    except UnicodeDecodeError:
-        raise InputError("not a UTF-8 text file", source=str(path)) from None
+    text = read_text(p)
     try:
         if p.suffix.lower() == ".json":
             data = json.loads(text)
