@@ -8,7 +8,7 @@ For each recording (``flights/arc_*`` and ``calibration/{circ,turns,wind5}_*``) 
 read from its ``.waypoints``, the parameters ArduPlane reported (ROLL_LIMIT_DEG, WP_RADIUS,
 NAVL1_*, wind) from its ``.json``, and ArduPlane's measured per-arc metrics from
 ``arc_results.json`` / ``calibration/calib_results.json``. The model's track is measured with
-the same code (``lrta_mav.replay.arcs``). Prints one row per arc and a summary; with
+the same code (``lrta_mav.telemetry.arcs``). Prints one row per arc and a summary; with
 ``--markdown FILE`` it also replaces the table between the ``calibration-table`` markers in FILE.
 """
 

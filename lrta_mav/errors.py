@@ -8,6 +8,12 @@ from __future__ import annotations
 
 from typing import Any
 
+#: ``lrta-mav replay``: the log was read and scored, but the mission was not achieved (a target
+#: not seen inside the planned window, or a path waypoint not reached). Other commands' codes:
+#: 0 success, 1 other error, 2 bad input (:class:`InputError`), 3 planning failed
+#: (:class:`PlanningError`), 4-7 uplink (docs/MAVLINK_UPLOADER.md), 130 interrupted.
+EXIT_MISSION_NOT_ACHIEVED = 8
+
 
 class LrtaMavError(Exception):
     """Base of all errors the command line reports as one clear line."""

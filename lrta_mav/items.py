@@ -7,7 +7,10 @@ with ``round()`` (never truncation) when it builds ``MISSION_ITEM_INT``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
+
+from lrta_mav.errors import InputError
 
 # MAV_CMD ids used by the project
 MAV_CMD_NAV_WAYPOINT = 16
@@ -72,3 +75,47 @@ class MissionItem:
 def renumber(items: list[MissionItem] | tuple[MissionItem, ...]) -> tuple[MissionItem, ...]:
     """Return ``items`` with ``seq`` set to 0, 1, 2, ... in list order."""
     return tuple(it.with_seq(i) for i, it in enumerate(items))
+
+
+#: Navigation commands that carry a position (waypoint, loiters, RTL, land, take-off).
+_POSITIONED_NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_LOITER_UNLIM, 18, 19, MAV_CMD_NAV_RETURN_TO_LAUNCH, 21,
+                   MAV_CMD_NAV_TAKEOFF)
+#: Frames whose altitude is above mean sea level (GLOBAL and GLOBAL_INT).
+_GLOBAL_FRAMES = (MAV_FRAME_GLOBAL, 5)
+
+
+@dataclass(frozen=True)
+class Home:
+    """The launch point: latitude, longitude [deg] and altitude above mean sea level [m]."""
+
+    lat_deg: float
+    lon_deg: float
+    alt_amsl_m: float
+
+
+def mission_home(items: Sequence[MissionItem], source: str = "<mission>") -> Home:
+    """The home position of a mission.
+
+    ArduPilot missions keep home at seq 0 (a ``NAV_WAYPOINT`` in frame 0, altitude AMSL). When
+    that item is missing or zeroed (read back before home was set), the first item with a
+    position is used, with altitude 0.
+
+    Raises
+    ------
+    InputError
+        No item carries a position.
+    """
+    if items and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
+            and items[0].frame in _GLOBAL_FRAMES and (items[0].lat_deg or items[0].lon_deg):
+        it = items[0]
+        return Home(it.lat_deg, it.lon_deg, it.alt_m)
+    for it in items:
+        if it.command in _POSITIONED_NAV and (it.lat_deg or it.lon_deg):
+            return Home(it.lat_deg, it.lon_deg, 0.0)
+    raise InputError("mission has no item with a position, so no home can be set", source=source)
+
+
+def has_home_item(items: Sequence[MissionItem]) -> bool:
+    """True when seq 0 is ArduPilot's home item (so the mission starts at seq 1)."""
+    return bool(items) and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
+        and items[0].frame in _GLOBAL_FRAMES

@@ -98,8 +98,11 @@ def run(args: argparse.Namespace) -> int:
     if args.fly:
         from lrta_mav.mock.flight import flight_settings
 
-        cfg = flight_settings(settings, airspeed_m_s=args.airspeed, roll_limit_deg=args.roll_limit,
-                              navl1_period_s=args.navl1_period, wp_radius_m=args.wp_radius)
+        try:
+            cfg = flight_settings(settings, airspeed_m_s=args.airspeed, roll_limit_deg=args.roll_limit,
+                                  navl1_period_s=args.navl1_period, wp_radius_m=args.wp_radius)
+        except InputError as exc:
+            raise _as_option(exc) from None
     mission: tuple[MissionItem, ...] = ()
     if store:
         from lrta_mav.formats.wpl import read_wpl
@@ -117,9 +120,9 @@ def run(args: argparse.Namespace) -> int:
         try:
             flight = attach_flight(mock, speedup=args.speedup, record=args.record,
                                    wind_speed_m_s=args.wind_speed, wind_from_deg=args.wind_from, config=cfg)
-        except InputError:
+        except InputError as exc:
             mock.transport.close()
-            raise
+            raise _as_option(exc) from None
     where = f" (bound to {mock.address[0]}:{mock.address[1]})" if mock.address else ""
     print(f"mock {mock.personality.name} autopilot, system {args.sysid} component {args.compid}, "
           f"on {args.listen}{where}; faults: {', '.join(args.fault) or 'none'}; Ctrl-C to stop",
@@ -143,3 +146,18 @@ def run(args: argparse.Namespace) -> int:
         mock.transport.close()
         print(f"mock stopped; it held {len(mock.mission)} items", file=sys.stderr)
     return 0
+
+
+#: The flight library's parameter names -> this command's options (errors name the option).
+_OPTION_OF = {"airspeed_m_s": "--airspeed", "roll_limit_deg": "--roll-limit",
+              "navl1_period_s": "--navl1-period", "wp_radius_m": "--wp-radius", "speedup": "--speedup",
+              "wind_speed_m_s": "--wind-speed", "wind_from_deg": "--wind-from"}
+
+
+def _as_option(exc: Exception) -> Exception:
+    """The same error naming this command's option instead of the library's parameter."""
+    from lrta_mav.errors import InputError
+
+    if isinstance(exc, InputError) and exc.field in _OPTION_OF and exc.source is None:
+        return InputError(exc.message, field=_OPTION_OF[exc.field], value=exc.value)
+    return exc

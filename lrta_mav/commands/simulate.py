@@ -28,7 +28,7 @@ def _positive(name: str, value: float | None, allow_zero: bool = False) -> None:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("mission", help="mission YAML (planned first) or QGC .waypoints")
-    parser.add_argument("--out", required=True, metavar="FLIGHT.tlog", help="telemetry log to write")
+    parser.add_argument("-o", "--out", required=True, metavar="FLIGHT.tlog", help="telemetry log to write")
     parser.add_argument("--wind-speed", type=float, default=0.0, metavar="M_S", help="steady wind [m/s]")
     parser.add_argument("--wind-from", type=float, default=0.0, metavar="DEG",
                         help="direction the wind blows from, clockwise from North [deg]")
@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     if args.airspeed is not None:
         ac = replace(ac, airspeed_m_s=args.airspeed)
     if args.roll_limit is not None:
-        ac = replace(ac, roll_limit_deg=args.roll_limit)
+        g = replace(g, roll_limit_deg=args.roll_limit)
     if args.navl1_period is not None:
         g = replace(g, navl1_period_s=args.navl1_period)
     if args.wp_radius is not None:
@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     info = {"mission": args.mission, "kind": sm.kind, "out": args.out, "bytes": nbytes,
             "duration_s": round(log.duration_s, 1), "end": log.end_reason,
             "items_reached": len(reached), "samples": len(log.samples),
-            "airspeed_m_s": ac.airspeed_m_s, "roll_limit_deg": ac.roll_limit_deg,
+            "airspeed_m_s": ac.airspeed_m_s, "roll_limit_deg": g.roll_limit_deg,
             "navl1_period_s": g.navl1_period_s, "wp_radius_m": g.wp_radius_m,
             "wind": {"speed_m_s": args.wind_speed, "from_deg": args.wind_from % 360.0}}
     if args.json:
@@ -89,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"flew {args.mission} ({sm.kind}): {log.duration_s:.1f} s, {len(reached)} items reached, "
               f"ended by {log.end_reason}")
-        print(f"  airspeed {ac.airspeed_m_s:g} m/s, roll limit {ac.roll_limit_deg:g} deg, NAVL1_PERIOD "
+        print(f"  airspeed {ac.airspeed_m_s:g} m/s, roll limit {g.roll_limit_deg:g} deg, NAVL1_PERIOD "
               f"{g.navl1_period_s:g} s, WP_RADIUS {g.wp_radius_m:g} m, wind {args.wind_speed:g} m/s from "
               f"{args.wind_from % 360.0:g} deg")
         print(f"  wrote {args.out} ({nbytes} bytes, {len(log.samples)} samples at "

@@ -2,7 +2,8 @@
 
 Rule (derived in docs/MISSIONS.md from the ArduPlane 4.6 SITL arc-tracking calibration):
 
-- ``V = airspeed + wind`` (the largest ground speed), ``L1 = 0.3183 * NAVL1_DAMPING * NAVL1_PERIOD * V``.
+- ``V = airspeed + wind`` (the largest ground speed), ``L1 = NAVL1_DAMPING * NAVL1_PERIOD * V / pi``
+  (:func:`lrta_mav.guidance.l1_distance_m`).
 - With waypoints every 15 deg on a circle of commanded radius ``R`` the aircraft flies radius
   ``r`` with ``r (r - R) = L1^2 / 2`` (fit residual 1.5 m over 10 circles); ``r <= 1.1 R`` needs
   ``R >= sqrt(0.5 / 0.11) L1 = 2.13 L1`` (the *guidance floor*).
@@ -14,13 +15,11 @@ Rule (derived in docs/MISSIONS.md from the ArduPlane 4.6 SITL arc-tracking calib
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from lrta_mav.mission.schema import Guidance, Vehicle
+from lrta_mav import guidance as gd
+from lrta_mav.mission.schema import Guidance, Mission, Vehicle
 
-G_M_S2 = 9.80665
-#: ArduPlane's L1 distance per (damping * period * speed): L1 = 1/pi * damping * period * V.
-L1_FACTOR = 0.3183
 #: Model constant of r (r - R) = k L1^2, fitted k = 0.501 for 15 deg spacing.
 K_TRACK_15DEG = 0.5
 #: Relative radius error accepted: flown radius within 10 % of the commanded one.
@@ -31,9 +30,26 @@ GUIDANCE_FLOOR_FACTOR = math.sqrt(K_TRACK_15DEG / ((1.0 + RADIUS_TOLERANCE) * RA
 BANK_FLOOR_FACTOR = 1.5
 
 
+def mission_guidance(mission: Mission, base: gd.Guidance | None = None) -> gd.Guidance:
+    """The autopilot settings a mission file asks for, as the shared :class:`lrta_mav.guidance.Guidance`.
+
+    ``vehicle.airspeed_m_s`` -> ``AIRSPEED_CRUISE``, ``vehicle.bank_limit_deg`` -> ``ROLL_LIMIT_DEG``
+    (kept from ``base`` when the file gives ``min_turn_radius_m`` instead), ``guidance.NAVL1_PERIOD``,
+    ``NAVL1_DAMPING``, ``WP_RADIUS``; everything else from ``base`` (ArduPlane's defaults).
+    This is the one place that maps a mission file to autopilot settings.
+    """
+    g = base or gd.Guidance()
+    v, mg = mission.vehicle, mission.guidance
+    g = replace(g, airspeed_cruise_m_s=v.airspeed_m_s, navl1_period_s=mg.navl1_period_s,
+                navl1_damping=mg.navl1_damping, wp_radius_m=mg.wp_radius_m)
+    if v.bank_limit_deg is not None:
+        g = replace(g, roll_limit_deg=v.bank_limit_deg)
+    return g
+
+
 def l1_distance_m(guidance: Guidance, ground_speed_m_s: float) -> float:
-    """ArduPlane's L1 distance ``0.3183 * NAVL1_DAMPING * NAVL1_PERIOD * V`` [m]."""
-    return L1_FACTOR * guidance.navl1_damping * guidance.navl1_period_s * ground_speed_m_s
+    """ArduPlane's L1 distance for a mission file's guidance section [m] (:func:`lrta_mav.guidance.l1_distance_m`)."""
+    return gd.l1_distance_m(guidance.navl1_period_s, guidance.navl1_damping, ground_speed_m_s)
 
 
 def flown_radius_m(commanded_radius_m: float, l1_m: float, k: float = K_TRACK_15DEG) -> float:
@@ -106,7 +122,7 @@ def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
     guidance_floor = GUIDANCE_FLOOR_FACTOR * l1
     bank_radius: float | None
     if vehicle.bank_limit_deg is not None:
-        bank_radius = v * v / (G_M_S2 * math.tan(math.radians(vehicle.bank_limit_deg)))
+        bank_radius = gd.bank_limited_radius_m(v, vehicle.bank_limit_deg)
         airframe_floor = BANK_FLOOR_FACTOR * bank_radius
         airframe_why = (f"1.5 x the bank-limited radius V^2/(g tan {vehicle.bank_limit_deg:g} deg) = "
                         f"1.5 x {bank_radius:.1f} m")
@@ -121,8 +137,8 @@ def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
     radius = base * margin
     speed_txt = f"V = {vehicle.airspeed_m_s:g} m/s airspeed" + (
         f" + {vehicle.wind_m_s:g} m/s wind" if vehicle.wind_m_s else "")
-    l1_txt = (f"L1 = 0.3183 x NAVL1_DAMPING {guidance.navl1_damping:g} x NAVL1_PERIOD "
-              f"{guidance.navl1_period_s:g} x {v:g} m/s = {l1:.1f} m")
+    l1_txt = (f"L1 = NAVL1_DAMPING {guidance.navl1_damping:g} x NAVL1_PERIOD "
+              f"{guidance.navl1_period_s:g} s x {v:g} m/s / pi = {l1:.1f} m")
     if binding == "guidance":
         why = (f"ArduPlane's L1 guidance floor 2.13 L1 = {guidance_floor:.1f} m ({l1_txt}; {speed_txt}); "
                f"below it, arcs flown from 15-deg waypoints come out more than 10 % wider. "
@@ -133,7 +149,7 @@ def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
     reason = f"turn radius {radius:.1f} m = {base:.1f} m x (1 + margin {vehicle.turn_radius_margin:g}): {why}"
 
     suggestions: list[str] = []
-    coeff = GUIDANCE_FLOOR_FACTOR * L1_FACTOR * v  # guidance floor per (damping * period)
+    coeff = GUIDANCE_FLOOR_FACTOR * gd.L1_FACTOR * v  # guidance floor per (damping * period)
     if binding == "guidance":
         period = airframe_floor / (coeff * guidance.navl1_damping)
         untested = "; below the 7-20 s range the calibration flew" if period < 7.0 else ""
@@ -147,7 +163,7 @@ def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
                                f"floor of {max(floor, airframe_floor):.1f} m")
     else:
         if vehicle.bank_limit_deg is not None:
-            tan_needed = BANK_FLOOR_FACTOR * v * v / (G_M_S2 * max(guidance_floor, 1e-9))
+            tan_needed = BANK_FLOOR_FACTOR * v * v / (gd.GRAVITY_M_S2 * max(guidance_floor, 1e-9))
             bank_needed = math.degrees(math.atan(tan_needed))
             if bank_needed < 85.0:
                 suggestions.append(

@@ -62,11 +62,17 @@ class MockFlight:
         only on command. The mission held when this object is made does not count as new.
     record_path : path-like, optional
         Write the flight's telemetry here as a ``.tlog`` when the flight ends.
+    max_tick_model_s : float, optional
+        Most model time one tick advances [s] (default ``4 * tick_s * speedup``). When the
+        machine is slow and ticks come late, the flight runs slower in wall time instead of
+        sending a burst of telemetry that a link (UDP buffers) would drop: what the ground
+        station receives does not depend on the machine's load.
     """
 
     def __init__(self, mock: MockAutopilot, config: SimConfig | None = None, speedup: float = 1.0,
                  tick_s: float = 0.05, autostart_s: float | None = None,
-                 record_path: str | os.PathLike[str] | None = None) -> None:
+                 record_path: str | os.PathLike[str] | None = None,
+                 max_tick_model_s: float | None = None) -> None:
         if not speedup > 0:
             raise ValueError("speedup must be positive")
         if autostart_s is not None and not autostart_s >= 0:
@@ -74,6 +80,9 @@ class MockFlight:
         self.mock = mock
         self.config = config or SimConfig()
         self.speedup = speedup
+        self.max_tick_model_s = 4.0 * tick_s * speedup if max_tick_model_s is None else max_tick_model_s
+        if not self.max_tick_model_s > 0:
+            raise ValueError("max_tick_model_s must be positive")
         self._lock = threading.Lock()
         self._sim: Simulator | None = None
         self._enc: TelemetryEncoder | None = None
@@ -196,7 +205,7 @@ class MockFlight:
                 self._record(sim.t_s, [enc.heartbeat(), *msgs])
                 self._next_sample = sim.t_s + self._sample_every
             else:
-                target = sim.t_s + (now - self._last_wall) * self.speedup
+                target = sim.t_s + min((now - self._last_wall) * self.speedup, self.max_tick_model_s)
                 self._last_wall = now
                 msgs = []
                 while sim.t_s < target - 1e-9 and not sim.done:
@@ -235,8 +244,7 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
         ``guidance.NAVL1_PERIOD`` [s], ``NAVL1_DAMPING`` and ``WP_RADIUS`` [m] set the model, as
         ``lrta-mav simulate`` does for a YAML.
     airspeed_m_s, roll_limit_deg, navl1_period_s, wp_radius_m : float, optional
-        Explicit values [m/s, deg, s, m]; they override the file's (as ``simulate``'s
-        ``--airspeed --roll-limit --navl1-period --wp-radius``).
+        Explicit values [m/s, deg, s, m]; they override the file's.
     base : SimConfig, optional
         Everything else (ArduPlane's firmware defaults unless given).
 
@@ -248,16 +256,17 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
     ------
     InputError
         A bad mission file (naming the field), a mission file that is not YAML, or a value out
-        of range (naming the option).
+        of range (naming the parameter, e.g. ``airspeed_m_s``; commands translate it to their
+        option).
     """
     import math
     from dataclasses import replace
     from pathlib import Path
 
     from lrta_mav.errors import InputError
+    from lrta_mav.sim.missionfile import mission_config
 
     cfg = base or SimConfig()
-    ac, g = cfg.aircraft, cfg.guidance
     if mission_path is not None:
         p = str(mission_path)
         if Path(p).suffix.lower() not in (".yaml", ".yml"):
@@ -265,28 +274,24 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
                              value=Path(p).suffix)
         from lrta_mav.mission import load_mission
 
-        m = load_mission(p)
-        ac = replace(ac, airspeed_m_s=m.vehicle.airspeed_m_s)
-        if m.vehicle.bank_limit_deg is not None:
-            ac = replace(ac, roll_limit_deg=m.vehicle.bank_limit_deg)
-        g = replace(g, navl1_period_s=m.guidance.navl1_period_s, navl1_damping=m.guidance.navl1_damping,
-                    wp_radius_m=m.guidance.wp_radius_m)
-    checks = (("--airspeed", airspeed_m_s, 0.0, math.inf, False),
-              ("--roll-limit", roll_limit_deg, 0.0, 89.0, False),
-              ("--navl1-period", navl1_period_s, 0.0, math.inf, False),
-              ("--wp-radius", wp_radius_m, 0.0, math.inf, True))
+        cfg = mission_config(load_mission(p), cfg)
+    checks = (("airspeed_m_s", airspeed_m_s, 0.0, math.inf, False),
+              ("roll_limit_deg", roll_limit_deg, 0.0, 89.0, False),
+              ("navl1_period_s", navl1_period_s, 0.0, math.inf, False),
+              ("wp_radius_m", wp_radius_m, 0.0, math.inf, True))
     for name, v, lo, hi, zero_ok in checks:
         if v is None:
             continue
         if not math.isfinite(v) or v < lo or (v == lo and not zero_ok) or v >= hi:
             what = "must be >= 0" if zero_ok else "must be a positive number"
-            if name == "--roll-limit":
+            if name == "roll_limit_deg":
                 what = "must be above 0 and below 89 degrees"
             raise InputError(what, field=name, value=v)
+    ac, g = cfg.aircraft, cfg.guidance
     if airspeed_m_s is not None:
         ac = replace(ac, airspeed_m_s=airspeed_m_s)
     if roll_limit_deg is not None:
-        ac = replace(ac, roll_limit_deg=roll_limit_deg)
+        g = replace(g, roll_limit_deg=roll_limit_deg)
     if navl1_period_s is not None:
         g = replace(g, navl1_period_s=navl1_period_s)
     if wp_radius_m is not None:
@@ -297,7 +302,7 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
 def settings_text(cfg: SimConfig) -> str:
     """The flight settings in one line (units as ArduPlane's parameters)."""
     ac, g, w = cfg.aircraft, cfg.guidance, cfg.wind
-    return (f"airspeed {ac.airspeed_m_s:g} m/s, roll limit {ac.roll_limit_deg:g} deg, NAVL1_PERIOD "
+    return (f"airspeed {ac.airspeed_m_s:g} m/s, roll limit {g.roll_limit_deg:g} deg, NAVL1_PERIOD "
             f"{g.navl1_period_s:g} s, NAVL1_DAMPING {g.navl1_damping:g}, WP_RADIUS {g.wp_radius_m:g} m, "
             f"wind {w.speed_m_s:g} m/s from {w.from_deg:g} deg")
 
@@ -322,10 +327,10 @@ def attach_flight(mock: MockAutopilot, *, speedup: float = 1.0, record: str | No
     from lrta_mav.sim.config import Wind
 
     if not (math.isfinite(speedup) and speedup > 0):
-        raise InputError("must be a positive number", field="--speedup", value=speedup)
+        raise InputError("must be a positive number", field="speedup", value=speedup)
     if not (math.isfinite(wind_speed_m_s) and wind_speed_m_s >= 0):
-        raise InputError("must be >= 0", field="--wind-speed", value=wind_speed_m_s)
+        raise InputError("must be >= 0", field="wind_speed_m_s", value=wind_speed_m_s)
     if not math.isfinite(wind_from_deg):
-        raise InputError("must be a finite angle", field="--wind-from", value=wind_from_deg)
+        raise InputError("must be a finite angle", field="wind_from_deg", value=wind_from_deg)
     cfg = replace(config or SimConfig(), wind=Wind(wind_speed_m_s, wind_from_deg % 360.0))
     return MockFlight(mock, cfg, speedup=speedup, autostart_s=autostart_s, record_path=record)

@@ -5,7 +5,13 @@
   :func:`lrta_mav.planner.tree.sensed_bits`; a target is *seen* when it is inside at one sample
   at least. Its *margin* is the mission layer's (:func:`lrta_mav.mission.coverage.target_coverage`):
   how much the footprint could shrink on every side and still see it (negative: by how much it
-  was missed). Telemetry at 10 Hz and 23 m/s samples the track every ~2.3 m.
+  was missed). Telemetry at 10 Hz and 23 m/s samples the track every ~2.3 m. Targets are
+  scored inside the **planned window** (the cross-track window below: from reaching the start
+  waypoint to reaching the last path waypoint), so take-off, lead-in, exit, RTL or a loiter do
+  not count; a sighting outside the window is reported beside it (``seen_outside``, its margin).
+  Max roll is taken over the same window (the whole flight's beside it).
+- **Wind**: estimated from the log (:func:`lrta_mav.telemetry.resample.estimate_wind`).
+- **Achieved**: every target seen inside the window and every path waypoint reached.
 - **Cross-track**: measured only while the vehicle flies the planned path: from reaching its
   first waypoint (``start``) to reaching its last one (the last sensing node; the lead-in, the
   exit leg, RTL or a loiter are outside). At every sample the leg being flown is known from the
@@ -33,7 +39,8 @@ import numpy as np
 from lrta_mav.mission.coverage import target_coverage
 from lrta_mav.planner.tree import SENSE_EPS, sensed_bits
 from lrta_mav.replay.plan import PlanWaypoint, ReplayPlan
-from lrta_mav.replay.telemetry import Track
+from lrta_mav.telemetry.resample import WindEstimate, estimate_wind, local_track
+from lrta_mav.telemetry.tlog import Track
 
 #: A waypoint reported reached this far from the vehicle [m] suggests a log of another mission
 #: (ArduPlane accepted waypoints up to 87 m away in the recorded cut arcs, sitl_recordings/README.md).
@@ -42,7 +49,9 @@ MISMATCH_M = 250.0
 
 @dataclass(frozen=True)
 class TargetResult:
-    """One target: seen or not, when [s from the first sample], for how long [s], margin [m]."""
+    """One target, scored inside the planned window: seen or not, when [s from the first sample],
+    for how long [s], margin [m], closest approach [m]; and whether it was also (or only) in the
+    footprint outside the window (take-off, lead-in, exit, RTL, loiter), with that margin [m]."""
 
     name: str
     seen: bool
@@ -50,13 +59,18 @@ class TargetResult:
     time_inside_s: float
     margin_m: float | None
     closest_m: float
+    seen_outside: bool = False
+    margin_outside_m: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "seen": self.seen,
                 "first_seen_s": None if self.first_seen_s is None else round(self.first_seen_s, 2),
                 "time_inside_s": round(self.time_inside_s, 2),
                 "margin_m": None if self.margin_m is None else round(self.margin_m, 2),
-                "closest_m": round(self.closest_m, 2)}
+                "closest_m": round(self.closest_m, 2),
+                "outside_window": {"seen": self.seen_outside,
+                                   "margin_m": None if self.margin_outside_m is None
+                                   else round(self.margin_outside_m, 2)}}
 
 
 @dataclass(frozen=True)
@@ -141,6 +155,16 @@ class ReplayReport:
     warnings: tuple[str, ...] = field(default=())
     window: PathWindow = field(default=PathWindow("none"))
     plan_mismatch: bool = False
+    max_roll_whole_flight_deg: float = math.nan
+    wind: WindEstimate | None = None
+    planned_wind: tuple[float, float] | None = None
+
+    @property
+    def achieved(self) -> bool:
+        """Every target seen inside the planned window and every path waypoint reached."""
+        if self.targets and self.targets_seen < len(self.targets):
+            return False
+        return all(w.status == "reached" for w in self.waypoints if w.role not in ("lead_in", "exit"))
 
     @property
     def targets_seen(self) -> int:
@@ -163,6 +187,13 @@ class ReplayReport:
             "waypoints_skipped": sum(1 for w in self.waypoints if w.status == "skipped"),
             "waypoints_not_reached": sum(1 for w in self.waypoints if w.status == "not reached"),
             "max_roll_deg": r(self.max_roll_deg),
+            "max_roll_whole_flight_deg": r(self.max_roll_whole_flight_deg),
+            "wind": {"estimated": None if self.wind is None else {
+                         "speed_m_s": round(self.wind.speed_m_s, 2), "from_deg": round(self.wind.from_deg, 1),
+                         "method": self.wind.method, "samples": self.wind.samples},
+                     "planned": None if self.planned_wind is None else {
+                         "speed_m_s": self.planned_wind[0], "from_deg": self.planned_wind[1]}},
+            "achieved": self.achieved,
             "mission_current_backwards": self.mission_current_backwards,
             "plan_mismatch": self.plan_mismatch,
             "warnings": list(self.warnings),
@@ -289,7 +320,7 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
     Parameters
     ----------
     track : Track
-        Telemetry (from :func:`lrta_mav.replay.telemetry.read_tlog`).
+        Telemetry (from :func:`lrta_mav.telemetry.tlog.read_tlog`).
     plan : ReplayPlan
         The plan (from :func:`lrta_mav.replay.plan.load_plan`).
 
@@ -298,15 +329,18 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
     ReplayReport
     """
     warnings = list(track.warnings)
-    ex, ny = plan.frame.to_local(track.lat_deg, track.lon_deg)
-    x, y = np.asarray(ex, dtype=np.float64), np.asarray(ny, dtype=np.float64)
-    psi = track.heading_rad()
-    t_rel = track.boot_s - track.boot_s[0]
-    if np.any(np.diff(t_rel) < 0) or np.any(np.diff(t_rel) > 5.0):
-        t_rel = np.concatenate([[0.0], np.cumsum(np.clip(np.diff(track.t_s), 0.0, 5.0))])
+    lt = local_track(track, plan.frame)
+    x, y, psi, t_rel = lt.x_m, lt.y_m, lt.heading_rad, lt.t_s
     dt = np.diff(t_rel, append=t_rel[-1])
     if track.n_samples > 1:
         dt[-1] = float(np.median(np.diff(t_rel)))
+    # the planned window (from leaving the start waypoint to reaching the last path waypoint)
+    d, in_win, win = path_cross_track(track, plan, x, y, t_rel, warnings)
+    score = in_win.copy()
+    if not score.any():
+        score[:] = True
+        if plan.targets:
+            warnings.append("no planned window in the log: targets and roll scored over the whole log")
     # targets
     results: list[TargetResult] = []
     if plan.targets and plan.footprint_length_m and plan.footprint_width_m:
@@ -323,14 +357,23 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
             for j in range(len(plan.targets)):
                 inside[j, i] = bool((b >> j) & 1)
         poses = np.column_stack([x, y, psi])
+        outside = ~score
         for j, tgt in enumerate(plan.targets):
-            cov = target_coverage(poses, t_rel, (tgt.x_m, tgt.y_m), plan.footprint_length_m,
+            cov = target_coverage(poses[score], t_rel[score], (tgt.x_m, tgt.y_m), plan.footprint_length_m,
                                   plan.footprint_width_m, plan.turn_radius_m)
-            seen = bool(inside[j].any())
-            first = float(t_rel[int(np.argmax(inside[j]))]) if seen else None
-            results.append(TargetResult(tgt.name, seen, first, float(np.sum(dt[inside[j]])),
+            in_j = inside[j] & score
+            seen = bool(in_j.any())
+            first = float(t_rel[int(np.argmax(in_j))]) if seen else None
+            out_j = inside[j] & outside
+            out_margin = None
+            if outside.any():
+                out_margin = float(target_coverage(poses[outside], None, (tgt.x_m, tgt.y_m),
+                                                   plan.footprint_length_m, plan.footprint_width_m,
+                                                   plan.turn_radius_m).margin_m)
+            results.append(TargetResult(tgt.name, seen, first, float(np.sum(dt[in_j])),
                                         float(cov.margin_m),
-                                        float(np.min(np.hypot(x - tgt.x_m, y - tgt.y_m)))))
+                                        float(np.min(np.hypot(x[score] - tgt.x_m, y[score] - tgt.y_m))),
+                                        bool(out_j.any()), out_margin))
     # waypoints
     when = {seq: (k, t) for k, t, seq in reversed(track.reached)}
     reached_seqs = [s for _k, _t, s in track.reached]
@@ -354,7 +397,6 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
                         f"planned position (seq {', '.join(str(w.seq) for w in far[:5])}"
                         f"{', ...' if len(far) > 5 else ''}): is this log a flight of this plan?")
     # cross-track and length over the path window
-    d, in_win, win = path_cross_track(track, plan, x, y, t_rel, warnings)
     if d.size:
         rms, p95, mx = float(np.sqrt(np.mean(d * d))), float(np.percentile(d, 95)), float(np.max(d))
     else:
@@ -368,10 +410,17 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
             back += 1
     if back:
         warnings.append(f"MISSION_CURRENT went backwards {back} time(s)")
-    roll = float(np.degrees(np.max(np.abs(track.att_roll_rad)))) if track.att_roll_rad.size else math.nan
+    roll_all = float(np.degrees(np.max(np.abs(track.att_roll_rad)))) if track.att_roll_rad.size else math.nan
+    roll = roll_all
+    if track.att_roll_rad.size and in_win.any():
+        pos = np.flatnonzero(in_win)
+        k0, k1 = int(track.idx[pos[0]]), int(track.idx[pos[-1]])
+        sel = (track.att_idx >= k0) & (track.att_idx <= k1)
+        roll = float(np.degrees(np.max(np.abs(track.att_roll_rad[sel])))) if sel.any() else math.nan
     path = plan.path_waypoints
     planned = (float(path[-1].path_s_m) - float(path[0].path_s_m)  # type: ignore[arg-type]
                if len(path) >= 2 else plan.planned_length_m)
     return ReplayReport(plan.name, plan.kind, track.source, track.n_samples, float(t_rel[-1] - t_rel[0]),
                         tuple(results), tuple(wres), int(d.size), rms, p95, mx, flown,
-                        planned, roll, back, tuple(warnings), win, bool(far))
+                        planned, roll, back, tuple(warnings), win, bool(far), roll_all,
+                        estimate_wind(track, in_win if in_win.any() else None))

@@ -73,6 +73,8 @@ class ReplayPlan:
         Planned path as a polyline [m].
     waypoints : tuple of PlanWaypoint
         Planned path waypoints, in flight order.
+    wind : (speed_m_s, from_deg) or None
+        The wind the plan was made for (mission file ``wind:``), ``None`` when the plan does not say.
     planned_length_m : float
         Length of :attr:`path_xy_m` [m].
     """
@@ -86,6 +88,7 @@ class ReplayPlan:
     turn_radius_m: float
     path_xy_m: np.ndarray
     waypoints: tuple[PlanWaypoint, ...]
+    wind: tuple[float, float] | None = None
 
     @property
     def planned_length_m(self) -> float:
@@ -209,7 +212,7 @@ def _summary_waypoints(wps: Any, raw: dict[str, Any], line: np.ndarray, cum: np.
 
 def _from_waypoints(path: str) -> ReplayPlan:
     from lrta_mav.formats.wpl import read_wpl
-    from lrta_mav.sim.autopilot import has_home_item, mission_home
+    from lrta_mav.items import has_home_item, mission_home
 
     items = read_wpl(path)
     home = mission_home(items, path)

@@ -10,7 +10,7 @@ import numpy as np
 from lrta_mav.fsutil import write_atomic
 from lrta_mav.replay.analysis import PathWindow, ReplayReport
 from lrta_mav.replay.plan import ReplayPlan
-from lrta_mav.replay.telemetry import Track
+from lrta_mav.telemetry.tlog import Track
 
 
 def _f(v: float | None, fmt: str = "{:.1f}") -> str:
@@ -40,12 +40,15 @@ def format_report(rep: ReplayReport) -> str:
     for w in rep.warnings:
         out.append(f"  warning: {w}")
     if rep.targets:
-        out.append(f"targets: {rep.targets_seen} of {len(rep.targets)} seen")
+        out.append(f"targets: {rep.targets_seen} of {len(rep.targets)} seen inside the planned window "
+                   "(start waypoint to last path waypoint)")
         out.append(f"  {'target':<12} {'seen':<5} {'first seen s':>12} {'inside s':>9} {'margin m':>9} "
-                   f"{'closest m':>10}")
+                   f"{'closest m':>10}  outside the window")
         for t in rep.targets:
+            outside = ("seen, margin " + _f(t.margin_outside_m, "{:+.1f}") + " m" if t.seen_outside
+                       else "-" if t.margin_outside_m is None else "not seen")
             out.append(f"  {t.name:<12} {'yes' if t.seen else 'NO':<5} {_f(t.first_seen_s):>12} "
-                       f"{t.time_inside_s:>9.1f} {_f(t.margin_m, '{:+.1f}'):>9} {t.closest_m:>10.1f}")
+                       f"{t.time_inside_s:>9.1f} {_f(t.margin_m, '{:+.1f}'):>9} {t.closest_m:>10.1f}  {outside}")
     else:
         out.append("targets: none in this plan (a .waypoints file): track against the legs only")
     out.append(f"cross-track to the planned path ({rep.window_samples} samples): RMS {_f(rep.xtrack_rms_m)} m, "
@@ -65,8 +68,18 @@ def format_report(rep: ReplayReport) -> str:
     if n_n:
         line += f", not reached: {', '.join(str(w.seq) for w in n_n)}"
     out.append(line)
-    out.append(f"max roll {_f(rep.max_roll_deg)} deg; MISSION_CURRENT went backwards "
-               f"{rep.mission_current_backwards} time(s)")
+    out.append(f"max roll {_f(rep.max_roll_deg)} deg in the planned window ({_f(rep.max_roll_whole_flight_deg)} "
+               f"deg over the whole log); MISSION_CURRENT went backwards {rep.mission_current_backwards} time(s)")
+    we = rep.wind
+    est = ("not estimated (no WIND messages and no turn to fit)" if we is None else
+           f"{we.speed_m_s:.1f} m/s from {we.from_deg:.0f} deg ({we.method}, {we.samples} samples)")
+    planned = ("" if rep.planned_wind is None else
+               f"; planned {rep.planned_wind[0]:g} m/s from {rep.planned_wind[1]:g} deg")
+    out.append(f"wind: {est}{planned}")
+    if not rep.achieved:
+        out.append("MISSION NOT ACHIEVED: " + ("targets missed inside the planned window"
+                                                if rep.targets and rep.targets_seen < len(rep.targets)
+                                                else "path waypoints not reached"))
     return "\n".join(out)
 
 

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 from lrta_mav.errors import InputError
 from lrta_mav.geo import LocalFrame
+from lrta_mav.guidance import GRAVITY_M_S2
 from lrta_mav.items import (
     MAV_CMD_NAV_LOITER_UNLIM,
     MAV_CMD_NAV_RETURN_TO_LAUNCH,
@@ -39,8 +40,10 @@ from lrta_mav.items import (
     MAV_CMD_NAV_WAYPOINT,
     MAV_FRAME_GLOBAL,
     MissionItem,
+    has_home_item,
+    mission_home,
 )
-from lrta_mav.sim.config import GRAVITY_M_S2, SimConfig
+from lrta_mav.sim.config import SimConfig
 from lrta_mav.sim.l1 import L1Controller, past_finish_line, turn_distance
 
 MAV_CMD_NAV_LOITER_TURNS = 18
@@ -50,43 +53,6 @@ _LOITERS = (MAV_CMD_NAV_LOITER_UNLIM, MAV_CMD_NAV_LOITER_TURNS, MAV_CMD_NAV_LOIT
 _NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_CMD_NAV_LAND,
         *_LOITERS)
 _GLOBAL_FRAMES = (MAV_FRAME_GLOBAL, 5)  # GLOBAL and GLOBAL_INT: altitude above mean sea level
-
-
-@dataclass(frozen=True)
-class Home:
-    """The launch point: latitude, longitude [deg] and altitude above mean sea level [m]."""
-
-    lat_deg: float
-    lon_deg: float
-    alt_amsl_m: float
-
-
-def mission_home(items: Sequence[MissionItem], source: str = "<mission>") -> Home:
-    """The home position of a mission.
-
-    ArduPilot missions keep home at seq 0 (a ``NAV_WAYPOINT`` in frame 0, altitude AMSL). When
-    that item is missing or zeroed (read back before home was set), the first item with a
-    position is used, with altitude 0.
-
-    Raises
-    ------
-    InputError
-        No item carries a position.
-    """
-    if items and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
-            and items[0].frame in _GLOBAL_FRAMES and (items[0].lat_deg or items[0].lon_deg):
-        it = items[0]
-        return Home(it.lat_deg, it.lon_deg, it.alt_m)
-    for it in items:
-        if it.command in _NAV and (it.lat_deg or it.lon_deg):
-            return Home(it.lat_deg, it.lon_deg, 0.0)
-    raise InputError("mission has no item with a position, so no home can be set", source=source)
-
-
-def has_home_item(items: Sequence[MissionItem]) -> bool:
-    """True when seq 0 is ArduPilot's home item (so the mission starts at seq 1)."""
-    return bool(items) and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
-        and items[0].frame in _GLOBAL_FRAMES
 
 
 @dataclass(frozen=True)
@@ -200,7 +166,7 @@ class Simulator:
             raise InputError("mission has no navigation item (takeoff, waypoint, loiter, RTL) to fly",
                              source=source)
         g = self.config.guidance
-        self.l1 = L1Controller(g)
+        self.l1 = L1Controller(g, self.config.l1_gain)
         ac = self.config.aircraft
         self.t_s = 0.0
         self.n = 0.0
@@ -217,7 +183,7 @@ class Simulator:
         self.end_reason = ""
         self.events: list[Event] = []
         self._steps = 0
-        self._nav_every = max(1, round(1.0 / (g.nav_rate_hz * self.config.dt_s)))
+        self._nav_every = max(1, round(1.0 / (self.config.nav_rate_hz * self.config.dt_s)))
         self._wind = self.config.wind.velocity_ne()
         self._idx = -1
         self._prev = (0.0, 0.0)
@@ -430,7 +396,7 @@ class Simulator:
             if self.done:
                 return self.events[n_before:]
         self._steps += 1
-        lim = math.radians(ac.roll_limit_deg)
+        lim = math.radians(cfg.guidance.roll_limit_deg)
         roll_dem = max(-lim, min(lim, math.atan(self.lat_acc / GRAVITY_M_S2)))
         rate = (roll_dem - self.roll) / max(ac.roll_time_constant_s, dt)
         rmax = math.radians(ac.roll_rate_limit_deg_s)

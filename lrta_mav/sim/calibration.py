@@ -5,7 +5,7 @@ A *recording* is three files sharing a name: ``NAME.waypoints`` (the exact missi
 ``NAME.arcs.json`` (ArduPlane's measured per-arc metrics; in the shared recordings these sit in
 ``arc_results.json`` / ``calibration/calib_results.json``). :func:`compare_recording` flies the
 mission in the model with the same parameters and measures the model's track with the very
-same code (:func:`lrta_mav.replay.arcs.arc_metrics`).
+same code (:func:`lrta_mav.telemetry.arcs.arc_metrics`).
 """
 
 from __future__ import annotations
@@ -20,10 +20,10 @@ from typing import Any
 from lrta_mav.errors import InputError
 from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.geo import LocalFrame
-from lrta_mav.replay.arcs import ArcMetrics, ArcSpec, arc_metrics
 from lrta_mav.sim.config import SimConfig, Wind
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.track import track_from_flight
+from lrta_mav.telemetry.arcs import ArcMetrics, ArcSpec, arc_metrics
 
 #: True airspeed the model flies for ArduPlane's AIRSPEED_CRUISE 22 m/s (EAS) at the SITL site
 #: (CMAC, 584 m + 100 m): the mean ground speed measured in still air in the recordings.
@@ -46,16 +46,10 @@ def config_from_params(params: dict[str, float], airspeed_m_s: float = RECORDED_
         Other settings (roll dynamics, rates).
     """
     base = base or SimConfig()
-    ac, g = base.aircraft, base.guidance
-    ac = replace(ac, airspeed_m_s=airspeed_m_s,
-                 roll_limit_deg=params.get("ROLL_LIMIT_DEG", ac.roll_limit_deg),
-                 climb_rate_m_s=params.get("TECS_CLMB_MAX", ac.climb_rate_m_s),
-                 sink_rate_m_s=params.get("TECS_SINK_MAX", ac.sink_rate_m_s))
-    g = replace(g, wp_radius_m=params.get("WP_RADIUS", g.wp_radius_m),
-                navl1_period_s=params.get("NAVL1_PERIOD", g.navl1_period_s),
-                navl1_damping=params.get("NAVL1_DAMPING", g.navl1_damping),
-                navl1_xtrack_i=params.get("NAVL1_XTRACK_I", g.navl1_xtrack_i),
-                loiter_radius_m=params.get("WP_LOITER_RAD", g.loiter_radius_m))
+    ac = replace(base.aircraft, airspeed_m_s=airspeed_m_s,
+                 climb_rate_m_s=params.get("TECS_CLMB_MAX", base.aircraft.climb_rate_m_s),
+                 sink_rate_m_s=params.get("TECS_SINK_MAX", base.aircraft.sink_rate_m_s))
+    g = base.guidance.with_params({k: v for k, v in params.items() if k != "AIRSPEED_CRUISE"})
     wind = Wind(params.get("SIM_WIND_SPD", 0.0), params.get("SIM_WIND_DIR", 0.0))
     return replace(base, aircraft=ac, guidance=g, wind=wind)
 

@@ -1,17 +1,17 @@
 """Parameters of the flight model: the airframe, the autopilot's guidance settings and the wind.
 
 All values are plain frozen dataclasses (no module globals); names carry their units. The
-guidance names follow the ArduPlane parameters they stand for (``NAVL1_PERIOD`` ->
-:attr:`GuidanceParams.navl1_period_s`, ...), with ArduPlane's firmware defaults unless noted.
+autopilot's settings are the shared :class:`lrta_mav.guidance.Guidance` record (ArduPlane
+parameter names, firmware defaults); what only the model needs (the law gain, the navigation
+rate, the airframe's dynamics) is here.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
-#: Standard gravity [m/s^2] (the value ArduPilot uses).
-GRAVITY_M_S2 = 9.80665
+from lrta_mav.guidance import Guidance, bank_limited_radius_m
 
 
 @dataclass(frozen=True)
@@ -26,8 +26,6 @@ class AircraftParams:
     ----------
     airspeed_m_s : float
         True airspeed held in cruise [m/s].
-    roll_limit_deg : float
-        Bank-angle limit (``ROLL_LIMIT_DEG``) [deg].
     roll_rate_limit_deg_s : float
         Largest roll rate the airframe achieves [deg/s].
     roll_time_constant_s : float
@@ -48,59 +46,12 @@ class AircraftParams:
     """
 
     airspeed_m_s: float = 22.0
-    roll_limit_deg: float = 45.0
     roll_rate_limit_deg_s: float = 60.0
     roll_time_constant_s: float = 0.5
     climb_rate_m_s: float = 5.0
     sink_rate_m_s: float = 5.0
     turn_efficiency: float = 0.8
     turn_speed_gain: float = 0.15
-
-    def turn_radius_m(self) -> float:
-        """Bank-limited turn radius ``V^2 / (g tan(phi_max))`` in still air [m]."""
-        return self.airspeed_m_s ** 2 / (GRAVITY_M_S2 * math.tan(math.radians(self.roll_limit_deg)))
-
-
-@dataclass(frozen=True)
-class GuidanceParams:
-    """ArduPlane-like navigation settings.
-
-    Attributes
-    ----------
-    navl1_period_s : float
-        ``NAVL1_PERIOD`` [s] (firmware default 17).
-    navl1_damping : float
-        ``NAVL1_DAMPING`` [-].
-    navl1_xtrack_i : float
-        ``NAVL1_XTRACK_I`` cross-track integrator gain [1/s]; 0 disables it.
-    l1_gain : float or None
-        Gain ``K`` of the lateral law ``a = K V^2 / L1 sin(eta)``; ``None`` uses ArduPilot's
-        ``4 * NAVL1_DAMPING^2``.
-    wp_radius_m : float
-        ``WP_RADIUS`` [m]: default acceptance radius (scaled by the turn angle, see
-        :func:`lrta_mav.sim.l1.turn_distance`) for items whose param2 is 0.
-    loiter_radius_m : float
-        ``WP_LOITER_RAD`` [m]: RTL / loiter circle radius (positive: clockwise).
-    nav_rate_hz : float
-        Rate of the navigation update (L1 and waypoint checks) [Hz]; ArduPlane runs it at 10.
-    """
-
-    navl1_period_s: float = 17.0
-    navl1_damping: float = 0.75
-    navl1_xtrack_i: float = 0.02
-    l1_gain: float | None = None
-    wp_radius_m: float = 90.0
-    loiter_radius_m: float = 80.0
-    nav_rate_hz: float = 10.0
-
-    @property
-    def k_l1(self) -> float:
-        """The gain ``K`` actually used."""
-        return 4.0 * self.navl1_damping ** 2 if self.l1_gain is None else self.l1_gain
-
-    def l1_distance_m(self, ground_speed_m_s: float) -> float:
-        """``L1 = 0.3183 * NAVL1_DAMPING * NAVL1_PERIOD * V_ground`` [m]."""
-        return 0.3183099 * self.navl1_damping * self.navl1_period_s * ground_speed_m_s
 
 
 @dataclass(frozen=True)
@@ -130,7 +81,17 @@ class SimConfig:
 
     Attributes
     ----------
-    aircraft, guidance, wind : see the classes.
+    aircraft : AircraftParams
+        The airframe.
+    guidance : Guidance
+        The autopilot's settings (NAVL1_*, WP_RADIUS, WP_LOITER_RAD, ROLL_LIMIT_DEG, ...).
+    wind : Wind
+        Steady wind.
+    l1_gain : float or None
+        Gain ``K`` of the lateral law ``a = K V^2 / L1 sin(eta)``; ``None`` uses ArduPilot's
+        ``4 * NAVL1_DAMPING^2``.
+    nav_rate_hz : float
+        Rate of the navigation update (L1 and waypoint checks) [Hz]; ArduPlane runs it at 10.
     dt_s : float
         Integration step [s].
     telemetry_rate_hz : float
@@ -146,11 +107,26 @@ class SimConfig:
     """
 
     aircraft: AircraftParams = field(default_factory=AircraftParams)
-    guidance: GuidanceParams = field(default_factory=GuidanceParams)
+    guidance: Guidance = field(default_factory=Guidance)
     wind: Wind = field(default_factory=Wind)
+    l1_gain: float | None = None
+    nav_rate_hz: float = 10.0
     dt_s: float = 0.02
     telemetry_rate_hz: float = 10.0
     max_time_s: float = 7200.0
     rtl_laps: float = 1.0
     start_heading_deg: float | None = None
     start_epoch_s: float = 1_767_225_600.0
+
+    def turn_radius_m(self) -> float:
+        """Bank-limited turn radius at the model's airspeed in still air [m]."""
+        return bank_limited_radius_m(self.aircraft.airspeed_m_s, self.guidance.roll_limit_deg)
+
+    def with_guidance(self, guidance: Guidance, airspeed_m_s: float | None = None) -> SimConfig:
+        """A copy flying with ``guidance`` at ``airspeed_m_s`` (default: its ``AIRSPEED_CRUISE``) [m/s].
+
+        The one mapping from the autopilot's settings to the model (used by ``simulate``, the
+        mock's ``--fly`` and the flight-model checks of the mission layer).
+        """
+        v = guidance.airspeed_cruise_m_s if airspeed_m_s is None else airspeed_m_s
+        return replace(self, guidance=guidance, aircraft=replace(self.aircraft, airspeed_m_s=v))

@@ -2,7 +2,7 @@
 
 Written from the published control law (Park, Deyst & How 2004, as ArduPilot implements it):
 along a leg from ``A`` to ``B`` the lateral acceleration demand is
-``a = K * V^2 / L1 * sin(Nu)`` with ``L1 = 0.3183 * damping * period * V_ground``,
+``a = K * V^2 / L1 * sin(Nu)`` with ``L1 = damping * period * V_ground / pi``,
 ``Nu = Nu1 + Nu2``, ``Nu2`` the angle of the ground velocity to the leg and
 ``sin(Nu1) = crosstrack / L1`` (limited to +-45 deg capture), plus ArduPilot's small
 cross-track integrator. Behind ``A`` (more than L1 away and more than 135 deg off the leg) it
@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from lrta_mav.sim.config import GuidanceParams
+from lrta_mav.guidance import Guidance
 
 Vec = tuple[float, float]
 
@@ -59,15 +59,23 @@ class L1Controller:
 
     Parameters
     ----------
-    params : GuidanceParams
-        Period, damping, integrator gain and law gain.
+    params : Guidance
+        Period, damping, integrator gain (ArduPlane's settings).
+    k_l1 : float or None
+        Gain ``K`` of the law; ``None`` = ArduPilot's ``4 * NAVL1_DAMPING^2``.
     """
 
-    params: GuidanceParams
+    params: Guidance
+    k_l1: float | None = None
     l1_dist_m: float = 0.0
     crosstrack_m: float = 0.0
     _xtrack_i: float = 0.0
     _last_nu: float = 0.0
+
+    @property
+    def gain(self) -> float:
+        """The law gain ``K`` in use."""
+        return 4.0 * self.params.navl1_damping ** 2 if self.k_l1 is None else self.k_l1
 
     def reset(self) -> None:
         """Forget the integrator (ArduPilot does so when the gain changes)."""
@@ -143,7 +151,7 @@ class L1Controller:
         nu = self._prevent_indecision(nu, target, yaw_rad)
         self._last_nu = nu
         nu = _clamp(nu, -math.pi / 2, math.pi / 2)
-        return p.k_l1 * gs * gs / l1 * math.sin(nu)
+        return self.gain * gs * gs / l1 * math.sin(nu)
 
     def loiter(self, centre: Vec, radius_m: float, direction: int, pos: Vec, vel: Vec,
                yaw_rad: float) -> float:
@@ -178,7 +186,7 @@ class L1Controller:
         nu = self._prevent_indecision(nu, math.atan2(-u[1], -u[0]), yaw_rad)
         self._last_nu = nu
         nu = _clamp(nu, -math.pi / 2, math.pi / 2)
-        acc_cap = p.k_l1 * gs * gs / l1 * math.sin(nu)
+        acc_cap = self.gain * gs * gs / l1 * math.sin(nu)
         xv_circ = -lv_cap
         xe_circ = d - radius_m
         self.crosstrack_m = xe_circ

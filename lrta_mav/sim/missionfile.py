@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from lrta_mav.errors import InputError
 from lrta_mav.items import MissionItem
-from lrta_mav.sim.config import AircraftParams, GuidanceParams, SimConfig
+from lrta_mav.mission.schema import Mission
+from lrta_mav.mission.turnradius import mission_guidance
+from lrta_mav.sim.config import SimConfig
 
 
 @dataclass(frozen=True)
@@ -28,6 +30,13 @@ class SimMission:
     items: tuple[MissionItem, ...]
     config: SimConfig
     kind: str
+
+
+def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig:
+    """The model configuration for a mission file: its autopilot settings
+    (:func:`lrta_mav.mission.turnradius.mission_guidance`) on top of ``base``."""
+    base = base or SimConfig()
+    return base.with_guidance(mission_guidance(mission, base.guidance))
 
 
 def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None) -> SimMission:
@@ -51,13 +60,7 @@ def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None
         from lrta_mav.mission import plan_mission_file
 
         pm = plan_mission_file(p)
-        v, g = pm.mission.vehicle, pm.mission.guidance
-        ac: AircraftParams = replace(base.aircraft, airspeed_m_s=v.airspeed_m_s)
-        if v.bank_limit_deg is not None:
-            ac = replace(ac, roll_limit_deg=v.bank_limit_deg)
-        gp: GuidanceParams = replace(base.guidance, navl1_period_s=g.navl1_period_s,
-                                     navl1_damping=g.navl1_damping, wp_radius_m=g.wp_radius_m)
-        return SimMission(tuple(pm.items), replace(base, aircraft=ac, guidance=gp), "mission")
+        return SimMission(tuple(pm.items), mission_config(pm.mission, base), "mission")
     from lrta_mav.formats.wpl import read_wpl
 
     try:

@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from lrta_mav.items import MissionItem
-from lrta_mav.sim.autopilot import Event, Home, Simulator, State
+from lrta_mav.items import Home, MissionItem
+from lrta_mav.sim.autopilot import Event, Simulator, State
 from lrta_mav.sim.config import SimConfig
 
 

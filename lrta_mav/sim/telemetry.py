@@ -20,7 +20,8 @@ import numpy as np
 
 from lrta_mav.fsutil import write_atomic
 from lrta_mav.geo import LocalFrame
-from lrta_mav.sim.autopilot import Event, Home, State
+from lrta_mav.items import Home
+from lrta_mav.sim.autopilot import Event, State
 from lrta_mav.sim.run import FlightLog
 
 #: ArduPlane custom mode number of AUTO.

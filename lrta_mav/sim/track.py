@@ -1,6 +1,6 @@
-"""A simulated flight as a replay :class:`~lrta_mav.replay.telemetry.Track`, without a file.
+"""A simulated flight as a replay :class:`~lrta_mav.telemetry.tlog.Track`, without a file.
 
-The result is what :func:`lrta_mav.replay.telemetry.read_tlog` returns for the ``.tlog`` that
+The result is what :func:`lrta_mav.telemetry.tlog.read_tlog` returns for the ``.tlog`` that
 :func:`lrta_mav.sim.telemetry.write_tlog` writes (same ordering of events and samples, position
 rounded to 1e-7 deg only in the file), so analyses can skip the disk in benchmarks.
 """
@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from lrta_mav.geo import LocalFrame
-from lrta_mav.replay.telemetry import Track
 from lrta_mav.sim.run import FlightLog
+from lrta_mav.telemetry.tlog import Track
 
 
 def track_from_flight(log: FlightLog, source: str = "<simulated>") -> Track:

@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
+from lrta_mav.guidance import GRAVITY_M_S2 as G_M_S2
 from lrta_mav.mission.schema import Guidance, Vehicle
 from lrta_mav.mission.turnradius import (
     BANK_FLOOR_FACTOR,
-    G_M_S2,
     GUIDANCE_FLOOR_FACTOR,
     flown_radius_m,
     l1_distance_m,
@@ -64,7 +64,7 @@ def test_floors_separate_passed_from_failed_circles(spacing: str) -> None:
 def test_guidance_floor_binds_at_sitl_defaults() -> None:
     t = planning_turn_radius(Vehicle(22.0, 45.0, None, 0.1), Guidance(15.0, 0.75, 50.0))
     assert t.binding == "guidance"
-    assert t.l1_m == pytest.approx(0.3183 * 0.75 * 15 * 22)
+    assert t.l1_m == pytest.approx(0.75 * 15 * 22 / math.pi)
     assert t.guidance_floor_m == pytest.approx(2.132 * t.l1_m, rel=1e-3)
     assert t.radius_m == pytest.approx(1.1 * t.guidance_floor_m)
     assert t.bank_radius_m == pytest.approx(22.0 ** 2 / 9.80665)
@@ -85,4 +85,4 @@ def test_min_turn_radius_and_wind() -> None:
     assert calm.binding == "airframe" and calm.radius_m == 300.0
     windy = planning_turn_radius(Vehicle(20.0, 45.0, None, 0.0, wind_m_s=8.0), Guidance(15.0, 0.75, 50.0))
     assert windy.ground_speed_m_s == 28.0
-    assert windy.l1_m == pytest.approx(0.3183 * 0.75 * 15 * 28.0)
+    assert windy.l1_m == pytest.approx(0.75 * 15 * 28.0 / math.pi)

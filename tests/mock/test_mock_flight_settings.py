@@ -16,11 +16,11 @@ from lrta_mav.errors import InputError
 from lrta_mav.mission import load_mission, plan_mission_file
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import attach_flight, flight_settings
-from lrta_mav.replay.telemetry import read_tlog
 from lrta_mav.sim.config import SimConfig
 from lrta_mav.sim.missionfile import load_sim_mission
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.telemetry import write_tlog
+from lrta_mav.telemetry.tlog import read_tlog
 from lrta_mav.uplink import upload_mission
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -33,7 +33,7 @@ def test_settings_come_from_the_mission_file(path: Path) -> None:
     m = load_mission(path)
     cfg = flight_settings(path)
     assert cfg.aircraft.airspeed_m_s == m.vehicle.airspeed_m_s
-    assert cfg.aircraft.roll_limit_deg == m.vehicle.bank_limit_deg
+    assert cfg.guidance.roll_limit_deg == m.vehicle.bank_limit_deg
     assert cfg.guidance.navl1_period_s == m.guidance.navl1_period_s
     assert cfg.guidance.navl1_damping == m.guidance.navl1_damping
     assert cfg.guidance.wp_radius_m == m.guidance.wp_radius_m
@@ -49,7 +49,7 @@ def test_explicit_values_override_the_file_and_the_defaults() -> None:
     assert (cfg.aircraft.airspeed_m_s, cfg.guidance.navl1_period_s) == (25.0, 12.0)
     assert cfg.guidance.wp_radius_m == m.guidance.wp_radius_m  # not overridden: from the file
     d = flight_settings(roll_limit_deg=30.0, wp_radius_m=0.0)
-    assert (d.aircraft.roll_limit_deg, d.guidance.wp_radius_m) == (30.0, 0.0)
+    assert (d.guidance.roll_limit_deg, d.guidance.wp_radius_m) == (30.0, 0.0)
     assert d.guidance.navl1_period_s == SimConfig().guidance.navl1_period_s
 
 
@@ -57,9 +57,16 @@ def test_explicit_values_override_the_file_and_the_defaults() -> None:
                                         ({"roll_limit_deg": 89.0}, "--roll-limit"),
                                         ({"navl1_period_s": float("nan")}, "--navl1-period"),
                                         ({"wp_radius_m": -1.0}, "--wp-radius")])
-def test_bad_values_name_the_option(kw: dict[str, float], option: str) -> None:
-    with pytest.raises(InputError, match=option):
+def test_bad_values_name_the_parameter_and_the_command_names_the_option(kw: dict[str, float],
+                                                                        option: str) -> None:
+    # the library names its own parameter, never a command-line option (issue 11) ...
+    with pytest.raises(InputError) as ei:
         flight_settings(**kw)  # type: ignore[arg-type]
+    assert next(iter(kw)) in str(ei.value) and "--" not in str(ei.value)
+    # ... and the command translates it to its option
+    from lrta_mav.commands.mock_autopilot import _as_option
+
+    assert option in str(_as_option(ei.value))
 
 
 def test_bad_mission_file_names_file_and_field(tmp_path: Path) -> None:

@@ -8,9 +8,9 @@ import pytest
 
 from lrta_mav.geo import LocalFrame
 from lrta_mav.replay.analysis import replay
-from lrta_mav.replay.arcs import ArcSpec, arc_metrics
 from lrta_mav.replay.plan import load_plan
-from lrta_mav.replay.telemetry import read_tlog
+from lrta_mav.telemetry.arcs import ArcSpec, arc_metrics
+from lrta_mav.telemetry.tlog import read_tlog
 from tests.sim.helpers import FIXTURES
 
 

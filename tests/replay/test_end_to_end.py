@@ -17,8 +17,8 @@ from lrta_mav.mock.flight import MAV_CMD_MISSION_START, MockFlight
 from lrta_mav.replay.analysis import replay
 from lrta_mav.replay.plan import load_plan
 from lrta_mav.replay.record import record_tlog
-from lrta_mav.replay.telemetry import read_tlog
 from lrta_mav.sim.missionfile import load_sim_mission
+from lrta_mav.telemetry.tlog import read_tlog
 from lrta_mav.uplink import upload_mission
 from lrta_mav.uplink.link import open_connection
 
@@ -43,10 +43,10 @@ def test_plan_upload_fly_record_replay_sees_every_target(tmp_path: Path) -> None
         assert len(mock.mission) == len(pm.items)
         conn.mav.command_long_send(1, 1, MAV_CMD_MISSION_START, 0, 0, 0, 0, 0, 0, 0, 0)
         out = tmp_path / "flight.tlog"
-        n = record_tlog(conn, out, timeout_s=40.0,
+        n = record_tlog(conn, out, timeout_s=180.0,
                         until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == rtl_seq)
         assert n > 1000
-        assert flight.finished.wait(timeout=30.0)  # the RTL circle round home
+        assert flight.finished.wait(timeout=120.0)  # the RTL circle round home
     finally:
         if conn is not None:
             conn.close()
@@ -75,7 +75,7 @@ def test_autostart_flies_a_newly_uploaded_mission(tmp_path: Path) -> None:
         assert mock.address is not None
         assert not flight.flying  # nothing new stored yet
         upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", pm.items)
-        assert flight.finished.wait(timeout=30.0)
+        assert flight.finished.wait(timeout=120.0)
     finally:
         mock.stop()
     rep = replay(read_tlog(vehicle_log), load_plan(MISSION))
@@ -113,17 +113,44 @@ def test_speedup_must_be_positive(speedup: float) -> None:
         mock.transport.close()
 
 
-def test_cli_fly_options_are_checked() -> None:
+def test_fly_options_are_checked() -> None:
     from lrta_mav.errors import InputError
     from lrta_mav.mock.flight import attach_flight
 
     mock = MockAutopilot("udpin:127.0.0.1:0")
     try:
-        with pytest.raises(InputError, match="--speedup"):
+        with pytest.raises(InputError, match="'speedup'"):
             attach_flight(mock, speedup=0.0)
-        with pytest.raises(InputError, match="--wind-speed"):
+        with pytest.raises(InputError, match="'wind_speed_m_s'"):
             attach_flight(mock, wind_speed_m_s=-1.0)
         f = attach_flight(mock, speedup=5.0, wind_speed_m_s=5.0, wind_from_deg=450.0)
         assert f.config.wind.from_deg == 90.0 and f.autostart_s == 2.0
+    finally:
+        mock.transport.close()
+
+
+def test_a_late_tick_does_not_burst_telemetry() -> None:
+    """Ticks driven by a simulated clock: a stall of 10 s advances the model by at most the cap,
+    so a loaded machine slows the flight instead of flooding the link (issue 11: flight tests on
+    an injectable clock, results independent of load)."""
+    pm = plan_mission_file(MISSION)
+    mock = MockAutopilot("udpin:127.0.0.1:0", mission=pm.items)
+    sent: list[object] = []
+    mock.send = sent.append  # type: ignore[method-assign]
+    try:
+        flight = MockFlight(mock, load_sim_mission(MISSION).config, speedup=25.0, tick_s=0.05)
+        flight.fly()
+        flight._tick(mock, 100.0)  # first tick: the start
+        sim = flight.simulator
+        assert sim is not None
+        t0, n0 = sim.t_s, len(sent)
+        flight._tick(mock, 110.0)  # 10 s late: 250 s of model time at 25x, capped
+        assert sim.t_s - t0 <= flight.max_tick_model_s + 0.05
+        assert flight.max_tick_model_s == pytest.approx(4 * 0.05 * 25.0)
+        per_tick = len(sent) - n0
+        for k in range(1, 11):  # on time again: the same bounded step each tick
+            flight._tick(mock, 110.0 + 0.05 * k)
+        assert per_tick < 400  # 5 s of 10 Hz telemetry; uncapped, 250 s would be ~14000 messages
+        assert sim.t_s - t0 == pytest.approx(5.0 + 10 * 0.05 * 25.0, abs=0.3)  # 0.02 s model steps
     finally:
         mock.transport.close()

@@ -14,9 +14,9 @@ from lrta_mav.cli import main
 from lrta_mav.errors import InputError
 from lrta_mav.replay.analysis import replay
 from lrta_mav.replay.plan import load_plan
-from lrta_mav.replay.telemetry import read_tlog
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.telemetry import tlog_bytes
+from lrta_mav.telemetry.tlog import read_tlog
 from tests.sim.helpers import square_mission
 
 ROOT = Path(__file__).resolve().parents[2]

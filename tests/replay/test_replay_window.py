@@ -26,7 +26,7 @@ from lrta_mav.items import (
 )
 from lrta_mav.replay.analysis import distance_to_polyline, replay
 from lrta_mav.replay.plan import load_plan
-from lrta_mav.replay.telemetry import read_tlog
+from lrta_mav.telemetry.tlog import read_tlog
 
 HOME = (-35.363261, 149.165230, 584.0)
 ROOT = Path(__file__).resolve().parents[2]

@@ -11,15 +11,16 @@ import pytest
 
 from lrta_mav.errors import InputError
 from lrta_mav.geo import LocalFrame
+from lrta_mav.guidance import Guidance
 from lrta_mav.items import MAV_CMD_DO_SET_CAM_TRIGG_DIST, MissionItem
-from lrta_mav.sim.config import GuidanceParams, SimConfig, Wind
+from lrta_mav.sim.config import SimConfig, Wind
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.telemetry import tlog_bytes, write_tlog
 from tests.sim.helpers import HOME, square_mission
 
 
 def test_square_flies_every_item_in_order_and_ends_circling_home(square: list[MissionItem]) -> None:
-    log = simulate(square, SimConfig(guidance=GuidanceParams(navl1_period_s=15.0, wp_radius_m=30.0)))
+    log = simulate(square, SimConfig(guidance=Guidance(navl1_period_s=15.0, wp_radius_m=30.0)))
     assert [s for _t, s in log.reached()] == [1, 2, 3, 4, 5]
     assert log.end_reason == "rtl"
     last = log.samples[-1]
@@ -33,8 +34,8 @@ def test_square_flies_every_item_in_order_and_ends_circling_home(square: list[Mi
 
 def test_corner_waypoints_are_accepted_early_by_the_turn_anticipation() -> None:
     # 90 deg corners: acceptance min(WP_RADIUS, L1) = 50 m; param2 = 5 m forces a late switch
-    wide = simulate(square_mission(), SimConfig(guidance=GuidanceParams(navl1_period_s=15.0, wp_radius_m=50.0)))
-    tight = simulate(square_mission(accept_m=5.0), SimConfig(guidance=GuidanceParams(navl1_period_s=15.0)))
+    wide = simulate(square_mission(), SimConfig(guidance=Guidance(navl1_period_s=15.0, wp_radius_m=50.0)))
+    tight = simulate(square_mission(accept_m=5.0), SimConfig(guidance=Guidance(navl1_period_s=15.0)))
     t_wide = dict((s, t) for t, s in wide.reached())
     t_tight = dict((s, t) for t, s in tight.reached())
     # the corner at seq 3 is reached about 50 m (2 s) earlier with the 50 m acceptance

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from lrta_mav.sim.config import GuidanceParams
+from lrta_mav.guidance import Guidance
 from lrta_mav.sim.l1 import L1Controller, past_finish_line, turn_distance
 
 
@@ -24,7 +24,7 @@ def test_finish_line_is_perpendicular_through_the_waypoint() -> None:
 
 
 def test_lateral_demand_turns_towards_the_leg() -> None:
-    l1 = L1Controller(GuidanceParams(navl1_period_s=15.0))
+    l1 = L1Controller(Guidance(navl1_period_s=15.0))
     # leg due north, aircraft 20 m east of it flying north: must turn left (negative)
     acc = l1.waypoint((0.0, 0.0), (1000.0, 0.0), (100.0, 20.0), (23.0, 0.0), 0.0, 0.1)
     assert acc < 0
@@ -32,12 +32,12 @@ def test_lateral_demand_turns_towards_the_leg() -> None:
     # small offset: a = K V^2 / L1 * sin(asin(e / L1)) = K V^2 e / L1^2
     l1.reset()
     acc = l1.waypoint((0.0, 0.0), (1000.0, 0.0), (100.0, -2.0), (23.0, 0.0), 0.0, 0.0)
-    dist = GuidanceParams(navl1_period_s=15.0).l1_distance_m(23.0)
+    dist = Guidance(navl1_period_s=15.0).l1_distance_m(23.0)
     assert acc == pytest.approx(2.25 * 23.0 ** 2 * 2.0 / dist ** 2, rel=1e-6)
 
 
 def test_loiter_demand_is_centripetal_on_the_circle() -> None:
-    l1 = L1Controller(GuidanceParams())
+    l1 = L1Controller(Guidance())
     # on a clockwise circle of 100 m at the north point flying east
     acc = l1.loiter((0.0, 0.0), 100.0, 1, (100.0, 0.0), (0.0, 23.0), math.pi / 2)
     assert acc == pytest.approx(23.0 ** 2 / 100.0, rel=1e-6)

@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from lrta_mav.replay.telemetry import read_tlog
+from lrta_mav.telemetry.tlog import read_tlog
 from tests.sim.helpers import FIXTURES
 
 

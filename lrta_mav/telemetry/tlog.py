@@ -7,7 +7,8 @@ from the *vehicle* (the system that sends the position messages):
 
 - position and ground velocity from ``GLOBAL_POSITION_INT`` (``GPS_RAW_INT`` when the log has no
   ``GLOBAL_POSITION_INT``), attitude from ``ATTITUDE``,
-- ``MISSION_CURRENT`` and ``MISSION_ITEM_REACHED``, ``STATUSTEXT``.
+- ``MISSION_CURRENT`` and ``MISSION_ITEM_REACHED``, ``STATUSTEXT``,
+- ``VFR_HUD`` airspeed and ArduPilot's ``WIND`` estimate where the autopilot sends them.
 
 Every message keeps its position in the file (``*_idx``), so windows such as "from the
 MISSION_ITEM_REACHED of item 3 to that of item 9" are cut by file order, which stays right when
@@ -64,6 +65,10 @@ class Track:
         Every ``MISSION_ITEM_REACHED``.
     texts : list of (idx, t_s, text)
         ``STATUSTEXT`` from the vehicle.
+    wind : list of (idx, t_s, from_deg, speed_m_s)
+        ArduPilot's ``WIND`` estimates (direction the wind blows from [deg], speed [m/s]).
+    airspeed : list of (idx, airspeed_m_s)
+        ``VFR_HUD.airspeed`` [m/s].
     position_source : str
         ``GLOBAL_POSITION_INT`` or ``GPS_RAW_INT``.
     counts : dict
@@ -91,6 +96,8 @@ class Track:
     mission_current: list[tuple[int, float, int]] = field(default_factory=list)
     reached: list[tuple[int, float, int]] = field(default_factory=list)
     texts: list[tuple[int, float, str]] = field(default_factory=list)
+    wind: list[tuple[int, float, float, float]] = field(default_factory=list)
+    airspeed: list[tuple[int, float]] = field(default_factory=list)
     position_source: str = "GLOBAL_POSITION_INT"
     counts: dict[str, int] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
@@ -151,13 +158,13 @@ class SplitLog:
     truncated_bytes: int = 0
 
 
-def split_records(raw: bytes) -> SplitLog:
+def split_records(raw: bytes, any_timestamp: bool = False) -> SplitLog:
     """Decode tlog bytes record by record, re-synchronising after damage.
 
-    A record is accepted when its timestamp is plausible and its frame (MAVLink 1 or 2,
-    signed or not) decodes with a valid CRC as a message of the ``ardupilotmega`` dialect;
-    otherwise the reader moves on by one byte (counted as garbage). A last record cut short
-    right after a good one is reported as truncated, not as garbage.
+    A record is accepted when its timestamp is plausible (any value with ``any_timestamp``) and
+    its frame (MAVLink 1 or 2, signed or not) decodes with a valid CRC as a message of the
+    ``ardupilotmega`` dialect; otherwise the reader moves on by one byte (counted as garbage).
+    A last record cut short right after a good one is reported as truncated, not as garbage.
     """
     from pymavlink.dialects.v20 import ardupilotmega as dialect
 
@@ -182,7 +189,7 @@ def split_records(raw: bytes) -> SplitLog:
         msg = None
         if flen:
             (ts,) = struct.unpack_from(">Q", raw, i)
-            if _TS_MIN_US <= ts <= _TS_MAX_US:
+            if any_timestamp or _TS_MIN_US <= ts <= _TS_MAX_US:
                 try:
                     msg = mav.decode(bytearray(raw[i + 8:i + 8 + flen]))
                 except Exception:  # pymavlink raises MAVError, struct.error, ... on bad frames
@@ -213,6 +220,38 @@ def _vehicle_system(counts: Counter[tuple[int, str]]) -> int | None:
     return best[0] if best else None
 
 
+#: Largest log read [bytes] (a day of 10 Hz telemetry is about 200 MB).
+MAX_LOG_BYTES = 2_000_000_000
+
+
+def _read_log_bytes(path: str | os.PathLike[str]) -> bytes:
+    """The bytes of a log file, or an :class:`InputError` saying what the path is."""
+    import stat
+
+    src = str(path)
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise InputError("no such file", source=src) from None
+    except OSError as exc:
+        raise InputError(f"cannot read file: {exc.strerror or exc}", source=src) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError("is a directory, not a .tlog file", source=src)
+    if not stat.S_ISREG(st.st_mode):
+        kind = ("a character device" if stat.S_ISCHR(st.st_mode) else "a block device"
+                if stat.S_ISBLK(st.st_mode) else "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode)
+                else "a socket" if stat.S_ISSOCK(st.st_mode) else "not a regular file")
+        raise InputError(f"is {kind}, not a .tlog file", source=src)
+    if st.st_size == 0:
+        raise InputError("the log is empty", source=src)
+    if st.st_size > MAX_LOG_BYTES:
+        raise InputError(f"the log is larger than {MAX_LOG_BYTES / 1e9:g} GB ({st.st_size} bytes)", source=src)
+    try:
+        return Path(path).read_bytes()
+    except OSError as exc:
+        raise InputError(f"cannot read file: {exc.strerror or exc}", source=src) from None
+
+
 def read_tlog(path: str | os.PathLike[str]) -> Track:
     """Read the vehicle's telemetry from a ``.tlog``.
 
@@ -231,23 +270,24 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     InputError
         The file cannot be read, is empty, or holds no position message at all.
     """
-    p = Path(path)
     src = str(path)
-    if not p.is_file():
-        raise InputError("no such file", source=src)
-    if p.stat().st_size == 0:
-        raise InputError("the log is empty", source=src)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror}", source=src) from None
+    raw = _read_log_bytes(path)
     split = split_records(raw)
+    clock_warning = None
+    if not split.messages or split.bad_bytes > len(raw) // 2:
+        # timestamps all 0, all 0xFF, or from another clock: the frames may still be good
+        loose = split_records(raw, any_timestamp=True)
+        if len(loose.messages) > len(split.messages):
+            split = loose
+            clock_warning = ("the log's record timestamps are not plausible times (e.g. all 0 or all "
+                             "0xFF): records were read by their MAVLink frames, and times come from the "
+                             "autopilot clock (time_boot_ms)")
     msgs: list[tuple[int, float, Any]] = []
     per_sys: Counter[tuple[int, str]] = Counter()
     for k, (t, m) in enumerate(split.messages, start=1):
         per_sys[(m.get_srcSystem(), m.get_type())] += 1
         msgs.append((k, t, m))
-    warnings: list[str] = []
+    warnings: list[str] = [clock_warning] if clock_warning else []
     if split.bad_chunks:
         warnings.append(f"{split.bad_chunks} unreadable chunk(s) ({split.bad_bytes} bytes) skipped: garbage "
                         "or corrupted records")
@@ -271,6 +311,8 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     cur: list[tuple[int, float, int]] = []
     reached: list[tuple[int, float, int]] = []
     texts: list[tuple[int, float, str]] = []
+    wind: list[tuple[int, float, float, float]] = []
+    airspeed: list[tuple[int, float]] = []
     last_cur: int | None = None
     for k, t, m in vmsgs:
         mt = m.get_type()  # type: ignore[attr-defined]
@@ -302,6 +344,12 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
             reached.append((k, tr, int(m.seq)))  # type: ignore[attr-defined]
         elif mt == "STATUSTEXT":
             texts.append((k, tr, str(m.text)))  # type: ignore[attr-defined]
+        elif mt == "WIND":
+            if math.isfinite(m.direction) and math.isfinite(m.speed):  # type: ignore[attr-defined]
+                wind.append((k, tr, float(m.direction) % 360.0, float(m.speed)))  # type: ignore[attr-defined]
+        elif mt == "VFR_HUD":
+            if math.isfinite(m.airspeed):  # type: ignore[attr-defined]
+                airspeed.append((k, float(m.airspeed)))  # type: ignore[attr-defined]
     if not rows:
         raise InputError(f"the log's {use} messages carry no position fix", source=src)
     a = np.array(rows, dtype=np.float64)
@@ -326,5 +374,5 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
                  vn_m_s=a[:, 7], ve_m_s=a[:, 8], att_idx=np.array(att_idx, dtype=np.int64),
                  att_roll_rad=np.array(att_roll, dtype=np.float64),
                  att_yaw_rad=np.array(att_yaw, dtype=np.float64), hdg_deg=a[:, 9], mission_current=cur, reached=reached,
-                 texts=texts, position_source=use, counts=dict(counts), warnings=warnings,
+                 texts=texts, wind=wind, airspeed=airspeed, position_source=use, counts=dict(counts), warnings=warnings,
                  start_epoch_s=t0)

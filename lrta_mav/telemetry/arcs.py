@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from lrta_mav.geo import LocalFrame
-from lrta_mav.replay.telemetry import Track
+from lrta_mav.telemetry.tlog import Track
 
 
 @dataclass(frozen=True)
