@@ -24,6 +24,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--algorithm", choices=("lrta", "nilrta", "astar"),
                         help="override planner.algorithm")
     parser.add_argument("--time-limit", type=float, metavar="S", help="override planner.time_limit_s [s]")
+    parser.add_argument("--turn-radius", metavar="MODE|M",
+                        help="guidance (default: the calibrated L1 rule, waypoints on the arcs), tight "
+                             "(the smallest radius the airframe tracks, >= 1.5 x the bank-limited radius, "
+                             "waypoints placed so the flight model's track follows the arcs) or a radius "
+                             "in metres flown the tight way")
     parser.add_argument("--json", action="store_true", help="print the summary JSON instead of the report")
 
 
@@ -39,11 +44,31 @@ def run(args: argparse.Namespace) -> int:
 
     if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
         raise InputError("must be a positive number of seconds", field="--time-limit", value=args.time_limit)
+    turn_radius: str | float | None = None
+    if args.turn_radius is not None:
+        from lrta_mav.mission.turnradius import TURN_RADIUS_MODES
+
+        if args.turn_radius.lower() in TURN_RADIUS_MODES:
+            turn_radius = args.turn_radius.lower()
+        else:
+            try:
+                turn_radius = float(args.turn_radius)
+            except ValueError:
+                turn_radius = math.nan
+            if not (math.isfinite(turn_radius) and turn_radius > 0):
+                raise InputError("must be guidance, tight or a positive radius in metres",
+                                 field="--turn-radius", value=args.turn_radius)
     stem = Path(args.mission).stem
     out = Path(args.output) if args.output else Path(f"{stem}_plan")
     if out.exists() and not out.is_dir():
         raise InputError("output exists and is not a folder", field="--output", value=str(out))
-    pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit)
+    try:
+        pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit,
+                               turn_radius=turn_radius)
+    except InputError as exc:
+        if exc.field == "turn_radius":
+            raise InputError(exc.message, field="--turn-radius", value=args.turn_radius) from None
+        raise
     # build every output in memory first: a failure leaves no file behind
     m = pm.mission
     files = {
@@ -77,8 +102,9 @@ def _report(pm: object, out: Path, names: list[str]) -> None:
     t = pm.turn
     print(f"mission {m.name} ({m.source}): {len(m.targets)} targets, autopilot {m.mission.autopilot}")
     print(f"{t.reason}.")
-    print(f"  expected flown radius round 15-deg waypoints: {t.expected_flown_radius_m:.1f} m "
-          f"(r (r - R) = L1^2 / 2)")
+    if not t.track_following:
+        print(f"  expected flown radius round 15-deg waypoints: {t.expected_flown_radius_m:.1f} m "
+              f"(r (r - R) = L1^2 / 2)")
     for s in t.suggestions:
         print(f"  tighter: {s}")
     print(f"footprint {m.sensor.length_m:.1f} x {m.sensor.width_m:.1f} m; planner used it shrunk by "
@@ -94,7 +120,8 @@ def _report(pm: object, out: Path, names: list[str]) -> None:
     for i, tg in enumerate(m.targets):
         at_m = pm.first_sensed_depth[i] * pm.step_length_m
         print(f"  {tg.name:>8}: seen at {at_m:7.0f} m / {at_m / m.vehicle.airspeed_m_s:5.0f} s,"
-              f" margin planned {pm.planned_coverage[i].margin_m:6.1f} m, along the legs "
+              f" margin planned {pm.planned_coverage[i].margin_m:6.1f} m, "
+              f"{'flight model' if t.track_following else 'along the legs'} "
               f"{pm.flown_coverage[i].margin_m:6.1f} m")
     for n in pm.notes:
         print(f"note: {n}")

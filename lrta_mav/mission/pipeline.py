@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any
 
 import numpy as np
 
-from lrta_mav.errors import PlanningError
+from lrta_mav.errors import InputError, PlanningError
 from lrta_mav.geo import LocalFrame
 from lrta_mav.items import (
     MAV_CMD_IMAGE_START_CAPTURE,
@@ -32,7 +32,12 @@ from lrta_mav.items import (
 from lrta_mav.mission.coverage import TargetCoverage, sample_legs, target_coverage
 from lrta_mav.mission.loader import load_mission
 from lrta_mav.mission.schema import Mission
-from lrta_mav.mission.turnradius import TurnRadius, planning_turn_radius
+from lrta_mav.mission.turnradius import (
+    DEFAULT_TURN_RADIUS,
+    TurnRadius,
+    planning_turn_radius,
+    tight_turn_radius,
+)
 from lrta_mav.planner.result import Limits, SearchResult
 from lrta_mav.planner.scenario import Footprint, Pose, Scenario
 from lrta_mav.planner.tree import replay_moves
@@ -110,6 +115,7 @@ class PlannedMission:
     home: tuple[float, float, float]
     planning_margin_m: float = 0.0
     notes: tuple[str, ...] = field(default=())
+    placement: Any = None
 
     @property
     def turn_radius_m(self) -> float:
@@ -153,12 +159,14 @@ def planning_margin_m(mission: Mission, turn: TurnRadius) -> float:
     """Footprint shrink per side the planner works with [m].
 
     The file's ``sensor.planning_margin_m`` if given, else the expected excess of the flown
-    radius over the planned one (``r - R`` of the calibrated model), capped at a quarter of the
-    footprint's smaller side so the planner keeps half of it.
+    radius over the planned one (``r - R`` of the calibrated model; with track-following
+    waypoints the allowed track offset ``0.1 R``), capped at a quarter of the footprint's
+    smaller side so the planner keeps half of it.
     """
     if mission.sensor.planning_margin_m is not None:
         return mission.sensor.planning_margin_m
-    return min(turn.expected_excess_m, 0.25 * min(mission.sensor.length_m, mission.sensor.width_m))
+    excess = TRACK_TOLERANCE_R * turn.radius_m if turn.track_following else turn.expected_excess_m
+    return min(excess, 0.25 * min(mission.sensor.length_m, mission.sensor.width_m))
 
 
 def build_scenario(mission: Mission, frame: LocalFrame, radius_m: float, margin_m: float = 0.0
@@ -222,7 +230,8 @@ def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...
 
 
 def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
-                 moves: str | None = None) -> PlannedMission:
+                 moves: str | None = None, turn_radius: str | float | None = None,
+                 _retry: int = 0) -> PlannedMission:
     """Plan a validated mission end to end.
 
     Parameters
@@ -235,6 +244,10 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         Overrides ``planner.time_limit_s`` [s].
     moves : str, optional
         Use this branch instead of searching (replayed with the tree formulas).
+    turn_radius : str or float, optional
+        ``guidance`` (the calibrated L1 rule, waypoints on the arcs), ``tight`` (1.5 x the
+        bank-limited radius, waypoints placed so the flown track follows the arcs) or a radius
+        [m] flown with track-following waypoints; default ``DEFAULT_TURN_RADIUS``.
 
     Raises
     ------
@@ -243,7 +256,20 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         densifying the arc waypoints.
     """
     frame = LocalFrame(mission.start.lat_deg, mission.start.lon_deg)
-    turn = planning_turn_radius(mission.vehicle, mission.guidance)
+    moves_given = moves
+    mode: str | float = DEFAULT_TURN_RADIUS if turn_radius is None else turn_radius
+    if mode == "guidance":
+        turn = planning_turn_radius(mission.vehicle, mission.guidance)
+    else:
+        from lrta_mav.mission.flightmodel import mission_config
+
+        cfg = mission_config(mission)
+        rmin = cfg.turn_radius_m() / cfg.aircraft.turn_efficiency
+        try:
+            turn = tight_turn_radius(mission.vehicle, mission.guidance,
+                                     None if mode == "tight" else float(mode), airframe_min_radius_m=rmin)
+        except ValueError as exc:
+            raise InputError(str(exc), source=mission.source, field="turn_radius", value=mode) from None
     radius = turn.radius_m
     margin = planning_margin_m(mission, turn)
     scenario, targets_m = build_scenario(mission, frame, radius, margin)
@@ -305,7 +331,32 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         spacing = SpacingRule(spacing.spacing_rad / 2.0,
                               radius * (1.0 - math.cos(spacing.spacing_rad / 4.0)),
                               spacing.reason + "; halved to keep every target in the footprint")
-    excess = turn.expected_excess_m
+    placement = None
+    if turn.track_following:
+        placement = _place_for_track(mission, frame, poses_m, moves, radius, turn, waypoints, home,
+                                     lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap)
+        waypoints = placement.waypoints
+        flown = [target_coverage(placement.track_poses, None, t, mission.sensor.length_m,
+                                 mission.sensor.width_m, radius) for t in targets_m]
+        chk = placement.check
+        if chk.max_offset_m > TRACK_TOLERANCE_R * radius and (mode == "tight" or _retry) and moves_given is None \
+                and _retry < TIGHT_RETRIES:
+            wider = radius * TIGHT_RETRY_FACTOR
+            pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=wider,
+                              _retry=_retry + 1)
+            why = (f"tight radius {radius:.1f} m: the flight-model track strayed {chk.max_offset_m:.1f} m "
+                   f"(> 0.1 R) from the planned path; planned again at {wider:.1f} m")
+            return replace(pm, turn=replace(pm.turn, reason=why + "; " + pm.turn.reason),
+                           notes=(why, *pm.notes))
+        if chk.max_offset_m > TRACK_TOLERANCE_R * radius:
+            notes.append(f"the flight-model track strays {chk.max_offset_m:.1f} m from the planned path, more "
+                         f"than 0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m: a larger turn radius would be "
+                         f"followed more closely")
+        notes.append(f"track-following waypoints: flight-model track within {chk.max_offset_m:.1f} m of the "
+                     f"planned path (RMS {chk.rms_offset_m:.1f} m, {chk.iterations} placement flights), "
+                     f"course at the start {chk.start_course_error_deg:+.1f} deg, max roll "
+                     f"{chk.max_roll_deg:.0f} deg on the path / {chk.max_roll_outside_deg:.0f} deg outside")
+    excess = 0.0 if turn.track_following else turn.expected_excess_m
     for i, c in enumerate(flown):
         if c.margin_m < excess:
             notes.append(f"target {mission.targets[i].name}: margin {c.margin_m:.1f} m is below the "
@@ -316,11 +367,89 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                           order=replay.order, targets_m=targets_m, waypoints=waypoints, items=items,
                           waypoint_seqs=seqs,
                           planned_coverage=tuple(hl_planned), flown_coverage=tuple(flown), home=home,
-                          planning_margin_m=margin, notes=tuple(notes))
+                          planning_margin_m=margin, notes=tuple(notes), placement=placement)
+
+
+#: Take-off: seconds past altitude / climb rate before the climb counts as done (TECS levels off).
+TAKEOFF_SETTLE_S = 6.0
+#: Straight flown after the estimated end of the climb before the approach turns [L1].
+APPROACH_STRAIGHT_L1 = 1.5
+#: Approach turns from the take-off to the lead-in at this many bank-limited radii (gentle).
+APPROACH_RADIUS_BANK = 2.0
+#: Fraction of the measured track offset corrected per placement flight.
+PLACEMENT_GAIN = 0.3
+#: A waypoint is moved by the track's offset this far (in L1) *after* its station: the phase
+#: lead that makes the placement converge (0: it stalled at 0.2 R on three_targets; -0.25 L1 to
+#: -0.45 L1 converged to 0.03-0.05 R on the three example missions).
+PLACEMENT_LEAD_L1 = -0.3
+#: ``tight``: when the placement does not bring the track within 0.1 R, plan again at a radius
+#: this much larger, at most this many times.
+TIGHT_RETRY_FACTOR = 1.1
+TIGHT_RETRIES = 3
+#: Track-following waypoints: largest allowed offset of the flight model's track from the
+#: planned path, as a fraction of the turn radius (issue 12: within 0.1 R).
+TRACK_TOLERANCE_R = 0.1
+
+
+def _place_for_track(mission: Mission, frame: LocalFrame, poses_m: np.ndarray, moves: str, radius: float,
+                     turn: TurnRadius, waypoints: tuple[Waypoint, ...], home: tuple[float, float, float],
+                     lead_in_m: float, acc_cap: float) -> Any:
+    """Move the waypoints so that the flight model's track follows the planned path."""
+    from lrta_mav.mission.flightmodel import mission_config
+    from lrta_mav.mission.placement import (
+        PathGeometry,
+        approach_path,
+        dubins_points,
+        path_with_stations,
+        place_waypoints,
+        with_steering_points,
+    )
+
+    # the approach: from the end of the take-off climb (on the start heading from home, as the
+    # aircraft is launched) a gentle Dubins path to the lead-in, so no turn needs the bank limit;
+    # a mission with a take-off leg (home form) climbs on the leg itself
+    psi0 = float(poses_m[0, 2])
+    hx, hy = (float(v) for v in frame.to_local(home[0], home[1]))
+    v = mission.vehicle.airspeed_m_s
+    climb_m = ((mission.altitude_m / mission.vehicle.climb_rate_m_s + TAKEOFF_SETTLE_S) * v
+               if mission.mission.takeoff else 0.0)
+    app_pts: list[tuple[float, float]] = []
+    app_st: list[float] = []
+    dense = None
+    if mission.start.home is not None:
+        lead_in_m = max(math.hypot(hx, hy) - climb_m, 1.0)
+    else:
+        climb_m += APPROACH_STRAIGHT_L1 * turn.l1_m
+        t_end = (hx + climb_m * math.sin(psi0), hy + climb_m * math.cos(psi0), psi0)
+        lead_pose = (float(poses_m[0, 0]) - lead_in_m * math.sin(psi0),
+                     float(poses_m[0, 1]) - lead_in_m * math.cos(psi0), psi0)
+        r_app = max(radius, APPROACH_RADIUS_BANK * (turn.bank_radius_m or radius))
+        app = approach_path(t_end, lead_pose, r_app)
+        app_pts = [(t_end[0], t_end[1])] + dubins_points(app, math.radians(15.0))[:-1]
+        dense = app.sample(2.0)[:, :2]
+        d_app = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(dense, axis=0).T))])
+        app_st = [float(d_app[int(np.argmin(np.hypot(dense[:, 0] - x, dense[:, 1] - y)))]) for x, y in app_pts]
+    pre_m = 0.0 if dense is None else float(np.sum(np.hypot(*np.diff(dense, axis=0).T)))
+    line, station, depth_of, runs = path_with_stations(poses_m, moves, radius, lead_in_m, dense)
+    wps, stations = with_steering_points(waypoints, station, depth_of, runs, turn.l1_m, lead_in_m,
+                                         app_pts, app_st)
+    geom = PathGeometry.from_polyline(line)
+    cfg = replace(mission_config(mission), start_heading_deg=mission.start.heading_deg)
+    start_index = next(i for i, w in enumerate(wps) if w.depth == 0.0)
+
+    def items_of(ws: tuple[Waypoint, ...]) -> tuple[tuple[MissionItem, ...], tuple[int, ...]]:
+        return _mission_items(mission, frame, ws, home, radius)
+
+    return place_waypoints(wps, stations, geom, items_of, cfg, start_heading_rad=float(poses_m[0, 2]),
+                           l1_m=turn.l1_m, acceptance_cap_m=acc_cap, tolerance_m=0.5 * TRACK_TOLERANCE_R * radius,
+                           measure_from_m=pre_m + lead_in_m, start_index=start_index,
+                           max_offset_m=0.75 * radius, gain=PLACEMENT_GAIN, home_shift_m=(hx, hy),
+                           window_shift_m=PLACEMENT_LEAD_L1 * turn.l1_m)
 
 
 def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = None,
-                      time_limit_s: float | None = None, moves: str | None = None) -> PlannedMission:
+                      time_limit_s: float | None = None, moves: str | None = None,
+                      turn_radius: str | float | None = None) -> PlannedMission:
     """Load, validate and plan a mission file (see :func:`plan_mission`).
 
     Raises
@@ -330,4 +459,5 @@ def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = N
     PlanningError
         See :func:`plan_mission`.
     """
-    return plan_mission(load_mission(path), algorithm=algorithm, time_limit_s=time_limit_s, moves=moves)
+    return plan_mission(load_mission(path), algorithm=algorithm, time_limit_s=time_limit_s, moves=moves,
+                        turn_radius=turn_radius)

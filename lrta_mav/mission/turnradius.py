@@ -84,6 +84,9 @@ class TurnRadius:
         One sentence: the radius and why.
     suggestions : tuple of str
         Autopilot or airframe settings that would allow a tighter radius.
+    track_following : bool
+        The waypoints are placed so the flown track follows the arcs (tight radius), rather
+        than on the arcs.
     """
 
     radius_m: float
@@ -96,6 +99,7 @@ class TurnRadius:
     expected_flown_radius_m: float
     reason: str
     suggestions: tuple[str, ...]
+    track_following: bool = False
 
     @property
     def expected_excess_m(self) -> float:
@@ -177,3 +181,84 @@ def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
                       airframe_floor_m=airframe_floor, bank_radius_m=bank_radius, binding=binding,
                       expected_flown_radius_m=flown_radius_m(radius, l1), reason=reason,
                       suggestions=tuple(suggestions))
+
+
+#: ``planner.turn_radius`` choices: the calibrated L1 rule above, or the tight radius flown
+#: with track-following waypoints (docs/MISSIONS.md, "Turn radius").
+TURN_RADIUS_MODES = ("guidance", "tight")
+#: The documented default: the calibrated rule (the example missions' radius).
+DEFAULT_TURN_RADIUS = "guidance"
+
+
+#: Tight radius: at least this many times the smallest radius the airframe can fly at all (its
+#: achieved turn rate at the bank limit, flight model): the track needs spare bank to follow the
+#: path within 0.1 R. Measured with the flight model (SITL plane, 23.6 m/s true, turn efficiency
+#: 0.8: 71 m at 45 deg): three_targets / eight_targets tracked to 0.05 / 0.045 R at 1.2 x (85 m),
+#: 0.13 / 0.98 R at 1.11 x (79 m), 0.56 / 0.38 R at 1.04 x (74 m = 1.5 x the 49.4 m bank-limited
+#: radius at 22 m/s).
+TRACK_BANK_HEADROOM = 1.3
+
+
+def tight_turn_radius(vehicle: Vehicle, guidance: Guidance, radius_m: float | None = None,
+                      wind_m_s: float = 0.0, airframe_min_radius_m: float | None = None) -> TurnRadius:
+    """The tight planning radius: ``1.5 x`` the bank-limited radius, and at least
+    ``TRACK_BANK_HEADROOM`` times the airframe's real minimum radius (or ``radius_m``, not below
+    ``1.5 x`` the bank-limited radius).
+
+    The waypoints are then placed so that the track ArduPlane flies, not the waypoint polyline,
+    follows the planned path (:mod:`lrta_mav.mission.placement`), so the L1 guidance floor
+    ``2.13 L1`` does not bind. The bank-limited radius is the air-relative one,
+    ``V_air^2 / (g tan(bank_limit))`` (the planner's arcs are air-relative in wind); L1 is
+    taken at the largest ground speed ``V_air + wind``.
+
+    Parameters
+    ----------
+    vehicle, guidance : Vehicle, Guidance
+        From the mission file.
+    radius_m : float, optional
+        A radius asked for [m]; ``None`` = ``1.5 x`` the bank-limited radius.
+    wind_m_s : float
+        Wind speed [m/s] (largest of the mission's ``wind`` and ``vehicle.wind_m_s``).
+    airframe_min_radius_m : float, optional
+        The smallest radius the airframe flies at the bank limit [m] (the flight model's: true
+        airspeed and achieved turn rate, ``V_tas^2 / (eta g tan(bank_limit))``).
+
+    Raises
+    ------
+    ValueError
+        ``radius_m`` below the airframe floor (the message says the floor).
+    """
+    v_air = vehicle.airspeed_m_s
+    v = v_air + max(wind_m_s, vehicle.wind_m_s)
+    l1 = l1_distance_m(guidance, v)
+    if vehicle.bank_limit_deg is not None:
+        bank_radius: float | None = gd.bank_limited_radius_m(v_air, vehicle.bank_limit_deg)
+        assert bank_radius is not None
+        floor = BANK_FLOOR_FACTOR * bank_radius
+        floor_why = (f"1.5 x the bank-limited radius V^2/(g tan {vehicle.bank_limit_deg:g} deg) = 1.5 x "
+                     f"{bank_radius:.1f} m at {v_air:g} m/s airspeed")
+    else:
+        assert vehicle.min_turn_radius_m is not None
+        bank_radius = None
+        floor = vehicle.min_turn_radius_m
+        floor_why = "the vehicle's min_turn_radius_m"
+    if radius_m is not None and radius_m < floor - 1e-9:
+        raise ValueError(f"{radius_m:g} m is below the airframe floor {floor:.1f} m ({floor_why})")
+    if radius_m is None and airframe_min_radius_m is not None \
+            and TRACK_BANK_HEADROOM * airframe_min_radius_m > floor:
+        floor = TRACK_BANK_HEADROOM * airframe_min_radius_m
+        floor_why = (f"{TRACK_BANK_HEADROOM:g} x the {airframe_min_radius_m:.1f} m the airframe flies at the "
+                     f"bank limit (flight model: true airspeed, achieved turn rate), above 1.5 x the "
+                     f"bank-limited radius {BANK_FLOOR_FACTOR * (bank_radius or 0.0):.1f} m: the track needs "
+                     f"spare bank to follow the arcs")
+    radius = floor if radius_m is None else radius_m
+    reason = (f"turn radius {radius:.1f} m (tight: {'asked for' if radius_m is not None else floor_why}); "
+              f"waypoints placed so that the flown track follows the planned arcs (L1 = {l1:.1f} m; "
+              f"the guidance floor 2.13 L1 = {GUIDANCE_FLOOR_FACTOR * l1:.1f} m applies to plain "
+              f"waypoints on the arc only)")
+    return TurnRadius(radius_m=radius, ground_speed_m_s=v, l1_m=l1,
+                      guidance_floor_m=GUIDANCE_FLOOR_FACTOR * l1, airframe_floor_m=floor,
+                      bank_radius_m=bank_radius, binding="airframe (track-following waypoints)",
+                      expected_flown_radius_m=radius, reason=reason,
+                      suggestions=("a lower airspeed shrinks the bank-limited radius (~ V^2)",),
+                      track_following=True)

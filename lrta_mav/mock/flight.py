@@ -264,7 +264,7 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
     from pathlib import Path
 
     from lrta_mav.errors import InputError
-    from lrta_mav.sim.missionfile import mission_config
+    from lrta_mav.mission.flightmodel import mission_config
 
     cfg = base or SimConfig()
     if mission_path is not None:
@@ -302,7 +302,8 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
 def settings_text(cfg: SimConfig) -> str:
     """The flight settings in one line (units as ArduPlane's parameters)."""
     ac, g, w = cfg.aircraft, cfg.guidance, cfg.wind
-    return (f"airspeed {ac.airspeed_m_s:g} m/s, roll limit {g.roll_limit_deg:g} deg, NAVL1_PERIOD "
+    return (f"airspeed {g.airspeed_cruise_m_s:g} m/s (AIRSPEED_CRUISE; flown at {ac.airspeed_m_s:.1f} m/s "
+            f"true), roll limit {g.roll_limit_deg:g} deg, NAVL1_PERIOD "
             f"{g.navl1_period_s:g} s, NAVL1_DAMPING {g.navl1_damping:g}, WP_RADIUS {g.wp_radius_m:g} m, "
             f"wind {w.speed_m_s:g} m/s from {w.from_deg:g} deg")
 

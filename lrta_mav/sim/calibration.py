@@ -20,14 +20,14 @@ from typing import Any
 from lrta_mav.errors import InputError
 from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.geo import LocalFrame
-from lrta_mav.sim.config import SimConfig, Wind
+from lrta_mav.sim.config import SITL_TAS_M_S, SimConfig, Wind
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.track import track_from_flight
 from lrta_mav.telemetry.arcs import ArcMetrics, ArcSpec, arc_metrics
 
 #: True airspeed the model flies for ArduPlane's AIRSPEED_CRUISE 22 m/s (EAS) at the SITL site
 #: (CMAC, 584 m + 100 m): the mean ground speed measured in still air in the recordings.
-RECORDED_TAS_M_S = 23.6
+RECORDED_TAS_M_S = SITL_TAS_M_S
 
 
 def config_from_params(params: dict[str, float], airspeed_m_s: float = RECORDED_TAS_M_S,

@@ -13,6 +13,10 @@ from dataclasses import dataclass, field, replace
 
 from lrta_mav.guidance import Guidance, bank_limited_radius_m
 
+#: The recorded ArduPlane SITL plane: true airspeed flown [m/s] at AIRSPEED_CRUISE [m/s].
+SITL_TAS_M_S = 23.6
+SITL_AIRSPEED_CRUISE_M_S = 22.0
+
 
 @dataclass(frozen=True)
 class AircraftParams:
@@ -39,6 +43,12 @@ class AircraftParams:
         (1 for a perfectly coordinated turn). The ArduPlane SITL "plane" recorded in
         ``sitl_recordings`` turned at about 0.8 of it at every bank angle (steady circles:
         mean roll 13-28 deg where 10-24 deg would do; see docs/FLIGHT_MODEL.md).
+    tas_ratio : float
+        True airspeed flown per unit of the autopilot's ``AIRSPEED_CRUISE`` [-], used when the
+        model is set from the autopilot's settings (:meth:`SimConfig.with_guidance`). ArduPlane
+        holds AIRSPEED_CRUISE as an equivalent airspeed through TECS; the recorded SITL plane
+        flew 23.6 m/s true (mean still-air ground speed) at AIRSPEED_CRUISE 22 at its site
+        (CMAC, 684 m AMSL): 23.6 / 22 = 1.073 (docs/FLIGHT_MODEL.md). 1 = fly the cruise value.
     turn_speed_gain : float
         Rise of the true airspeed in a banked turn: ``V = V0 (1 + gain (1 / cos(phi) - 1))`` [-].
         The recorded ArduPlane flights gained 3-4 % ground speed at 36-45 deg of bank (TECS
@@ -52,6 +62,7 @@ class AircraftParams:
     sink_rate_m_s: float = 5.0
     turn_efficiency: float = 0.8
     turn_speed_gain: float = 0.15
+    tas_ratio: float = SITL_TAS_M_S / SITL_AIRSPEED_CRUISE_M_S
 
 
 @dataclass(frozen=True)
@@ -123,10 +134,11 @@ class SimConfig:
         return bank_limited_radius_m(self.aircraft.airspeed_m_s, self.guidance.roll_limit_deg)
 
     def with_guidance(self, guidance: Guidance, airspeed_m_s: float | None = None) -> SimConfig:
-        """A copy flying with ``guidance`` at ``airspeed_m_s`` (default: its ``AIRSPEED_CRUISE``) [m/s].
+        """A copy flying with ``guidance`` at true airspeed ``airspeed_m_s`` [m/s] (default: its
+        ``AIRSPEED_CRUISE`` times :attr:`AircraftParams.tas_ratio`).
 
         The one mapping from the autopilot's settings to the model (used by ``simulate``, the
         mock's ``--fly`` and the flight-model checks of the mission layer).
         """
-        v = guidance.airspeed_cruise_m_s if airspeed_m_s is None else airspeed_m_s
+        v = guidance.airspeed_cruise_m_s * self.aircraft.tas_ratio if airspeed_m_s is None else airspeed_m_s
         return replace(self, guidance=guidance, aircraft=replace(self.aircraft, airspeed_m_s=v))

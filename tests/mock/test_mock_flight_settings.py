@@ -14,10 +14,10 @@ import pytest
 from lrta_mav.cli import main
 from lrta_mav.errors import InputError
 from lrta_mav.mission import load_mission, plan_mission_file
+from lrta_mav.mission.flightmodel import load_sim_mission
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import attach_flight, flight_settings
 from lrta_mav.sim.config import SimConfig
-from lrta_mav.sim.missionfile import load_sim_mission
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.telemetry import write_tlog
 from lrta_mav.telemetry.tlog import read_tlog
@@ -32,7 +32,8 @@ THREE = ROOT / "missions" / "three_targets.yaml"
 def test_settings_come_from_the_mission_file(path: Path) -> None:
     m = load_mission(path)
     cfg = flight_settings(path)
-    assert cfg.aircraft.airspeed_m_s == m.vehicle.airspeed_m_s
+    assert cfg.guidance.airspeed_cruise_m_s == m.vehicle.airspeed_m_s
+    assert cfg.aircraft.airspeed_m_s == pytest.approx(m.vehicle.airspeed_m_s * cfg.aircraft.tas_ratio)
     assert cfg.guidance.roll_limit_deg == m.vehicle.bank_limit_deg
     assert cfg.guidance.navl1_period_s == m.guidance.navl1_period_s
     assert cfg.guidance.navl1_damping == m.guidance.navl1_damping

@@ -12,12 +12,12 @@ from pathlib import Path
 import pytest
 
 from lrta_mav.mission import plan_mission_file
+from lrta_mav.mission.flightmodel import load_sim_mission
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import MAV_CMD_MISSION_START, MockFlight
 from lrta_mav.replay.analysis import replay
 from lrta_mav.replay.plan import load_plan
 from lrta_mav.replay.record import record_tlog
-from lrta_mav.sim.missionfile import load_sim_mission
 from lrta_mav.telemetry.tlog import read_tlog
 from lrta_mav.uplink import upload_mission
 from lrta_mav.uplink.link import open_connection

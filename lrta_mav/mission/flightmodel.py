@@ -1,4 +1,8 @@
-"""Mission files as the flight model takes them: a mission YAML (planned first) or a ``.waypoints``."""
+"""Mission files as the flight model takes them: a mission YAML (planned first) or a ``.waypoints``.
+
+The mission layer knows the flight model (it places waypoints against it); the flight model
+(:mod:`lrta_mav.sim`) knows nothing of mission files.
+"""
 
 from __future__ import annotations
 
@@ -57,7 +61,7 @@ def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None
         raise InputError("no such file", source=p)
     suffix = Path(p).suffix.lower()
     if suffix in (".yaml", ".yml"):
-        from lrta_mav.mission import plan_mission_file
+        from lrta_mav.mission.pipeline import plan_mission_file
 
         pm = plan_mission_file(p)
         return SimMission(tuple(pm.items), mission_config(pm.mission, base), "mission")

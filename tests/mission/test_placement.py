@@ -1,0 +1,64 @@
+"""Track-following waypoints at the tight radius (issue 12 part 1): the flight model's track,
+measured independently of the placement's own check, follows the planned path within 0.1 R."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lrta_mav.errors import InputError
+from lrta_mav.guidance import bank_limited_radius_m
+from lrta_mav.mission import plan_mission_file
+from lrta_mav.mission.flightmodel import mission_config
+from lrta_mav.replay.analysis import distance_to_polyline
+from lrta_mav.sim.run import simulate
+
+ROOT = Path(__file__).resolve().parents[2]
+THREE = ROOT / "missions" / "three_targets.yaml"
+
+
+@pytest.fixture(scope="module")
+def tight():  # type: ignore[no-untyped-def]
+    return plan_mission_file(THREE, turn_radius="tight")
+
+
+def test_tight_radius_is_far_below_the_guidance_floor(tight) -> None:  # type: ignore[no-untyped-def]
+    m = tight.mission
+    rb = bank_limited_radius_m(m.vehicle.airspeed_m_s, m.vehicle.bank_limit_deg)
+    assert tight.turn.track_following
+    assert 1.5 * rb <= tight.turn_radius_m <= 2.0 * rb  # 1.87 x here; the guidance rule gives 3.7 x
+    assert tight.turn_radius_m < 0.6 * tight.turn.guidance_floor_m
+
+
+def test_flight_model_track_stays_within_a_tenth_of_the_radius(tight) -> None:  # type: ignore[no-untyped-def]
+    cfg = replace(mission_config(tight.mission), start_heading_deg=tight.mission.start.heading_deg)
+    log = simulate(tight.items, cfg)
+    seq_start = tight.waypoint_seqs[next(i for i, w in enumerate(tight.waypoints) if w.depth == 0.0)]
+    seq_end = tight.waypoint_seqs[max(i for i, w in enumerate(tight.waypoints) if w.depth is not None)]
+    t = np.array([s.t_s for s in log.samples])
+    t0 = next(e.t_s for e in log.events if e.kind == "reached" and e.seq == seq_start)
+    t1 = next(e.t_s for e in log.events if e.kind == "reached" and e.seq == seq_end)
+    win = [s for s, ts in zip(log.samples, t, strict=True) if t0 <= ts <= t1]
+    assert len(win) > 100
+    # start-form mission: home is the start, so the model's frame is the plan's frame
+    x = np.array([s.east_m for s in win])
+    y = np.array([s.north_m for s in win])
+    d = distance_to_polyline(x, y, tight.dense_path_m(1.0))
+    r = tight.turn_radius_m
+    assert float(np.max(d)) < 0.1 * r
+    # the start pose is met: course over ground within 5 deg of the planned heading
+    s0 = win[0]
+    course = math.degrees(math.remainder(math.atan2(s0.ve_m_s, s0.vn_m_s) - float(tight.poses_m[0, 2]),
+                                         2 * math.pi))
+    assert abs(course) < 5.0
+    # and every target is seen by the model's track with a positive margin
+    assert all(c.margin_m > 0 for c in tight.flown_coverage)
+
+
+def test_a_radius_below_one_and_a_half_bank_radii_is_refused() -> None:
+    with pytest.raises(InputError, match="below the airframe floor"):
+        plan_mission_file(THREE, turn_radius=30.0)
