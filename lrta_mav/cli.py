@@ -38,6 +38,21 @@ def _load_commands() -> list[ModuleType]:
     return mods
 
 
+def one_line(text: str) -> str:
+    """``text`` as one printable line: line breaks become `` / ``, other control characters
+    (NUL, ESC, ...) their ``\\xNN`` escapes, so no message can move the cursor or recolour the
+    terminal."""
+    parts = []
+    for ch in text.replace("\r\n", "\n"):
+        if ch == "\n":
+            parts.append(" / ")
+        elif ch.isprintable():
+            parts.append(ch)
+        else:
+            parts.append(ascii(ch)[1:-1])
+    return "".join(parts)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every available sub-command."""
     parser = argparse.ArgumentParser(
@@ -64,7 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args._run(args))
     except LrtaMavError as exc:
-        print(f"lrta-mav: error: {exc}", file=sys.stderr)
+        print(f"lrta-mav: error: {one_line(str(exc))}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("lrta-mav: interrupted", file=sys.stderr)

@@ -55,8 +55,25 @@ class InputError(LrtaMavError, ValueError):
         prefix = ": ".join(where)
         text = f"{prefix}: {self.message}" if prefix else self.message
         if self.value is not ...:
-            text += f" (got {self.value!r})"
+            text += f" (got {_short_repr(self.value)})"
         return text
+
+
+#: Longest ``repr`` of an offending value put into a message [characters].
+MAX_VALUE_REPR = 160
+
+
+def _short_repr(value: Any) -> str:
+    """``repr(value)``, cut to about :data:`MAX_VALUE_REPR` characters (a value can be megabytes long)."""
+    if isinstance(value, (str, bytes)) and len(value) > MAX_VALUE_REPR:
+        return f"{value[: MAX_VALUE_REPR - 40]!r}... ({len(value)} characters)"
+    if isinstance(value, (list, tuple, dict)) and len(value) > MAX_VALUE_REPR:
+        return f"<{type(value).__name__} of {len(value)} entries>"
+    try:
+        r = repr(value)
+    except (RecursionError, ValueError):  # pragma: no cover - deeply nested or unprintable values
+        return f"<{type(value).__name__}>"
+    return r if len(r) <= MAX_VALUE_REPR else r[: MAX_VALUE_REPR - 25] + f"... ({len(r)} characters)"
 
 
 class PlanningError(LrtaMavError):

@@ -33,6 +33,7 @@ from lrta_mav.bench.paper import (
 from lrta_mav.bench.progress import Progress
 from lrta_mav.bench.runs import DEFAULT_SOLVER, RunSpec, execute, warm_up
 from lrta_mav.bench.scenarios import scenario_seed
+from lrta_mav.docload import read_json
 from lrta_mav.errors import InputError, LrtaMavError
 from lrta_mav.fsutil import write_atomic
 
@@ -214,8 +215,8 @@ def dask_executor(address: str, config: SweepConfig, timeout_s: float = 30.0) ->
 def saved_command(out_dir: str | os.PathLike[str]) -> str | None:
     """The command line recorded in ``out_dir/sweep.json`` (None if absent or unreadable)."""
     try:
-        value = json.loads((Path(out_dir) / SWEEP_JSON).read_text(encoding="utf-8")).get("command")
-    except (OSError, ValueError, AttributeError):
+        value = read_json(Path(out_dir) / SWEEP_JSON).get("command")
+    except (InputError, AttributeError):
         return None
     return value if isinstance(value, str) else None
 
@@ -229,10 +230,9 @@ def _check_config(out: Path, config: SweepConfig, resume: bool) -> None:
                          source=str(csv_path))
     cfg_path = out / SWEEP_JSON
     if resume and cfg_path.exists():
-        try:
-            old = json.loads(cfg_path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            raise InputError(f"cannot read the sweep settings: {exc}", source=str(cfg_path)) from None
+        old = read_json(cfg_path)
+        if not isinstance(old, dict):
+            raise InputError("the sweep settings are not a JSON object", source=str(cfg_path))
         new = config.to_dict()
         for key in _RESULT_KEYS:
             if key in old and old[key] != new[key]:

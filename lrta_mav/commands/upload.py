@@ -50,12 +50,13 @@ def load_items(path: str, *, no_home_item: bool = False) -> tuple[tuple[Any, ...
 
         return read_wpl(path), not no_home_item
     if suffix == ".plan":
+        from lrta_mav.docload import read_json
         from lrta_mav.formats.plan import read_plan
 
         items = read_plan(path)
         try:
-            firmware = json.loads(Path(path).read_text(encoding="utf-8"))["mission"]["firmwareType"]
-        except (OSError, ValueError, KeyError, TypeError):
+            firmware = read_json(path)["mission"]["firmwareType"]
+        except (InputError, KeyError, TypeError):
             firmware = None
         return items, firmware == 3  # read_plan puts home at seq 0 for ArduPilot plans
     if suffix in (".yaml", ".yml"):

@@ -21,6 +21,7 @@ import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from lrta_mav.docload import MAX_JSON_BYTES, parse_json
 from lrta_mav.errors import InputError
 from lrta_mav.fsutil import read_text, write_atomic
 from lrta_mav.items import MAV_FRAME_GLOBAL, MissionItem, renumber
@@ -138,10 +139,7 @@ def parse_plan(text: str, source: str = "<string>") -> tuple[MissionItem, ...]:
     InputError
         Not JSON, not a Plan file, or a missing or badly typed field (named by its path).
     """
-    try:
-        data = json.loads(text)
-    except ValueError as exc:
-        raise InputError(f"not JSON: {exc}", source=source) from None
+    data = parse_json(text, source)
     if not isinstance(data, Mapping):
         raise InputError("a .plan file must be a JSON object", source=source)
     if data.get("fileType") != "Plan":
@@ -183,4 +181,4 @@ def parse_plan(text: str, source: str = "<string>") -> tuple[MissionItem, ...]:
 
 def read_plan(path: str | os.PathLike[str]) -> tuple[MissionItem, ...]:
     """Read a ``.plan`` file (see :func:`parse_plan`); errors name the file and field."""
-    return parse_plan(read_text(path), source=str(path))
+    return parse_plan(read_text(path, max_bytes=MAX_JSON_BYTES), source=str(path))

@@ -16,8 +16,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from lrta_mav.docload import read_json
 from lrta_mav.errors import InputError
-from lrta_mav.fsutil import read_text, write_atomic
+from lrta_mav.fsutil import write_atomic
 
 if TYPE_CHECKING:
     from lrta_mav.mission.pipeline import PlannedMission
@@ -225,9 +226,4 @@ def parse_summary(data: Any, source: str = "<summary>") -> MissionSummary:
 
 def read_summary(path: str | os.PathLike[str]) -> MissionSummary:
     """Read a summary file written by ``lrta-mav plan`` (see :func:`parse_summary`)."""
-    text = read_text(path)
-    try:
-        data = json.loads(text)
-    except ValueError as exc:
-        raise InputError(f"not JSON: {exc}", source=str(path)) from None
-    return parse_summary(data, source=str(path))
+    return parse_summary(read_json(path), source=str(path))

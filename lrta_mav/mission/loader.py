@@ -14,10 +14,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from lrta_mav.docload import read_yaml
 from lrta_mav.errors import InputError
-from lrta_mav.fsutil import read_text
 from lrta_mav.geo import MAX_LOCAL_RANGE_M, LocalFrame, check_lat_lon
 from lrta_mav.mission.schema import (
     ALGORITHMS,
@@ -321,14 +319,7 @@ def load_mission(path: str | os.PathLike[str]) -> Mission:
         The file cannot be read or parsed, or any field is bad.
     """
     src = str(path)
-    text = read_text(path)
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or type(exc).__name__
-        raise InputError(f"cannot parse YAML{where}: {problem}", source=src) from None
+    data = read_yaml(path)
     if data is None:
         raise InputError("file is empty", source=src)
     return mission_from_dict(data, source=src)

@@ -8,7 +8,6 @@ the primitive arc length is ``dS = step * turn_radius``. See the planner contrac
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Mapping
@@ -16,10 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from lrta_mav.docload import read_json, read_yaml
 from lrta_mav.errors import InputError
-from lrta_mav.fsutil import read_text
 
 #: Paper default footprint [R_t]: 1.2 along the heading, 0.5 across.
 PAPER_FOOTPRINT_LENGTH = 1.2
@@ -229,13 +226,5 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         The file cannot be read or parsed, or a field is bad (see :func:`scenario_from_dict`).
     """
     p = Path(path)
-    text = read_text(p)
-    try:
-        if p.suffix.lower() == ".json":
-            data = json.loads(text)
-        else:
-            data = yaml.safe_load(text)
-    except (ValueError, yaml.YAMLError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"cannot parse: {first}", source=str(path)) from None
+    data = read_json(p) if p.suffix.lower() == ".json" else read_yaml(p)
     return scenario_from_dict(data, source=str(path))

@@ -10,14 +10,13 @@ same code (:func:`lrta_mav.telemetry.arcs.arc_metrics`).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from lrta_mav.errors import InputError
+from lrta_mav.docload import read_json
 from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.geo import LocalFrame
 from lrta_mav.sim.config import SITL_TAS_M_S, SimConfig, Wind
@@ -100,10 +99,7 @@ def load_recording(folder: str | os.PathLike[str], name: str) -> tuple[Any, dict
     out: list[Any] = []
     for suffix in (".json", ".arcs.json"):
         p = base / f"{name}{suffix}"
-        try:
-            out.append(json.loads(p.read_text(encoding="utf-8")))
-        except (OSError, ValueError) as exc:
-            raise InputError(f"cannot read recording metadata: {exc}", source=str(p)) from None
+        out.append(read_json(p))
     meta, ref = out
     ref_arcs = ref["arcs"] if isinstance(ref, dict) else ref
     return items, meta, ref_arcs

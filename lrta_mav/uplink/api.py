@@ -198,8 +198,9 @@ def upload_mission(conn_or_url: Any, items: Sequence[MissionItem], *, verify: bo
         if backup_path:
             try:
                 write_wpl(backup_path, backup)
-            except OSError as exc:
-                raise InputError(f"cannot write the backup file ({exc.strerror}); nothing was "
+            except (OSError, InputError) as exc:  # write_atomic reports OSError as InputError
+                why = exc.message if isinstance(exc, InputError) else exc.strerror
+                raise InputError(f"cannot write the backup file ({why}); nothing was "
                                  "uploaded", source=str(backup_path)) from None
         report = UploadReport(autopilot=s.autopilot_name, target_system=s.target_system,
                               target_component=s.target_component, items=to_send, verified=False,

@@ -111,5 +111,5 @@ def test_non_finite_item_is_refused() -> None:
 
 
 def test_missing_file(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match="cannot read"):
+    with pytest.raises(InputError, match="no such file"):
         read_wpl(tmp_path / "missing.waypoints")

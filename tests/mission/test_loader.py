@@ -126,7 +126,7 @@ def test_defaults() -> None:
 
 
 @pytest.mark.parametrize("text, words", [
-    ("schema_version: 1\nvehicle: [\n", "cannot parse YAML at line"),
+    ("schema_version: 1\nvehicle: [\n", r"line 3, column 1: cannot parse YAML"),
     ("", "empty"),
     ("- 1\n- 2\n", "mapping"),
 ])
@@ -155,4 +155,4 @@ def test_cli_bad_file_exit_2_one_line_no_output(tmp_path: Path, capsys: pytest.C
 
 def test_cli_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code = main(["plan", str(tmp_path / "nope.yaml"), "-o", str(tmp_path / "o")])
-    assert code == 2 and "cannot read" in capsys.readouterr().err
+    assert code == 2 and "no such file" in capsys.readouterr().err
