@@ -45,14 +45,14 @@ def _positive(name: str, v: float | int | None) -> None:
 def run(args: argparse.Namespace) -> int:
     from lrta_mav.errors import InputError
     from lrta_mav.planner import Limits, load_scenario, solve
-    from lrta_mav.planner.heuristics import HEURISTICS
+    from lrta_mav.planner.heuristics import HEURISTICS, REGISTRY
 
     for name in ("time_limit", "node_limit", "trial_limit", "max_nodes", "ni_trials"):
         _positive("--" + name.replace("_", "-"), getattr(args, name))
     if args.heuristic is not None and args.heuristic not in HEURISTICS:
         raise InputError(f"unknown heuristic; choose one of {', '.join(HEURISTICS)}", field="--heuristic",
                          value=args.heuristic)
-    if args.algorithm == "astar" and args.heuristic in ("paper", "paper-max"):
+    if args.algorithm == "astar" and args.heuristic is not None and not REGISTRY[args.heuristic].admissible:
         raise InputError("the exact search needs an admissible heuristic", field="--heuristic",
                          value=args.heuristic)
     scenario = load_scenario(args.scenario)

@@ -1,63 +1,158 @@
 """Initial heuristics: lower bounds on the remaining number of moves to sense every unsensed target.
 
-All heuristics here return whole moves (steps of ``dS``): the remaining path of a branch is a
-whole number of moves, so rounding an admissible length bound up to whole moves keeps it
-admissible and makes it stronger.
+All heuristics return whole moves (steps of ``dS``): the remaining path of a branch is a whole
+number of moves, so rounding an admissible length bound up to whole moves keeps it admissible.
 
-Names and status (PLANNER.md, "Heuristics"):
+Heuristics are chosen by name from :data:`REGISTRY`; each entry says whether it is admissible and
+which parts it combines, and :func:`prepare` turns an entry and a scenario into the one record
+(:class:`HeuristicParams`) that :func:`h_value` (plain Python, and compiled unchanged by
+:mod:`lrta_mav.planner.kernels`) evaluates. A new heuristic is one registry entry (and, if it
+needs one, a new part in :func:`h_value`).
 
-``zero``
-    0 everywhere (admissible, useless; for tests).
-``paper-max``
-    The paper's first heuristic ``max_i |d_i| - width/2``. **Not always admissible** with the
-    paper's footprint; kept to reproduce the paper.
-``paper``
-    The paper's second heuristic ``min_i |d_i| + max_j |t_j| - 1.5 width - 3 dS`` (the one the
-    paper's LRTA* uses). **Not always admissible**; kept to reproduce the paper.
-``reach``
-    ``max_i (|d_i| - rho)`` over unsensed targets, ``rho`` the footprint reach: admissible.
-``mhp``
-    Multi-target bound: the larger of ``reach`` and ``min_i [F_i + HP(U, i)]``, with ``F_i`` the
-    moves needed to come within ``rho`` of target ``i`` and ``HP(U, i)`` a minimum Hamiltonian path
-    over the unsensed set ``U`` starting at ``i`` with edge weights
-    ``ceil(max(0, |t_i - t_j| - 2 rho) / dS)`` (precomputed for every subset). Admissible.
-``mhp-reach`` (the default)
-    ``mhp`` with ``F_i`` also bounded by the first-sensing table of the tree
-    (:mod:`lrta_mav.planner.reach`): a lower bound on the moves any branch of the tree needs
-    before its footprint can contain a point of the target's cell, in the vehicle's own frame,
-    exact (to the cell) up to the enumerated depth ``K`` and extended past it by frontier passes
-    (proof in :func:`lrta_mav.planner.reach.build_table`). This accounts for the turn radius and
-    look-back (a target close behind or beside needs a loop). Admissible.
+Parts (``U`` the unsensed targets; docs/PLANNER.md, "Heuristics"):
 
-The evaluation functions are compiled with numba and callable from plain Python too.
+*reach* ``F_i``
+    The fewest moves before target ``i`` can be inside the footprint. In still air
+    ``ceil((|d_i| - rho) / dS)`` (``rho`` the footprint's half diagonal: a sensed target is within
+    ``rho`` of the vehicle, and a move displaces it by at most ``dS``). In wind the air mass
+    carries the vehicle ``dS * w`` a move, so in the air mass's frame the target moves by
+    ``-dS * w`` a move: ``F_i`` is the smallest ``k`` with ``|d_i - k dS w| <= k dS + rho``.
+*first-sensing table*
+    ``F_i`` also bounded by the table of the tree (:mod:`lrta_mav.planner.reach`, built in the
+    still-air frame of a vehicle with no turn history): a lower bound on the moves any branch
+    needs before its footprint can contain a point of the target's cell. In wind, the smallest
+    ``k >= F_i`` at which the table allows the target's air-frame position after ``k`` moves.
+*ordering*
+    ``min_i [F_i + HP(U, i)]`` where ``HP(U, i)`` is a minimum Hamiltonian path over ``U`` from
+    ``i`` with directed edge weights: the fewest moves ``m`` between sensing ``i`` and sensing
+    ``j``, the smallest ``m`` with ``|t_j - t_i - m dS w| <= m dS + 2 rho`` (in still air
+    ``ceil(max(0, |t_i - t_j| - 2 rho) / dS)``); precomputed for every subset.
+
+The paper's two heuristics (``paper-max``: ``max_i |d_i| - width/2``; ``paper``:
+``min_i |d_i| + max_j |t_j - t_nearest| - 1.5 width - 3 dS``, the one its LRTA* uses) are kept to
+reproduce the paper and are **not admissible** with the paper's footprint.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-from numba import njit
 
-from lrta_mav.planner.scenario import Scenario
+from lrta_mav.planner.tree import TreeParams, tree_params
 
-HEURISTICS = ("zero", "paper-max", "paper", "reach", "mhp", "mhp-reach")
-ADMISSIBLE = ("zero", "reach", "mhp", "mhp-reach")
-DEFAULT_HEURISTIC = "mhp-reach"
+if TYPE_CHECKING:
+    from lrta_mav.planner.kernels import Kernels
+    from lrta_mav.planner.scenario import Scenario
 
-H_ZERO, H_PAPER_MAX, H_PAPER, H_REACH, H_MHP, H_MHP_REACH = range(6)
+#: Formula families (what :func:`h_value` computes); the parts of the bound family are flags.
+FAMILY_ZERO = "zero"
+FAMILY_PAPER_MAX = "paper-max"
+FAMILY_PAPER = "paper"
+FAMILY_BOUND = "bound"
+#: The compiled record holds the family as a small integer; this is its one definition.
+FAMILY_CODES = {FAMILY_ZERO: 0, FAMILY_PAPER_MAX: 1, FAMILY_PAPER: 2, FAMILY_BOUND: 3}
+_F_ZERO = 0
+_F_PAPER_MAX = 1
+_F_PAPER = 2
 
 #: Slack when rounding a length bound up to whole moves, so float noise never overshoots.
 ROUND_SLACK = 1e-7
+#: Stands for "no bound" in the Hamiltonian-path table.
+HP_BIG = 1 << 29
 
 
-def heuristic_code(name: str) -> int:
-    """Numeric code of a heuristic name; raises ``ValueError`` for an unknown one."""
+@dataclass(frozen=True)
+class HeuristicSpec:
+    """One named heuristic.
+
+    Attributes
+    ----------
+    name : str
+        The name users give (``--heuristic``).
+    admissible : bool
+        Never exceeds the true remaining depth (tested against exact search); only admissible
+        heuristics may back a claim of optimality.
+    family : str
+        :data:`FAMILY_ZERO`, :data:`FAMILY_PAPER_MAX`, :data:`FAMILY_PAPER` or :data:`FAMILY_BOUND`.
+    first_table : bool
+        Bound family: ``F_i`` also from the first-sensing table.
+    ordering : bool
+        Bound family: add the ordering part ``min_i [F_i + HP(U, i)]``.
+    summary : str
+        One line for help texts.
+    """
+
+    name: str
+    admissible: bool
+    family: str
+    first_table: bool = False
+    ordering: bool = False
+    summary: str = ""
+
+
+#: Every heuristic, by name. The default is :data:`DEFAULT_HEURISTIC`.
+REGISTRY: dict[str, HeuristicSpec] = {s.name: s for s in (
+    HeuristicSpec("zero", True, FAMILY_ZERO, summary="0 everywhere (admissible, useless; for tests)"),
+    HeuristicSpec("paper-max", False, FAMILY_PAPER_MAX,
+                  summary="the paper's first: farthest target less half the width (not admissible)"),
+    HeuristicSpec("paper", False, FAMILY_PAPER,
+                  summary="the paper's second, used by its LRTA* (not admissible)"),
+    HeuristicSpec("reach", True, FAMILY_BOUND, summary="farthest target less the footprint reach"),
+    HeuristicSpec("mhp", True, FAMILY_BOUND, ordering=True,
+                  summary="reach plus the ordering bound (minimum Hamiltonian path)"),
+    HeuristicSpec("mhp-reach", True, FAMILY_BOUND, first_table=True, ordering=True,
+                  summary="mhp with the tree's first-sensing table (the default)"),
+)}
+HEURISTICS = tuple(REGISTRY)
+ADMISSIBLE = tuple(n for n, s in REGISTRY.items() if s.admissible)
+DEFAULT_HEURISTIC = "mhp-reach"
+
+
+def heuristic_spec(name: str) -> HeuristicSpec:
+    """The registry entry ``name``; raises ``ValueError`` for an unknown one."""
     try:
-        return HEURISTICS.index(name)
-    except ValueError:
+        return REGISTRY[name]
+    except KeyError:
         raise ValueError(f"unknown heuristic {name!r}; choose one of {', '.join(HEURISTICS)}") from None
+
+
+class HeuristicParams(NamedTuple):
+    """A prepared heuristic: the record :func:`h_value` evaluates (lengths in scenario units).
+
+    Attributes
+    ----------
+    family : int
+        ``FAMILY_CODES`` of the registry entry's family.
+    first_table, ordering : bool
+        The registry entry's parts.
+    rho, width : float
+        Footprint reach (half diagonal) and width.
+    hp : numpy.ndarray of int32, shape (2**n, n)
+        ``hp[U, i]``: fewest moves of a directed Hamiltonian path over ``U`` from ``i`` (ordering only; 1x1 else).
+    table : numpy.ndarray of int32, shape (m, m)
+        First-sensing table ``[along cell, cross cell]`` (first_table only; 1x1 else).
+    table_origin, table_cell : float
+        Along/cross coordinate of the table's first cell edge and the cell size.
+    table_cap : int
+        The value of every point outside the table (``K + 1``).
+    table_top : int
+        No table value exceeds it (``max(table.max(), cap)``).
+    """
+
+    family: int
+    first_table: bool
+    ordering: bool
+    rho: float
+    width: float
+    hp: np.ndarray
+    table: np.ndarray
+    table_origin: float
+    table_cell: float
+    table_cap: int
+    table_top: int
 
 
 def moves_for(length: float, ds: float) -> int:
@@ -67,155 +162,81 @@ def moves_for(length: float, ds: float) -> int:
     return int(math.ceil(length / ds - ROUND_SLACK))
 
 
-@dataclass(frozen=True)
-class HeuristicData:
-    """Precomputed arrays of one scenario's heuristic (all lengths in scenario units).
+def drift_moves(dx: float, dy: float, vx: float, vy: float, ds: float, reach: float) -> int:
+    """Smallest ``k >= 0`` with ``|(dx, dy) - k (vx, vy)| <= k ds + reach`` (``|v| < ds``).
 
-    Attributes
-    ----------
-    code : int
-        Heuristic code (index into :data:`HEURISTICS`).
-    tx, ty : numpy.ndarray
-        Target coordinates.
-    ds, rho, width : float
-        Move length, footprint reach, footprint width.
-    hp : numpy.ndarray of int32, shape (2**n, n)
-        ``hp[U, i]``: fewest moves of a Hamiltonian path over ``U`` starting at ``i`` (``i`` in ``U``).
-    table : numpy.ndarray of int32, shape (na, nc)
-        First-sensing table in the vehicle frame (along, cross) (``mhp-reach`` only; 1x1 else).
-    table_origin, table_cell : float
-        Along/cross coordinate of the table's first cell edge and the cell size.
-    table_cap : int
-        Value standing for "more than the table's depth" (``K + 1``).
+    The fewest moves before a point at offset ``(dx, dy)`` can come within ``reach`` of a vehicle
+    that moves at most ``ds`` a move through an air mass drifting ``(vx, vy)`` a move. ``g(k) =
+    |d - k v| - k ds`` decreases strictly, so the answer is the ceiling of the positive root of
+    ``(ds^2 - |v|^2) k^2 + 2 (ds reach + d.v) k + reach^2 - |d|^2 = 0``.
     """
-
-    code: int
-    tx: np.ndarray
-    ty: np.ndarray
-    ds: float
-    rho: float
-    width: float
-    hp: np.ndarray
-    table: np.ndarray
-    table_origin: float
-    table_cell: float
-    table_cap: int
+    d2 = dx * dx + dy * dy
+    if d2 <= reach * reach:
+        return 0
+    a = ds * ds - (vx * vx + vy * vy)
+    b = ds * reach + dx * vx + dy * vy
+    c = reach * reach - d2
+    k = (-b + math.sqrt(b * b - a * c)) / a
+    if k <= 0.0:
+        return 0
+    return int(math.ceil(k - ROUND_SLACK))
 
 
-def hamiltonian_table(weights: np.ndarray) -> np.ndarray:
-    """``hp[U, i]``: minimum total weight of a path that starts at ``i`` and visits all of ``U``.
+def table_value(heur: HeuristicParams, along: float, cross: float) -> int:
+    """The first-sensing table at vehicle-frame offset ``(along, cross)`` (``table_cap`` outside it)."""
+    ia = int(math.floor((along - heur.table_origin) / heur.table_cell))
+    ic = int(math.floor((cross - heur.table_origin) / heur.table_cell))
+    n = heur.table.shape[0]
+    if 0 <= ia < n and 0 <= ic < n:
+        return int(heur.table[ia, ic])
+    return heur.table_cap
 
-    Parameters
-    ----------
-    weights : numpy.ndarray of int, shape (n, n)
-        Symmetric edge weights [moves].
+
+def first_leg(tree: TreeParams, heur: HeuristicParams, dx: float, dy: float, s: float, c: float) -> int:
+    """``F_i``: fewest moves before a target at ground offset ``(dx, dy)`` can be sensed.
+
+    ``s``, ``c`` are the sine and cosine of the vehicle's (air) heading.
     """
-    n = weights.shape[0]
-    big = np.int32(1 << 29)
-    hp = np.full((1 << n, n), big, dtype=np.int32)
-    _hamiltonian_fill(weights.astype(np.int32), hp)
-    return hp
-
-
-@njit(cache=True)
-def _hamiltonian_fill(w: np.ndarray, hp: np.ndarray) -> None:
-    n = w.shape[0]
-    for mask in range(1, 1 << n):
-        for i in range(n):
-            if not (mask >> i) & 1:
-                continue
-            rest = mask & ~(1 << i)
-            if rest == 0:
-                hp[mask, i] = 0
-                continue
-            best = hp[mask, i]
-            for j in range(n):
-                if (rest >> j) & 1:
-                    v = w[i, j] + hp[rest, j]
-                    if v < best:
-                        best = v
-            hp[mask, i] = best
-
-
-def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC) -> HeuristicData:
-    """Precompute the heuristic ``name`` for ``scenario``."""
-    code = heuristic_code(name)
-    tx = np.array([t[0] for t in scenario.targets], dtype=np.float64)
-    ty = np.array([t[1] for t in scenario.targets], dtype=np.float64)
-    n = tx.shape[0]
-    ds = scenario.ds
-    rho = scenario.footprint.reach
-    w = np.zeros((n, n), dtype=np.int32)
-    for i in range(n):
-        for j in range(n):
-            if i != j:
-                w[i, j] = moves_for(math.hypot(tx[i] - tx[j], ty[i] - ty[j]) - 2.0 * rho, ds)
-    hp = hamiltonian_table(w) if code in (H_MHP, H_MHP_REACH) else np.zeros((1, 1), dtype=np.int32)
-    table = np.zeros((1, 1), dtype=np.int32)
-    origin, cell, cap = 0.0, 1.0, 0
-    if code == H_MHP_REACH:
-        from lrta_mav.planner.reach import first_sensing_table
-
-        tab = first_sensing_table(scenario.step, scenario.footprint.length / scenario.turn_radius,
-                                  scenario.footprint.width / scenario.turn_radius,
-                                  scenario.effective_lookback)
-        table = tab.table
-        origin = tab.origin * scenario.turn_radius
-        cell = tab.cell * scenario.turn_radius
-        cap = tab.cap
-    return HeuristicData(code=code, tx=tx, ty=ty, ds=ds, rho=rho, width=scenario.footprint.width,
-                         hp=hp, table=table, table_origin=origin, table_cell=cell, table_cap=cap)
-
-
-@njit(cache=True)
-def first_leg(dx: float, dy: float, psi: float, ds: float, rho: float, table: np.ndarray,
-              origin: float, cell: float, cap: int, use_table: bool) -> int:
-    """Fewest moves before a target at offset ``(dx, dy)`` from a vehicle with heading ``psi`` can be sensed."""
-    return _first_leg_sc(dx, dy, math.sin(psi), math.cos(psi), ds, rho, table, origin, cell, cap,
-                         use_table)
-
-
-@njit(cache=True)
-def _first_leg_sc(dx: float, dy: float, s: float, c: float, ds: float, rho: float, table: np.ndarray,
-                  origin: float, cell: float, cap: int, use_table: bool) -> int:
-    """:func:`first_leg` with the heading given by its sine ``s`` and cosine ``c``."""
-    d = math.sqrt(dx * dx + dy * dy)
-    f = 0
-    if d > rho:
-        f = int(math.ceil((d - rho) / ds - ROUND_SLACK))
-    if use_table:
-        along = dx * s + dy * c
-        cross = dx * c - dy * s
-        ia = int(math.floor((along - origin) / cell))
-        ic = int(math.floor((cross - origin) / cell))
-        n = table.shape[0]
-        if 0 <= ia < n and 0 <= ic < n:
-            t = table[ia, ic]
+    rho = heur.rho
+    ds = tree.ds
+    vx = tree.drift_x
+    vy = tree.drift_y
+    if vx == 0.0 and vy == 0.0:
+        d = math.sqrt(dx * dx + dy * dy)
+        f = 0
+        if d > rho:
+            f = int(math.ceil((d - rho) / ds - ROUND_SLACK))
+        if heur.first_table:
+            t = table_value(heur, dx * s + dy * c, dx * c - dy * s)
             if t > f:
                 f = t
-        elif cap > f:
-            f = cap
+        return f
+    f = drift_moves(dx, dy, vx, vy, ds, rho)
+    if heur.first_table:
+        # the target's position in the air mass's frame after k moves is d - k v; a branch that
+        # senses it at move k has it in the table's reach by k
+        while f < heur.table_top:
+            qx = dx - f * vx
+            qy = dy - f * vy
+            if table_value(heur, qx * s + qy * c, qx * c - qy * s) <= f:
+                break
+            f += 1
     return f
 
 
-@njit(cache=True)
-def h_moves(code: int, x: float, y: float, psi: float, unsensed: int, tx: np.ndarray, ty: np.ndarray,
-            ds: float, rho: float, width: float, hp: np.ndarray, table: np.ndarray, origin: float,
-            cell: float, cap: int) -> int:
-    """Initial heuristic [moves] at pose ``(x, y, psi)`` with ``unsensed`` targets (bit mask) left."""
-    return h_moves_sc(code, x, y, math.sin(psi), math.cos(psi), unsensed, tx, ty, ds, rho, width, hp, table,
-                      origin, cell, cap)
+def h_value(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: float, c: float,
+            unsensed: int) -> int:
+    """The heuristic [moves] at ground position ``(x, y)``, air heading given by ``s = sin psi``, ``c = cos psi``.
 
-
-@njit(cache=True)
-def h_moves_sc(code: int, x: float, y: float, s: float, c: float, unsensed: int, tx: np.ndarray,
-               ty: np.ndarray, ds: float, rho: float, width: float, hp: np.ndarray, table: np.ndarray,
-               origin: float, cell: float, cap: int) -> int:
-    """:func:`h_moves` with the heading given by ``s = sin psi``, ``c = cos psi`` (shared with sensing)."""
-    if unsensed == 0 or code == 0:
+    ``unsensed`` is the bit mask of the targets left. Plain Python; the compiled kernels compile
+    this very function.
+    """
+    if unsensed == 0 or heur.family == _F_ZERO:
         return 0
+    tx = tree.tx
+    ty = tree.ty
     n = tx.shape[0]
-    if code == 1 or code == 2:
+    if heur.family == _F_PAPER_MAX or heur.family == _F_PAPER:
         dmin = 1e300
         dmax = 0.0
         imin = 0
@@ -227,8 +248,8 @@ def h_moves_sc(code: int, x: float, y: float, s: float, c: float, unsensed: int,
                 if d < dmin:
                     dmin = d
                     imin = i
-        if code == 1:
-            v = dmax - 0.5 * width
+        if heur.family == _F_PAPER_MAX:
+            v = dmax - 0.5 * heur.width
         else:
             far = 0.0
             for j in range(n):
@@ -236,30 +257,107 @@ def h_moves_sc(code: int, x: float, y: float, s: float, c: float, unsensed: int,
                     d = math.sqrt((tx[j] - tx[imin]) ** 2 + (ty[j] - ty[imin]) ** 2)
                     if d > far:
                         far = d
-            v = dmin + far - 1.5 * width - 3.0 * ds
+            v = dmin + far - 1.5 * heur.width - 3.0 * tree.ds
         if v <= 0.0:
             return 0
-        return int(math.ceil(v / ds - ROUND_SLACK))
-    use_table = code == 5
+        return int(math.ceil(v / tree.ds - ROUND_SLACK))
     best_max = 0
     best_path = 1 << 30
     for i in range(n):
         if (unsensed >> i) & 1:
-            f = _first_leg_sc(tx[i] - x, ty[i] - y, s, c, ds, rho, table, origin, cell, cap, use_table)
+            f = first_leg(tree, heur, tx[i] - x, ty[i] - y, s, c)
             if f > best_max:
                 best_max = f
-            if code >= 4:
-                v = f + hp[unsensed, i]
+            if heur.ordering:
+                v = f + heur.hp[unsensed, i]
                 if v < best_path:
                     best_path = v
-    if code >= 4 and best_path > best_max:
+    if heur.ordering and best_path > best_max:
         return best_path
     return best_max
 
 
+def evaluate(tree: TreeParams, heur: HeuristicParams, x: float, y: float, psi: float, unsensed: int) -> int:
+    """The heuristic [moves] at pose ``(x, y, psi)`` with ``unsensed`` targets left (bit mask)."""
+    return int(h_value(tree, heur, x, y, math.sin(psi), math.cos(psi), unsensed))
 
 
-def evaluate(data: HeuristicData, x: float, y: float, psi: float, unsensed: int) -> int:
-    """Plain-Python evaluation of the prepared heuristic (for tests and the reference search)."""
-    return h_moves(data.code, x, y, psi, unsensed, data.tx, data.ty, data.ds, data.rho, data.width,
-                   data.hp, data.table, data.table_origin, data.table_cell, data.table_cap)
+def edge_weights(tree: TreeParams, rho: float) -> np.ndarray:
+    """Directed ordering-bound edges [moves]: ``w[i, j]``, fewest moves from sensing ``i`` to sensing ``j``."""
+    n = tree.tx.shape[0]
+    w = np.zeros((n, n), dtype=np.int64)
+    still = tree.drift_x == 0.0 and tree.drift_y == 0.0
+    for i in range(n):
+        for j in range(n):
+            if i == j:
+                continue
+            if still:
+                w[i, j] = moves_for(math.hypot(tree.tx[i] - tree.tx[j], tree.ty[i] - tree.ty[j]) - 2.0 * rho,
+                                    tree.ds)
+            else:
+                w[i, j] = drift_moves(float(tree.tx[j] - tree.tx[i]), float(tree.ty[j] - tree.ty[i]),
+                                      tree.drift_x, tree.drift_y, tree.ds, 2.0 * rho)
+    return w
+
+
+def hamiltonian_table(weights: np.ndarray) -> np.ndarray:
+    """``hp[U, i]``: minimum total weight of a path that starts at ``i`` and visits all of ``U``.
+
+    Parameters
+    ----------
+    weights : numpy.ndarray of int, shape (n, n)
+        Directed edge weights [moves]: ``weights[i, j]`` for going from ``i`` to ``j``.
+
+    Returns
+    -------
+    numpy.ndarray of int32, shape (2**n, n)
+        :data:`HP_BIG` where ``i`` is not in ``U``. Filled subset size by subset size with numpy.
+    """
+    w = np.asarray(weights, dtype=np.int64)
+    n = w.shape[0]
+    hp = np.full((1 << n, n), HP_BIG, dtype=np.int64)
+    masks = np.arange(1 << n, dtype=np.int64)
+    count = np.zeros(1 << n, dtype=np.int64)
+    for i in range(n):
+        count += (masks >> i) & 1
+        hp[1 << i, i] = 0
+    for size in range(2, n + 1):
+        group = masks[count == size]
+        for i in range(n):
+            with_i = group[((group >> i) & 1) == 1]
+            rest = with_i & ~(1 << i)
+            hp[with_i, i] = (hp[rest, :] + w[i, :][None, :]).min(axis=1)
+    return np.minimum(hp, HP_BIG).astype(np.int32)
+
+
+def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels | None = None) -> HeuristicParams:
+    """Precompute the heuristic ``name`` for ``scenario``.
+
+    The first-sensing table is loaded from its cache or built (with ``kernels``, default
+    :func:`lrta_mav.planner.kernels.load`'s).
+    """
+    spec = heuristic_spec(name)
+    tree = tree_params(scenario)
+    rho = scenario.footprint.reach
+    if spec.ordering:
+        hp = hamiltonian_table(edge_weights(tree, rho))
+    else:
+        hp = np.zeros((1, 1), dtype=np.int32)
+    table = np.zeros((1, 1), dtype=np.int32)
+    origin, cell, cap, top = 0.0, 1.0, 0, 0
+    if spec.first_table:
+        from lrta_mav.planner.reach import first_sensing_table
+
+        tab = first_sensing_table(scenario.step, scenario.footprint.length / scenario.turn_radius,
+                                  scenario.footprint.width / scenario.turn_radius,
+                                  scenario.effective_lookback, kernels)
+        table = tab.table
+        origin = tab.origin * scenario.turn_radius
+        cell = tab.cell * scenario.turn_radius
+        cap = tab.cap
+        top = max(int(table.max()), cap)
+    return HeuristicParams(family=FAMILY_CODES[spec.family], first_table=spec.first_table,
+                           ordering=spec.ordering, rho=float(rho), width=float(scenario.footprint.width),
+                           hp=np.ascontiguousarray(hp, dtype=np.int32),
+                           table=np.ascontiguousarray(table, dtype=np.int32), table_origin=float(origin),
+                           table_cell=float(cell), table_cap=int(cap), table_top=int(top))

@@ -20,27 +20,41 @@ Built in two stages (:func:`build_table` proves both admissible):
 
 Lengths here are in turn-radius units (``R_t = 1``). Tables are cached in memory per parameter
 set, and on disk (``$XDG_CACHE_HOME/lrta-mav`` or ``~/.cache/lrta-mav``) so that later processes
-load them instead of rebuilding.
+load them instead of rebuilding. A cache file records the table format's version, the digest of
+the sources that built it and a checksum of its contents; one that does not load, or whose
+records disagree, is rebuilt (with one warning) and rewritten.
+
+The enumeration loops are the kernels ``reach_fill``, ``reach_frontier`` and ``reach_extend``
+(:mod:`lrta_mav.planner.kernels.source`).
 """
 
 from __future__ import annotations
 
 import hashlib
+import logging
 import math
 import os
+import zipfile
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numba import njit
 
-from lrta_mav.planner.tree import child_pose, chord_length, next_since, turn_allowed
+from lrta_mav.planner.tree import next_since, turn_allowed, unit_tree
+
+if TYPE_CHECKING:
+    from lrta_mav.planner.kernels import Kernels
 
 #: Tree nodes enumerated at most to build one table.
 NODE_BUDGET = 400_000
-#: Cell size [R_t].
+#: Cell size [R_t] (the smallest; larger footprints or extents get coarser cells, see :func:`cell_size`).
 CELL = 0.025
+#: Most cells a side of the table may have.
+MAX_SIDE = 1024
+#: Most cells one footprint may cover (the enumeration rasterises every node's footprint).
+MAX_FOOTPRINT_CELLS = 4000
 #: Nodes of the frontier level used to extend the table beyond its enumerated depth.
 FRONTIER_BUDGET = 5_000
 #: Only cells within this distance of the vehicle are extended [R_t] (beyond it the
@@ -48,7 +62,10 @@ FRONTIER_BUDGET = 5_000
 EXTEND_RADIUS = 4.0
 #: Frontier-extension passes (each reaches about the frontier depth further).
 EXTEND_PASSES = 4
-TABLE_VERSION = 2
+#: Version of the table's construction and cache format (raise it when either changes).
+TABLE_VERSION = 3
+
+_log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -105,115 +122,19 @@ def _level_counts(lookback: int, levels: int) -> list[int]:
     return out
 
 
-@njit(cache=True)
-def _fill(table: np.ndarray, origin: float, cell: float, depth: int, dpsi: float, chord: float,
-          ds: float, half_length: float, half_width: float, lookback: int) -> None:
-    n = table.shape[0]
-    grow = cell * 0.7072  # half the cell diagonal, rounded up
-    hl = half_length + 1e-9 + grow
-    hw = half_width + 1e-9 + grow
-    # explicit DFS stack
-    sx = np.zeros(depth + 1)
-    sy = np.zeros(depth + 1)
-    spsi = np.zeros(depth + 1)
-    ssl = np.zeros(depth + 1, dtype=np.int64)
-    ssr = np.zeros(depth + 1, dtype=np.int64)
-    snext = np.zeros(depth + 1, dtype=np.int64)
-    sturned = np.zeros(depth + 1, dtype=np.bool_)
-    ssl[0] = lookback
-    ssr[0] = lookback
-    d = 0
-    mark = True
-    while d >= 0:
-        if mark:
-            # rasterise the footprint of the node at depth d (vehicle frame: along = y, cross = x)
-            x = sx[d]
-            y = sy[d]
-            psi = spsi[d]
-            s = math.sin(psi)
-            c = math.cos(psi)
-            ext = hl * abs(s) + hw * abs(c)  # half extent on the cross (x) axis
-            eyt = hl * abs(c) + hw * abs(s)  # half extent on the along (y) axis
-            i0 = max(0, int(math.floor((y - eyt - origin) / cell)))
-            i1 = min(n - 1, int(math.floor((y + eyt - origin) / cell)))
-            j0 = max(0, int(math.floor((x - ext - origin) / cell)))
-            j1 = min(n - 1, int(math.floor((x + ext - origin) / cell)))
-            for ia in range(i0, i1 + 1):
-                cy = origin + (ia + 0.5) * cell
-                for jc in range(j0, j1 + 1):
-                    if table[ia, jc] <= d:
-                        continue
-                    cx = origin + (jc + 0.5) * cell
-                    dx = cx - x
-                    dy = cy - y
-                    along = dx * s + dy * c
-                    cross = dx * c - dy * s
-                    if abs(along) <= hl and abs(cross) <= hw:
-                        table[ia, jc] = d
-            mark = False
-        if d == depth or snext[d] > 2:
-            d -= 1
-            continue
-        m = snext[d]
-        snext[d] += 1
-        if m == 2 and not sturned[d]:
-            continue  # first turn R: the mirror image of a first-turn-L branch (see build_table)
-        if not turn_allowed(m, ssl[d], ssr[d], lookback):
-            continue
-        x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, dpsi, chord, ds)
-        sl2, sr2 = next_since(m, ssl[d], ssr[d], lookback)
-        d += 1
-        sx[d] = x2
-        sy[d] = y2
-        spsi[d] = p2
-        ssl[d] = sl2
-        ssr[d] = sr2
-        snext[d] = 0
-        sturned[d] = sturned[d - 1] or m != 1
-        mark = True
+def cell_size(depth: int, dpsi: float, length: float, width: float) -> float:
+    """The table's cell [R_t]: :data:`CELL`, coarser when the table or one footprint would have too many cells.
+
+    A coarser cell only lowers the table's values (the cell tests are conservative), so it stays
+    admissible.
+    """
+    rho = math.hypot(length / 2, width / 2)
+    extent = depth * dpsi + rho
+    return max(CELL, 2.0 * (extent + 2 * CELL) / (MAX_SIDE - 8), math.sqrt(length * width / MAX_FOOTPRINT_CELLS))
 
 
-@njit(cache=True)
-def _frontier(depth: int, dpsi: float, chord: float, ds: float, lookback: int, out: np.ndarray) -> int:
-    """Write the pose ``(x, y, psi)`` of every depth-``depth`` node of the history-free tree into ``out``."""
-    sx = np.zeros(depth + 1)
-    sy = np.zeros(depth + 1)
-    spsi = np.zeros(depth + 1)
-    ssl = np.zeros(depth + 1, dtype=np.int64)
-    ssr = np.zeros(depth + 1, dtype=np.int64)
-    snext = np.zeros(depth + 1, dtype=np.int64)
-    ssl[0] = lookback
-    ssr[0] = lookback
-    d = 0
-    n = 0
-    while d >= 0:
-        if d == depth:
-            out[n, 0] = sx[d]
-            out[n, 1] = sy[d]
-            out[n, 2] = spsi[d]
-            n += 1
-            d -= 1
-            continue
-        if snext[d] > 2:
-            d -= 1
-            continue
-        m = snext[d]
-        snext[d] += 1
-        if not turn_allowed(m, ssl[d], ssr[d], lookback):
-            continue
-        x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, dpsi, chord, ds)
-        sl2, sr2 = next_since(m, ssl[d], ssr[d], lookback)
-        d += 1
-        sx[d] = x2
-        sy[d] = y2
-        spsi[d] = p2
-        ssl[d] = sl2
-        ssr[d] = sr2
-        snext[d] = 0
-    return n
-
-
-def frontier_clusters(depth: int, dpsi: float, lookback: int, grid: float) -> np.ndarray:
+def frontier_clusters(depth: int, dpsi: float, lookback: int, grid: float, kernels: Kernels | None = None
+                      ) -> np.ndarray:
     """Depth-``depth`` nodes of the history-free tree, grouped by heading and a ``grid`` position cell.
 
     Returns
@@ -223,9 +144,11 @@ def frontier_clusters(depth: int, dpsi: float, lookback: int, grid: float) -> np
         headings agree to rounding: every heading is the root's plus a whole number of ``dpsi``),
         and the box's half sizes ``ex, ey`` [R_t]. Every member lies inside its group's box.
     """
+    from lrta_mav.planner.kernels import load
+
     count = _level_counts(lookback, depth)[depth]
     poses = np.zeros((count, 3))
-    n = _frontier(depth, dpsi, chord_length(1.0, dpsi), dpsi, lookback, poses)
+    n = (kernels or load()).reach_frontier(depth, unit_tree(dpsi, 0.0, 0.0, lookback), poses)
     poses = poses[:n]
     k = np.rint(poses[:, 2] / dpsi).astype(np.int64)
     gx = np.floor(poses[:, 0] / grid).astype(np.int64)
@@ -247,101 +170,10 @@ def frontier_clusters(depth: int, dpsi: float, lookback: int, grid: float) -> np
                      (hi_y - lo_y) / 2 + 1e-12], axis=1)
 
 
-@njit(cache=True)
-def _extend(src: np.ndarray, dst: np.ndarray, todo: np.ndarray, origin: float, cell: float,
-            kf: int, clusters: np.ndarray, ds: float, rho: float, out_value: int,
-            radius: float) -> int:
-    """One frontier-extension pass: ``dst[p] = max(src[p], kf + min over groups of a bound)``.
-
-    For every cell ``p`` with ``todo[p]`` (no branch senses it within the table's depth), the
-    bound of a frontier group is the larger of ``src``'s minimum over every cell that the
-    group's nodes can see the cell ``p`` in (in their own frame) and the straight-line bound
-    from the nearest point of the group's box. Only the half ``cross >= 0`` is computed; the
-    mirror cell gets the same value (the tree is mirror-symmetric). Returns the number of
-    cells raised.
-
-    ``todo`` is cleared for cells whose minimum came from a value below ``out_value``: source
-    cells below it are never raised (only cells at ``out_value`` or above are), so a later pass
-    would give the same value.
-    """
-    n = src.shape[0]
-    half = 0.5 * cell
-    big = 1 << 29
-    best = np.full((n, n), big, dtype=np.int64)
-    r2 = radius * radius
-    for ia in range(n):
-        py = origin + (ia + 0.5) * cell
-        for jc in range(n // 2, n):
-            px = origin + (jc + 0.5) * cell
-            if todo[ia, jc] and px * px + py * py > r2:
-                todo[ia, jc] = False
-                todo[ia, n - 1 - jc] = False
-    for q in range(clusters.shape[0]):
-        cx = clusters[q, 0]
-        cy = clusters[q, 1]
-        ex = clusters[q, 3] + half
-        ey = clusters[q, 4] + half
-        psi = clusters[q, 2]
-        s = math.sin(psi)
-        c = math.cos(psi)
-        da = ex * abs(s) + ey * abs(c)
-        dc = ex * abs(c) + ey * abs(s)
-        for ia in range(n):
-            dy = origin + (ia + 0.5) * cell - cy
-            gy = max(0.0, abs(dy) - ey)
-            for jc in range(n // 2, n):
-                if not todo[ia, jc]:
-                    continue
-                dx = origin + (jc + 0.5) * cell - cx
-                gx = max(0.0, abs(dx) - ex)
-                b = best[ia, jc]
-                r = math.sqrt(gx * gx + gy * gy)
-                lb = 0
-                if r > rho:
-                    lb = int(math.ceil((r - rho) / ds - 1e-7))
-                if lb >= b:
-                    continue
-                along = dx * s + dy * c
-                cross = dx * c - dy * s
-                i0 = int(math.floor((along - da - origin) / cell))
-                i1 = int(math.floor((along + da - origin) / cell))
-                j0 = int(math.floor((cross - dc - origin) / cell))
-                j1 = int(math.floor((cross + dc - origin) / cell))
-                v = big
-                if i0 < 0 or j0 < 0 or i1 >= n or j1 >= n:
-                    v = out_value
-                for i in range(max(0, i0), min(n - 1, i1) + 1):
-                    for j in range(max(0, j0), min(n - 1, j1) + 1):
-                        t = src[i, j]
-                        if t < v:
-                            v = t
-                if lb > v:
-                    v = lb
-                if v < b:
-                    best[ia, jc] = v
-    raised = 0
-    for ia in range(n):
-        for jc in range(n // 2, n):
-            jm = n - 1 - jc
-            cur = src[ia, jc]
-            dst[ia, jc] = cur
-            dst[ia, jm] = cur
-            if not todo[ia, jc]:
-                continue
-            b = best[ia, jc]
-            if b < out_value:
-                todo[ia, jc] = False  # the minimum comes from a settled cell: final
-                todo[ia, jm] = False
-            if kf + b > cur:
-                dst[ia, jc] = kf + b
-                dst[ia, jm] = kf + b
-                raised += 1
-    return raised
-
-
 def build_table(dpsi: float, length: float, width: float, lookback: int,
-                budget: int = NODE_BUDGET, cell: float = CELL,
-                frontier_budget: int = FRONTIER_BUDGET, passes: int = EXTEND_PASSES) -> ReachTable:
+                budget: int = NODE_BUDGET, cell: float | None = None,
+                frontier_budget: int = FRONTIER_BUDGET, passes: int = EXTEND_PASSES,
+                kernels: Kernels | None = None) -> ReachTable:
     """Enumerate the tree and build the table (no caching). Lengths in R_t units.
 
     Stage 1 marks, for every cell, the fewest moves after which some branch's footprint
@@ -363,7 +195,12 @@ def build_table(dpsi: float, length: float, width: float, lookback: int,
     uses the previous pass's table (itself a lower bound from a history-free node), so the
     passes can be repeated; each reaches about ``kf`` moves deeper.
     """
+    from lrta_mav.planner.kernels import load
+
+    k = kernels or load()
     depth = _depth_for_budget(dpsi, lookback, budget)
+    if cell is None:
+        cell = cell_size(depth, dpsi, length, width)
     ds = dpsi
     rho = math.hypot(length / 2, width / 2)
     extent = depth * ds + rho + 2 * cell
@@ -371,15 +208,15 @@ def build_table(dpsi: float, length: float, width: float, lookback: int,
     origin = -n * cell / 2
     cap = depth + 1
     table = np.full((n, n), cap, dtype=np.int32)
-    _fill(table, origin, cell, depth, dpsi, chord_length(1.0, dpsi), ds, length / 2, width / 2, lookback)
-    table = np.minimum(table, table[:, ::-1])  # add the mirror images of the skipped branches
+    k.reach_fill(table, origin, cell, depth, unit_tree(dpsi, length, width, lookback))
+    table = np.ascontiguousarray(np.minimum(table, table[:, ::-1]))  # add the skipped mirror images
     kf = min(depth, _depth_for_level(lookback, frontier_budget))
     if passes > 0 and kf > 0:
-        clusters = frontier_clusters(kf, dpsi, lookback, cell)
+        clusters = frontier_clusters(kf, dpsi, lookback, cell, k)
         todo = table >= cap
         for _ in range(passes):
             nxt = table.copy()
-            if _extend(table, nxt, todo, origin, cell, kf, clusters, ds, rho, cap, EXTEND_RADIUS) == 0:
+            if k.reach_extend(table, nxt, todo, origin, cell, kf, clusters, ds, rho, cap, EXTEND_RADIUS) == 0:
                 break
             table = nxt
     return ReachTable(table=table, origin=origin, cell=cell, cap=cap, depth=depth)
@@ -396,31 +233,83 @@ def _depth_for_level(lookback: int, budget: int) -> int:
     return depth
 
 
-def _cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "lrta-mav"
+def _builder_digest() -> str:
+    """Digest of the sources that build a table (the kernels' sources and this file)."""
+    from lrta_mav.planner.kernels import source_digest
+
+    h = hashlib.sha1(source_digest().encode())
+    h.update(Path(__file__).read_bytes())
+    return h.hexdigest()
+
+
+def _checksum(tab: ReachTable) -> str:
+    h = hashlib.sha1(np.ascontiguousarray(tab.table, dtype=np.int32).tobytes())
+    h.update(f"{tab.origin!r}|{tab.cell!r}|{tab.cap}|{tab.depth}|{tab.table.shape}".encode())
+    return h.hexdigest()
+
+
+def table_key(dpsi: float, length: float, width: float, lookback: int) -> str:
+    """What a table is built from: its parameters and the construction's constants."""
+    return (f"v{TABLE_VERSION}|{dpsi!r}|{length!r}|{width!r}|{lookback}|{NODE_BUDGET}|{CELL!r}|{MAX_SIDE}|"
+            f"{MAX_FOOTPRINT_CELLS}|{FRONTIER_BUDGET}|{EXTEND_PASSES}|{EXTEND_RADIUS!r}")
+
+
+def cache_path(dpsi: float, length: float, width: float, lookback: int) -> Path:
+    """The disk-cache file of a table."""
+    from lrta_mav.planner.kernels import cache_root
+
+    name = hashlib.sha1(table_key(dpsi, length, width, lookback).encode()).hexdigest()[:20] + ".npz"
+    return cache_root() / name
+
+
+def _load_cached(path: Path, key: str, builder: str) -> ReachTable | None:
+    """The table in ``path`` if it is complete and was built from ``key`` by ``builder``; else ``None``.
+
+    Raises
+    ------
+    ValueError
+        The file exists but is damaged or disagrees with its records (the caller rebuilds it).
+    """
+    if not path.exists():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if int(z["version"]) != TABLE_VERSION or str(z["key"]) != key:
+                raise ValueError("built for other parameters or another version")
+            if str(z["builder"]) != builder:
+                return None  # built by other sources: rebuild quietly (an upgrade, not damage)
+            tab = ReachTable(table=np.ascontiguousarray(z["table"], dtype=np.int32), origin=float(z["origin"]),
+                             cell=float(z["cell"]), cap=int(z["cap"]), depth=int(z["depth"]))
+            if str(z["checksum"]) != _checksum(tab):
+                raise ValueError("its contents do not match their checksum")
+            return tab
+    except (OSError, KeyError, zipfile.BadZipFile, EOFError) as exc:
+        raise ValueError(f"it does not load ({type(exc).__name__})") from None
 
 
 @lru_cache(maxsize=32)
-def first_sensing_table(dpsi: float, length: float, width: float, lookback: int) -> ReachTable:
-    """The table for these parameters (R_t units), from memory, the disk cache, or built anew."""
-    key = (f"v{TABLE_VERSION}|{dpsi!r}|{length!r}|{width!r}|{lookback}|{NODE_BUDGET}|{CELL!r}|"
-           f"{FRONTIER_BUDGET}|{EXTEND_PASSES}|{EXTEND_RADIUS!r}")
-    name = hashlib.sha1(key.encode()).hexdigest()[:20] + ".npz"
-    path = _cache_dir() / name
+def first_sensing_table(dpsi: float, length: float, width: float, lookback: int,
+                        kernels: Kernels | None = None) -> ReachTable:
+    """The table for these parameters (R_t units), from memory, the disk cache, or built anew (with ``kernels``).
+
+    A damaged cache file is reported with one warning (logger ``lrta_mav.planner.reach``) and
+    rebuilt; an unwritable cache folder only means the table is rebuilt next time.
+    """
+    key = table_key(dpsi, length, width, lookback)
+    builder = _builder_digest()
+    path = cache_path(dpsi, length, width, lookback)
     try:
-        with np.load(path) as z:
-            if str(z["key"]) == key:
-                return ReachTable(table=z["table"], origin=float(z["origin"]), cell=float(z["cell"]),
-                                  cap=int(z["cap"]), depth=int(z["depth"]))
-    except (OSError, KeyError, ValueError):
-        pass
-    tab = build_table(dpsi, length, width, lookback)
+        tab = _load_cached(path, key, builder)
+        if tab is not None:
+            return tab
+    except ValueError as exc:
+        _log.warning("lrta-mav: warning: the planner's cached table %s is damaged (%s); rebuilding it", path, exc)
+    tab = build_table(dpsi, length, width, lookback, kernels=kernels)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-        np.savez(tmp, key=key, table=tab.table, origin=tab.origin, cell=tab.cell, cap=tab.cap,
-                 depth=tab.depth)
+        np.savez(tmp, version=TABLE_VERSION, key=key, builder=builder, checksum=_checksum(tab), table=tab.table,
+                 origin=tab.origin, cell=tab.cell, cap=tab.cap, depth=tab.depth)
         os.replace(tmp, path)
     except OSError:
         pass  # a read-only home: the table is rebuilt next time, nothing else changes

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -10,13 +11,20 @@ import numpy as np
 
 from lrta_mav.planner.scenario import Scenario
 
-STATUS_CONVERGED = "converged"
+STATUS_CONVERGED = "converged"  # proven optimal
+#: LRTA* with an inadmissible heuristic met its stopping rule (root value >= best length): the
+#: paper's convergence, which is not a proof of optimality.
+STATUS_PAPER_CONVERGED = "paper_converged"
 STATUS_NO_IMPROVEMENT = "no_improvement"  # NILRTA*'s own stop: N trials without a shorter path
 STATUS_TIME = "stopped:time"
 STATUS_NODE_VISITS = "stopped:node_visits"
 STATUS_TRIALS = "stopped:trials"
 STATUS_MEMORY = "stopped:memory"
 STATUS_CALLBACK = "stopped:callback"
+STATUS_DEADLINE = "stopped:deadline"
+#: Every status a result can carry.
+STATUSES = (STATUS_CONVERGED, STATUS_PAPER_CONVERGED, STATUS_NO_IMPROVEMENT, STATUS_TIME, STATUS_DEADLINE,
+            STATUS_NODE_VISITS, STATUS_TRIALS, STATUS_MEMORY, STATUS_CALLBACK)
 
 
 @dataclass(frozen=True)
@@ -26,22 +34,70 @@ class Limits:
     Attributes
     ----------
     time_s : float or None
-        Wall-clock budget [s].
+        Budget of the search itself [s], read on ``clock`` from the moment the search starts
+        (after the one-off preparation: kernel loading, table builds). Honoured within
+        :data:`TIME_TOLERANCE_S` plus 5 %.
+    deadline : float or None
+        A point on ``clock`` (``time.monotonic()`` by default) by which the search must stop, for an
+        overall budget that also pays for preparation (``plan``).
     node_visits : int or None
         Budget of node visits (moves from node to node, the paper's count).
     trials : int or None
         Budget of trials (LRTA*) or iterations (IDA*).
     max_nodes : int
-        Cap on tree nodes held in memory at once.
+        Cap on tree nodes held in memory at once (LRTA*: 41 bytes a node).
     stop : callable or None
-        Called every few thousand node visits; the search stops when it returns True.
+        Called between chunks of work (at least every few hundredths of a second); the search
+        stops when it returns True.
+    clock : callable
+        Monotonic seconds; the time limits are read from it (injectable for tests).
     """
 
     time_s: float | None = None
+    deadline: float | None = None
     node_visits: int | None = None
     trials: int | None = None
     max_nodes: int = 20_000_000
     stop: Callable[[], bool] | None = None
+    clock: Callable[[], float] = time.monotonic
+
+
+#: A search stops at most this long after its time limit or deadline, plus 5 % of the limit [s].
+TIME_TOLERANCE_S = 0.25
+
+
+@dataclass(frozen=True)
+class PairBounds:
+    """When and how LRTA* raises node ``h`` values to bounds found by exact IDA* (see :func:`~lrta_mav.planner.solve`).
+
+    Attributes
+    ----------
+    depth : int
+        Nodes at most this deep get the exact pair bound (-1: none).
+    after : int
+        Node visits made before the first bound (scenarios that converge before are searched
+        exactly as by the plain LRTA*).
+    budget : int
+        IDA* node visits allowed per pair-bounded node (all its pairs together).
+    exact_within : int
+        Deeper nodes at most this many moves above the best depth found get the exact remaining
+        depth of all their unsensed targets (0: none).
+    exact_budget : int
+        IDA* node visits allowed per such node.
+    exact_left : int
+        Only nodes with at most this many unsensed targets get the exact remaining depth.
+    """
+
+    depth: int = 3
+    after: int = 1_000_000
+    budget: int = 300_000
+    exact_within: int = 14
+    exact_budget: int = 100_000
+    exact_left: int = 3
+
+
+#: No bounds: the paper's plain LRTA* / NILRTA*.
+NO_PAIR_BOUNDS = PairBounds(depth=-1, exact_within=0)
 
 
 @dataclass(frozen=True)
@@ -61,14 +117,19 @@ class SearchStats:
     peak_nodes : int
         Most tree nodes held in memory at once.
     time_s : float
-        Wall time of the search [s] (initial path included).
+        Time of the search [s] (initial path included; preparation not).
     time_to_best_s : float
-        Wall time until the best path was found [s].
+        Time from the search's start until the best path was found [s].
     initial_steps : int
         Length of the initial feasible path [moves].
     bound_visits : int
         Of ``node_visits``, those made by the exact IDA* runs that raise LRTA*'s bounds
         (``pair_bounds``); 0 for the plain LRTA*.
+    prepare_s : float
+        One-off preparation before the search clock started [s]: loading (or compiling) the
+        kernels and building or loading the heuristic's tables.
+    kernels : str
+        ``aot``, ``jit`` (the compiled engine's kernels) or ``python``.
     """
 
     node_visits: int = 0
@@ -80,6 +141,8 @@ class SearchStats:
     time_to_best_s: float = 0.0
     initial_steps: int = 0
     bound_visits: int = 0
+    prepare_s: float = 0.0
+    kernels: str = ""
 
 
 @dataclass(frozen=True)
@@ -109,7 +172,8 @@ class SearchResult:
     converged : bool
         True only when optimality is proven (``lower_bound_steps == steps``).
     status : str
-        ``converged``, ``no_improvement`` (NILRTA*'s stop) or ``stopped:<limit>``.
+        ``converged`` (proven), ``paper_converged`` (LRTA*'s stopping rule met with an inadmissible
+        heuristic: no proof), ``no_improvement`` (NILRTA*'s stop) or ``stopped:<limit>``.
     max_depth : int
         The depth limit ``D`` the search worked under.
     stats : SearchStats
@@ -145,9 +209,9 @@ class SearchResult:
         return self.lower_bound_steps * self.scenario.ds
 
     def to_dict(self) -> dict[str, Any]:
-        """The result form of PLANNER.md (JSON-ready)."""
+        """The result form of docs/PLANNER.md (JSON-ready); ``wind`` only when the scenario has wind."""
         s = self.stats
-        return {
+        d: dict[str, Any] = {
             "algorithm": self.algorithm,
             "heuristic": self.heuristic,
             "engine": self.engine,
@@ -170,5 +234,10 @@ class SearchResult:
             "bound_visits": s.bound_visits,
             "time_s": s.time_s,
             "time_to_best_s": s.time_to_best_s,
+            "prepare_s": s.prepare_s,
+            "kernels": s.kernels,
             "poses": self.poses.tolist(),
         }
+        if self.scenario.wind != (0.0, 0.0):
+            d["wind"] = list(self.scenario.wind)
+        return d

@@ -1,277 +1,269 @@
 """``solve``: run LRTA*, NILRTA* or the exact IDA* on a scenario, anytime, with an honest status.
 
-The driver owns the clock and the limits; the loops themselves are in :mod:`.compiled` (numba)
-or :mod:`.reference` (plain Python, the readable twin tested against the compiled one).
+Two steps, so that one-off work never eats a search's time budget:
+
+:func:`prepare`
+    Validates the scenario, loads the compiled kernels (building or compiling them the first time)
+    and builds or loads the heuristic's tables; :attr:`PreparedSearch.prepare_s` says what it cost.
+:meth:`PreparedSearch.run`
+    Starts the search clock, builds the initial feasible path and searches until the algorithm
+    stops or a limit (:class:`~lrta_mav.planner.result.Limits`: time, deadline, node visits,
+    trials, memory, callback) is reached.
+
+:func:`solve` does both. The drivers are :mod:`.lrta` and :mod:`.exact` (compiled kernels) and
+:mod:`.reference` (plain Python, the readable twin tested against the compiled one).
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
-import numpy as np
-
 from lrta_mav.errors import PlanningError
-from lrta_mav.planner import compiled as C
-from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, HeuristicData, h_moves, prepare
-from lrta_mav.planner.initial import initial_path
+from lrta_mav.planner.clock import SearchClock
+from lrta_mav.planner.heuristics import (
+    ADMISSIBLE,
+    DEFAULT_HEURISTIC,
+    HeuristicParams,
+    evaluate,
+    heuristic_spec,
+)
+from lrta_mav.planner.heuristics import prepare as prepare_heuristic
+from lrta_mav.planner.kernels import Kernels
+from lrta_mav.planner.kernels.records import NodeState
 from lrta_mav.planner.result import (
-    STATUS_CALLBACK,
+    NO_PAIR_BOUNDS,
     STATUS_CONVERGED,
-    STATUS_MEMORY,
-    STATUS_NO_IMPROVEMENT,
-    STATUS_NODE_VISITS,
-    STATUS_TIME,
-    STATUS_TRIALS,
+    STATUS_PAPER_CONVERGED,
     Limits,
+    PairBounds,
     SearchResult,
     SearchStats,
 )
-from lrta_mav.planner.scenario import Scenario
-from lrta_mav.planner.tree import TreeGeometry, child_pose, geometry, next_since, replay_moves, sensed_bits
+from lrta_mav.planner.scenario import Scenario, scenario_from_dict
+from lrta_mav.planner.tree import TreeParams, decode_moves, replay_moves, sense, tree_params
 
 ALGORITHMS = ("lrta", "nilrta", "astar")
 ENGINES = ("compiled", "python")
 #: NILRTA*'s stop: consecutive trials without a shorter path (the paper's 10,000).
 DEFAULT_NI_TRIALS = 10_000
-#: Node visits per compiled call between checks of the clock and the stop callback.
-CHUNK_VISITS = 200_000
 
 
 @dataclass(frozen=True)
-class PairBounds:
-    """When and how LRTA* raises node ``h`` values to bounds found by exact IDA* (see :func:`solve`).
+class PreparedSearch:
+    """A search ready to run: validated scenario, loaded kernels, prepared heuristic.
 
     Attributes
     ----------
-    depth : int
-        Nodes at most this deep get the exact pair bound (-1: none).
-    after : int
-        Node visits made before the first bound (scenarios that converge before are searched
-        exactly as by the plain LRTA*).
-    budget : int
-        IDA* node visits allowed per pair-bounded node (all its pairs together).
-    exact_within : int
-        Deeper nodes at most this many moves above the best depth found get the exact remaining
-        depth of all their unsensed targets (0: none).
-    exact_budget : int
-        IDA* node visits allowed per such node.
-    exact_left : int
-        Only nodes with at most this many unsensed targets get the exact remaining depth (an
-        IDA* visit costs several LRTA* visits of wall time, and more with many targets).
+    scenario : Scenario
+        The problem.
+    algorithm : str
+        ``lrta``, ``nilrta`` or ``astar``.
+    heuristic : str
+        The heuristic's registry name.
+    engine : str
+        ``compiled`` or ``python``.
+    tree : TreeParams
+        The scenario's tree constants.
+    heur : HeuristicParams
+        The prepared heuristic.
+    bound : HeuristicParams
+        An admissible heuristic for the proven lower bound (``heur`` itself when it is admissible).
+    kernels : Kernels or None
+        The compiled kernels (``None`` for the plain-Python engine).
+    ni_trials : int
+        NILRTA*'s non-improving trial count.
+    pair_bounds : PairBounds
+        Exact bounds inside LRTA* (none for inadmissible heuristics and for ``astar``).
+    initial_moves : str or None
+        A feasible branch to start from instead of the built-in initial path.
+    prepare_s : float
+        Wall time the preparation took [s] (kernels, tables).
     """
 
-    depth: int = 3
-    after: int = 1_000_000
-    budget: int = 300_000
-    exact_within: int = 14
-    exact_budget: int = 100_000
-    exact_left: int = 3
+    scenario: Scenario
+    algorithm: str
+    heuristic: str
+    engine: str
+    tree: TreeParams
+    heur: HeuristicParams
+    bound: HeuristicParams
+    kernels: Kernels | None
+    ni_trials: int
+    pair_bounds: PairBounds
+    initial_moves: str | None
+    prepare_s: float
+
+    @property
+    def admissible(self) -> bool:
+        return heuristic_spec(self.heuristic).admissible
+
+    def run(self, limits: Limits | None = None) -> SearchResult:
+        """Search (the clock starts now); see :func:`solve` for what the result holds.
+
+        Raises
+        ------
+        ValueError
+            ``limits.max_nodes`` below 3 (the root's block).
+        PlanningError
+            No feasible path within the depth limit, or none found before a time limit.
+        """
+        return _run(self, limits or Limits())
 
 
-#: No bounds: the paper's plain LRTA* / NILRTA*.
-NO_PAIR_BOUNDS = PairBounds(depth=-1, exact_within=0)
+def _check_limits(limits: Limits) -> None:
+    if limits.max_nodes < 3:
+        raise ValueError(f"max_nodes must be at least 3 (the root's block of slots), not {limits.max_nodes}")
 
 
-@dataclass
-class _Clock:
-    limits: Limits
-    t0: float
+def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None = None,
+            engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS, initial_moves: str | None = None,
+            pair_bounds: bool | PairBounds = True, kernels: str | None = None) -> PreparedSearch:
+    """Do the one-off work of a search before its clock starts (see :func:`solve` for the parameters).
 
-    def exceeded(self, visits: int, trials: int) -> str | None:
-        lim = self.limits
-        if lim.time_s is not None and time.perf_counter() - self.t0 >= lim.time_s:
-            return STATUS_TIME
-        if lim.node_visits is not None and visits >= lim.node_visits:
-            return STATUS_NODE_VISITS
-        if lim.trials is not None and trials >= lim.trials:
-            return STATUS_TRIALS
-        if lim.stop is not None and lim.stop():
-            return STATUS_CALLBACK
-        return None
+    ``kernels`` chooses the compiled kernels' mode (``auto``, ``aot``, ``jit``; default
+    ``$LRTA_MAV_KERNELS`` or ``auto``, see :mod:`lrta_mav.planner.kernels`).
 
-    def chunk(self, visits: int) -> int:
-        lim = self.limits
-        n = CHUNK_VISITS
-        if lim.node_visits is not None:
-            n = max(1, min(n, lim.node_visits - visits))
-        return n
+    Raises
+    ------
+    ValueError
+        Unknown algorithm, engine or heuristic, or an inadmissible heuristic for ``astar``.
+    InputError
+        A scenario field out of its range, or a tree deeper than the budget.
+    PlanningError
+        ``initial_moves`` does not sense every target.
+    """
+    t0 = time.perf_counter()
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
+    heuristic = heuristic or DEFAULT_HEURISTIC
+    spec = heuristic_spec(heuristic)
+    if algorithm == "astar" and not spec.admissible:
+        raise ValueError(f"the exact search needs an admissible heuristic ({', '.join(ADMISSIBLE)}), "
+                         f"not {heuristic!r}")
+    _validate(scenario)
+    if initial_moves is not None:
+        rp = replay_moves(scenario, initial_moves)
+        if not rp.all_sensed:
+            raise PlanningError("the given initial path does not sense every target")
+    k = None
+    if engine == "compiled":
+        from lrta_mav.planner.kernels import load
+
+        k = load(kernels)
+    heur = prepare_heuristic(scenario, heuristic, k)
+    bound = heur if spec.admissible else prepare_heuristic(scenario, DEFAULT_HEURISTIC, k)
+    pairs = NO_PAIR_BOUNDS
+    if spec.admissible and algorithm != "astar" and pair_bounds is not False:
+        pairs = pair_bounds if isinstance(pair_bounds, PairBounds) else PairBounds()
+    return PreparedSearch(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
+                          tree=tree_params(scenario), heur=heur, bound=bound, kernels=k, ni_trials=int(ni_trials),
+                          pair_bounds=pairs, initial_moves=initial_moves, prepare_s=time.perf_counter() - t0)
 
 
-def _hargs(hd: HeuristicData) -> tuple:
-    return (hd.code, hd.rho, hd.width, hd.hp, hd.table, hd.table_origin, hd.table_cell, hd.table_cap)
+def _validate(scenario: Scenario) -> None:
+    """Every field within its documented range and the tree within its depth budget (the
+    scenario-file checks, for scenarios built in code); raises :class:`InputError`."""
+    scenario_from_dict(scenario.to_dict(), source="scenario")
 
 
-def _gargs(g: TreeGeometry) -> tuple:
-    return (g.tx, g.ty, g.dpsi, g.chord, g.ds, g.half_length, g.half_width, g.eps, g.lookback, g.all_bits)
-
-
-def _root_h(g: TreeGeometry, hd: HeuristicData, x: float, y: float, psi: float, sensed: int) -> int:
-    if sensed == g.all_bits:
-        return 0
-    return int(h_moves(hd.code, x, y, psi, g.all_bits & ~sensed, g.tx, g.ty, g.ds, hd.rho, hd.width,
-                       hd.hp, hd.table, hd.table_origin, hd.table_cell, hd.table_cap))
-
-
-# --------------------------------------------------------------------------------------- LRTA*
-def _lrta_compiled(scenario: Scenario, g: TreeGeometry, hd: HeuristicData, best_moves: str,
-                   limits: Limits, clock: _Clock, ni_limit: int,
-                   pairs: PairBounds = NO_PAIR_BOUNDS) -> tuple[str, int, str, dict]:
-    best = len(best_moves)
-    cap_slots = 3 * max(1024, min(limits.max_nodes // 3, 1 << 16))
-    px = np.zeros(cap_slots)
-    py = np.zeros(cap_slots)
-    ppsi = np.zeros(cap_slots)
-    sensed = np.zeros(cap_slots, dtype=np.int64)
-    h = np.zeros(cap_slots, dtype=np.int32)
-    child = np.full(cap_slots, -1, dtype=np.int32)
-    pflag = np.zeros(cap_slots, dtype=np.int8)
-    work = np.zeros((3, best + 2))
-    iwork = np.zeros((5, best + 2), dtype=np.int64)
-    ictr = np.zeros(C.N_ICOUNTERS, dtype=np.int64)
-    freelist = np.zeros(cap_slots // 3, dtype=np.int32)
-    stack = np.zeros(cap_slots // 3, dtype=np.int32)
-    ctr = np.zeros(C.N_COUNTERS, dtype=np.int64)
-    bm = np.zeros(best + 1, dtype=np.int8)
-    for k, m in enumerate(best_moves):
-        bm[k] = "LSR".index(m)
-    path_nodes = np.zeros(best + 2, dtype=np.int32)
-    path_moves = np.zeros(best + 1, dtype=np.int8)
+def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
+    _check_limits(limits)
+    scenario, tree = p.scenario, p.tree
+    t0 = limits.clock()
+    clock = SearchClock(limits, t0)
     s0 = scenario.start
-    px[0], py[0], ppsi[0] = s0.x, s0.y, s0.heading
-    sensed[0] = sensed_bits(s0.x, s0.y, s0.heading, g.tx, g.ty, g.half_length, g.half_width, g.eps)
-    h[0] = _root_h(g, hd, s0.x, s0.y, s0.heading, int(sensed[0]))
-    ctr[C.C_BLOCKS] = 1
-    ctr[C.C_PEAK] = 3
-    ctr[C.C_BEST] = best
-    status = ""
-    t_best = 0.0
-    while True:
-        code = C.lrta_run(  # type: ignore[call-arg]
-            px, py, ppsi, sensed, h, child, freelist, stack, ctr, bm, path_nodes, path_moves,
-                          *_gargs(g), *_hargs(hd), clock.chunk(int(ctr[C.C_VISITS])), ni_limit,
-                          limits.trials or 0, pflag, pairs.depth, pairs.after, pairs.budget,
-                          pairs.exact_within, pairs.exact_budget, pairs.exact_left,
-                          work, iwork, ictr)
-        if ctr[C.C_IMPROVED]:
-            ctr[C.C_IMPROVED] = 0
-            t_best = time.perf_counter() - clock.t0
-        if code == C.R_CONVERGED:
-            status = STATUS_CONVERGED
-            break
-        if code == C.R_NO_IMPROVEMENT:
-            status = STATUS_NO_IMPROVEMENT
-            break
-        if code == C.R_TRIALS:
-            status = STATUS_TRIALS
-            break
-        if code == C.R_GROW:
-            n = px.shape[0]
-            if n >= limits.max_nodes:
-                status = STATUS_MEMORY
-                break
-            size = min(2 * n, 3 * (limits.max_nodes // 3))
-            px, py, ppsi = (np.resize(a, size) for a in (px, py, ppsi))
-            sensed = np.resize(sensed, size)
-            h = np.resize(h, size)
-            child = np.concatenate([child, np.full(size - n, -1, dtype=np.int32)])
-            pflag = np.resize(pflag, size)
-            freelist = np.resize(freelist, size // 3)
-            stack = np.resize(stack, size // 3)
-        why = clock.exceeded(int(ctr[C.C_VISITS]), int(ctr[C.C_TRIALS]))
-        if why:
-            status = why
-            break
-    best = int(ctr[C.C_BEST])
-    moves = "".join("LSR"[int(v)] for v in bm[:best])
-    lb = best if status == STATUS_CONVERGED else min(best, int(h[0]))
-    stats = dict(node_visits=int(ctr[C.C_VISITS]), node_visits_to_best=int(ctr[C.C_V2B]),
-                 trials=int(ctr[C.C_TRIALS]), nodes_created=int(ctr[C.C_CREATED]),
-                 peak_nodes=int(ctr[C.C_PEAK]), time_to_best_s=t_best,
-                 pair_visits=int(ctr[C.C_PAIR_VISITS]), pair_nodes=int(ctr[C.C_PAIR_NODES]))
-    return moves, lb, status, stats
+    root_sensed = int(sense(tree, s0.x, s0.y, math.sin(s0.heading), math.cos(s0.heading)))
+    initial_moves = p.initial_moves
+    if initial_moves is None:
+        from lrta_mav.planner.initial import initial_path
+
+        initial_moves = "" if root_sensed == tree.all_bits else initial_path(scenario, kernels=p.kernels,
+                                                                             clock=clock)
+    initial_steps = len(initial_moves)
+    depth_limit = initial_steps if scenario.max_depth is None else scenario.max_depth
+    if initial_steps > depth_limit:
+        raise PlanningError(f"the initial feasible path has {initial_steps} moves, more than the depth "
+                            f"limit max_depth={depth_limit}; raise max_depth")
+    counters: dict[str, float] = {}
+    if initial_steps == 0:
+        moves, lb, status = "", 0, STATUS_CONVERGED
+        counters = dict(peak_nodes=1)
+    elif p.algorithm == "astar":
+        from lrta_mav.planner.exact import ida_compiled, ida_reference
+
+        root = NodeState(s0.x, s0.y, s0.heading, root_sensed, tree.lookback, tree.lookback)
+        if p.kernels is not None:
+            out = ida_compiled(p.kernels, tree, p.heur, root, initial_steps, clock)
+        else:
+            out = ida_reference(tree, p.heur, root, initial_steps, clock)
+        counters = dict(node_visits=out.node_visits, trials=out.iterations, nodes_created=out.nodes_created,
+                        peak_nodes=out.peak_nodes)
+        status = out.status
+        if out.moves is not None:
+            moves = decode_moves(out.moves)
+            counters["node_visits_to_best"] = out.node_visits
+            counters["time_to_best_s"] = clock.elapsed()
+        else:
+            moves = initial_moves
+        lb = len(moves) if status == STATUS_CONVERGED else out.lower_bound
+    else:
+        ni = p.ni_trials if p.algorithm == "nilrta" else 0
+        if p.kernels is not None:
+            from lrta_mav.planner.lrta import lrta_compiled
+
+            res = lrta_compiled(p.kernels, scenario, tree, p.heur, initial_moves, limits, clock, ni, p.pair_bounds)
+        else:
+            from lrta_mav.planner.reference import lrta_reference
+
+            res = lrta_reference(scenario, tree, p.heur, initial_moves, limits, clock, ni, p.pair_bounds)
+        moves, status = res.moves, res.status
+        counters = dict(node_visits=res.node_visits, node_visits_to_best=res.node_visits_to_best, trials=res.trials,
+                        nodes_created=res.nodes_created, peak_nodes=res.peak_nodes,
+                        time_to_best_s=res.time_to_best_s, bound_visits=res.bound_visits)
+        if p.admissible:
+            # learned values of an admissible heuristic stay lower bounds: the root's is proven
+            lb = len(moves) if status == STATUS_CONVERGED else min(len(moves), res.root_h)
+        else:
+            # the paper's stopping rule is no proof, and learned values are no bounds: the proven
+            # bound is the admissible heuristic's at the root
+            if status == STATUS_CONVERGED:
+                status = STATUS_PAPER_CONVERGED
+            lb = min(len(moves), _root_bound(p, root_sensed))
+    elapsed = clock.elapsed()
+    rp = replay_moves(scenario, moves)
+    if not rp.all_sensed:  # a broken search must never hand out a path that misses a target
+        raise PlanningError("internal error: the search returned a path that does not sense every target")
+    converged = status == STATUS_CONVERGED and lb == len(moves)
+    stats = SearchStats(node_visits=int(counters.get("node_visits", 0)),
+                        node_visits_to_best=int(counters.get("node_visits_to_best", 0)),
+                        trials=int(counters.get("trials", 0)), nodes_created=int(counters.get("nodes_created", 0)),
+                        peak_nodes=int(counters.get("peak_nodes", 0)), time_s=elapsed,
+                        time_to_best_s=float(counters.get("time_to_best_s", 0.0)), initial_steps=initial_steps,
+                        bound_visits=int(counters.get("bound_visits", 0)), prepare_s=p.prepare_s,
+                        kernels=p.kernels.mode if p.kernels is not None else "python")
+    first = tuple(int(d) for d in rp.first_sensed_depth if d is not None)
+    return SearchResult(scenario=scenario, algorithm=p.algorithm, heuristic=p.heuristic, engine=p.engine,
+                        moves=moves, poses=rp.poses, first_sensed_depth=first, order=rp.order,
+                        lower_bound_steps=int(min(lb, len(moves))), converged=converged, status=status,
+                        max_depth=depth_limit, stats=stats)
 
 
-# ---------------------------------------------------------------------------------------- IDA*
-def _ida_compiled(g: TreeGeometry, hd: HeuristicData, root: tuple[float, float, float, int, int, int],
-                  upper: int, clock: _Clock | None, max_visits: int | None = None
-                  ) -> tuple[list[int] | None, int, str, dict]:
-    """Exact search for a goal shallower than ``upper`` from ``root = (x, y, psi, sensed, sl, sr)``.
-
-    Returns (moves of an optimal goal or None when none is shallower than ``upper``, proven lower
-    bound, status, counters).
-    """
-    x, y, psi, sensed0, sl0, sr0 = root
-    n = upper + 2
-    sx, sy, spsi = np.zeros(n), np.zeros(n), np.zeros(n)
-    ssensed = np.zeros(n, dtype=np.int64)
-    ssl = np.zeros(n, dtype=np.int64)
-    ssr = np.zeros(n, dtype=np.int64)
-    snext = np.zeros(n, dtype=np.int64)
-    smove = np.zeros(n, dtype=np.int64)
-    ctr = np.zeros(C.N_ICOUNTERS, dtype=np.int64)
-    bound = max(1, _root_h(g, hd, x, y, psi, sensed0))
-    status = STATUS_CONVERGED
-    found: list[int] | None = None
-    while bound < upper:
-        ctr[C.I_BOUND] = bound
-        ctr[C.I_DEPTH] = 0
-        ctr[C.I_NEXT] = C.INF
-        ctr[C.I_ITER] += 1
-        sx[0], sy[0], spsi[0] = x, y, psi
-        ssensed[0], ssl[0], ssr[0], snext[0] = sensed0, sl0, sr0, 0
-        code = 0
-        while code == 0:
-            budget = CHUNK_VISITS if clock is None else clock.chunk(int(ctr[C.I_VISITS]))
-            if max_visits is not None:
-                budget = min(budget, max(1, max_visits - int(ctr[C.I_VISITS])))
-            code = C.ida_run(  # type: ignore[call-arg]
-                sx, sy, spsi, ssensed, ssl, ssr, snext, smove, ctr, *_gargs(g), *_hargs(hd),
-                             budget)
-            if code == 0:
-                why = clock.exceeded(int(ctr[C.I_VISITS]), int(ctr[C.I_ITER])) if clock else None
-                if max_visits is not None and ctr[C.I_VISITS] >= max_visits:
-                    why = STATUS_NODE_VISITS
-                if why:
-                    stats = dict(node_visits=int(ctr[C.I_VISITS]), trials=int(ctr[C.I_ITER]),
-                                 nodes_created=int(ctr[C.I_CREATED]), peak_nodes=bound + 1)
-                    return None, bound, why, stats
-        if code == 1:
-            k = int(ctr[C.I_FOUND])
-            found = [int(v) for v in smove[:k]]
-            break
-        bound = max(bound + 1, int(ctr[C.I_NEXT]))
-    lb = len(found) if found is not None else upper
-    stats = dict(node_visits=int(ctr[C.I_VISITS]), trials=int(ctr[C.I_ITER]),
-                 nodes_created=int(ctr[C.I_CREATED]), peak_nodes=min(bound, upper) + 1)
-    return found, lb, status, stats
+def _root_bound(p: PreparedSearch, root_sensed: int) -> int:
+    """The admissible heuristic's value at the root: a proven lower bound on ``k*``."""
+    s0 = p.scenario.start
+    if root_sensed == p.tree.all_bits:
+        return 0
+    return evaluate(p.tree, p.bound, s0.x, s0.y, s0.heading, p.tree.all_bits & ~root_sensed)
 
 
-def single_target_leg(scenario: Scenario, moves_prefix: list[int], target: int, max_moves: int,
-                      max_visits: int = 20_000_000) -> list[int] | None:
-    """Fewest moves, after ``moves_prefix``, that sense ``target``; ``None`` if none within ``max_moves``."""
-    sub = Scenario(targets=(scenario.targets[target],), start=scenario.start, step=scenario.step,
-                   footprint=scenario.footprint, turn_radius=scenario.turn_radius,
-                   lookback=scenario.effective_lookback)
-    g = geometry(sub)
-    hd = prepare(sub, "reach")
-    x, y, psi = sub.start.x, sub.start.y, sub.start.heading
-    sl = sr = g.lookback
-    for m in moves_prefix:
-        x, y, psi = child_pose(x, y, psi, m, g.dpsi, g.chord, g.ds)
-        sl, sr = next_since(m, sl, sr, g.lookback)
-    sensed = sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps)
-    if sensed:
-        return []
-    found, _, status, _ = _ida_compiled(g, hd, (x, y, psi, int(sensed), sl, sr), max_moves + 1, None,
-                                        max_visits=max_visits)
-    return found
-
-
-# ---------------------------------------------------------------------------------------- solve
 def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = None,
           heuristic: str | None = None, engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS,
-          initial_moves: str | None = None, pair_bounds: bool | PairBounds = True) -> SearchResult:
+          initial_moves: str | None = None, pair_bounds: bool | PairBounds = True,
+          kernels: str | None = None) -> SearchResult:
     """Search the scenario's tree for the shortest branch that senses every target.
 
     Parameters
@@ -282,12 +274,16 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         LRTA* to convergence, NILRTA* (stops after ``ni_trials`` trials without a shorter path),
         or the exact IDA* ("astar": a best-first search by iterative deepening on ``g + h``).
     limits : Limits, optional
-        Stop conditions (time, node visits, trials, callback) and the memory cap.
+        Stop conditions (time, deadline, node visits, trials, callback) and the memory cap. The
+        time limit counts the search only (:func:`prepare` runs before its clock starts; the
+        result's ``stats.prepare_s`` reports it).
     heuristic : str, optional
-        Initial heuristic (:data:`lrta_mav.planner.heuristics.HEURISTICS`); default ``mhp-reach``.
-        ``astar`` accepts only admissible ones.
+        A name of :data:`lrta_mav.planner.heuristics.REGISTRY`; default ``mhp-reach``. ``astar``
+        accepts only admissible ones. With an inadmissible one (the paper's), LRTA*'s stop is
+        reported as ``paper_converged`` (not a proof) and the lower bound is the admissible
+        default heuristic's value at the root.
     engine : {"compiled", "python"}
-        The numba loop or the plain-Python reference (same results, much slower).
+        The compiled kernels or the plain-Python reference (same results, much slower).
     ni_trials : int
         NILRTA*'s non-improving trial count.
     initial_moves : str, optional
@@ -297,15 +293,15 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         not converged after ``PairBounds.after`` node visits, each node a trial then reaches gets,
         once, its ``h`` raised by an exact IDA* run from that node's pose, sensed set and look-back
         counters, cut at the best depth found: at depth ``<= PairBounds.depth``, to the moves the
-        hardest pair of its unsensed targets needs (sensing every target needs at least sensing
-        that pair; with one or two left it is the exact remaining depth); deeper, within
-        ``PairBounds.exact_within`` moves of the best depth and with at most
-        ``PairBounds.exact_left`` targets left, to the exact remaining depth. Every
-        expanded node then also passes ``h - 1`` down to its children. All bounds stay lower
-        bounds, so convergence still proves optimality. The IDA* visits are moves from node to
-        node too and are **counted in** ``node_visits``. ``True`` uses the :class:`PairBounds`
-        defaults (scenarios that converge within ``after`` visits are searched exactly as
-        without); ``False`` runs the paper's plain LRTA*.
+        hardest pair of its unsensed targets needs; deeper, within ``PairBounds.exact_within``
+        moves of the best depth and with at most ``PairBounds.exact_left`` targets left, to the
+        exact remaining depth. Every expanded node then also passes ``h - 1`` down to its
+        children. All bounds stay lower bounds, so convergence still proves optimality. The IDA*
+        visits are moves from node to node too and are **counted in** ``node_visits`` (and shown
+        apart as ``bound_visits``). ``True`` uses the :class:`PairBounds` defaults; ``False``
+        runs the paper's plain LRTA*.
+    kernels : str, optional
+        Mode of the compiled kernels (``auto``, ``aot``, ``jit``).
 
     Returns
     -------
@@ -316,81 +312,10 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
     ------
     ValueError
         Unknown algorithm, engine or heuristic.
+    InputError
+        A scenario field out of range.
     PlanningError
-        No feasible path exists within the depth limit.
+        No feasible path exists within the depth limit (or none was found before a time limit).
     """
-    if algorithm not in ALGORITHMS:
-        raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
-    if engine not in ENGINES:
-        raise ValueError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
-    heuristic = heuristic or DEFAULT_HEURISTIC
-    if algorithm == "astar" and heuristic not in ADMISSIBLE:
-        raise ValueError(f"the exact search needs an admissible heuristic ({', '.join(ADMISSIBLE)}), "
-                         f"not {heuristic!r}")
-    limits = limits or Limits()
-    t0 = time.perf_counter()
-    clock = _Clock(limits, t0)
-    g = geometry(scenario)
-    hd = prepare(scenario, heuristic)
-    s0 = scenario.start
-    root_sensed = int(sensed_bits(s0.x, s0.y, s0.heading, g.tx, g.ty, g.half_length, g.half_width, g.eps))
-    if initial_moves is None:
-        initial_moves = "" if root_sensed == g.all_bits else initial_path(scenario)
-    else:
-        rp = replay_moves(scenario, initial_moves)
-        if not rp.all_sensed:
-            raise PlanningError("the given initial path does not sense every target")
-    initial_steps = len(initial_moves)
-    depth_limit = initial_steps if scenario.max_depth is None else scenario.max_depth
-    if initial_steps > depth_limit:
-        raise PlanningError(f"the initial feasible path has {initial_steps} moves, more than the depth "
-                            f"limit max_depth={depth_limit}; raise max_depth")
-    extra: dict = {}
-    if initial_steps == 0:
-        moves, lb, status = "", 0, STATUS_CONVERGED
-        extra = dict(node_visits=0, trials=0, nodes_created=0, peak_nodes=1)
-    elif algorithm == "astar":
-        if engine == "compiled":
-            found, lb, status, extra = _ida_compiled(g, hd, (s0.x, s0.y, s0.heading, root_sensed,
-                                                             g.lookback, g.lookback), initial_steps, clock)
-        else:
-            from lrta_mav.planner.reference import ida_reference
-
-            found, lb, status, extra = ida_reference(scenario, g, hd, initial_steps, clock)
-        if found is not None:
-            moves = "".join("LSR"[m] for m in found)
-            extra["node_visits_to_best"] = extra["node_visits"]
-            extra["time_to_best_s"] = time.perf_counter() - t0
-        else:
-            moves = initial_moves
-        if status == STATUS_CONVERGED:
-            lb = len(moves)
-    else:
-        ni = ni_trials if algorithm == "nilrta" else 0
-        pairs = NO_PAIR_BOUNDS
-        if heuristic in ADMISSIBLE and pair_bounds is not False:
-            pairs = pair_bounds if isinstance(pair_bounds, PairBounds) else PairBounds()
-        if engine == "compiled":
-            moves, lb, status, extra = _lrta_compiled(scenario, g, hd, initial_moves, limits, clock, ni,
-                                                      pairs)
-        else:
-            from lrta_mav.planner.reference import lrta_reference
-
-            moves, lb, status, extra = lrta_reference(scenario, g, hd, initial_moves, limits, clock, ni,
-                                                      pairs)
-    elapsed = time.perf_counter() - t0
-    rp = replay_moves(scenario, moves)
-    if not rp.all_sensed:  # a broken search must never hand out a path that misses a target
-        raise PlanningError("internal error: the search returned a path that does not sense every target")
-    converged = status == STATUS_CONVERGED and lb == len(moves)
-    stats = SearchStats(node_visits=extra.get("node_visits", 0),
-                        node_visits_to_best=extra.get("node_visits_to_best", 0),
-                        trials=extra.get("trials", 0), nodes_created=extra.get("nodes_created", 0),
-                        peak_nodes=extra.get("peak_nodes", 0), time_s=elapsed,
-                        time_to_best_s=extra.get("time_to_best_s", 0.0), initial_steps=initial_steps,
-                        bound_visits=extra.get("pair_visits", 0))
-    first = tuple(int(d) for d in rp.first_sensed_depth if d is not None)
-    return SearchResult(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
-                        moves=moves, poses=rp.poses, first_sensed_depth=first, order=rp.order,
-                        lower_bound_steps=int(min(lb, len(moves))), converged=converged, status=status,
-                        max_depth=depth_limit, stats=stats)
+    return prepare(scenario, algorithm, heuristic=heuristic, engine=engine, ni_trials=ni_trials,
+                   initial_moves=initial_moves, pair_bounds=pair_bounds, kernels=kernels).run(limits)

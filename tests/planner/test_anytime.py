@@ -9,7 +9,7 @@ from lrta_mav.errors import PlanningError
 from lrta_mav.planner import Limits, solve
 from lrta_mav.planner.check import check_result
 from lrta_mav.planner.heuristics import prepare
-from tests.planner.conftest import load_conformance
+from tests.helpers.planner import load_conformance
 
 HARD = next(c for c in load_conformance() if c["id"] == "N6_dpsi0.25_lb2_s1707")
 
@@ -71,9 +71,10 @@ def test_lrta_lower_bound_never_exceeds_k_star_while_running():
         assert res.lower_bound_steps <= k <= res.steps
     # the root's initial heuristic is a lower bound too
     from lrta_mav.planner.heuristics import evaluate
+    from lrta_mav.planner.tree import tree_params
 
     hd = prepare(scn)
-    assert evaluate(hd, scn.start.x, scn.start.y, scn.start.heading, (1 << scn.n_targets) - 1) <= k
+    assert evaluate(tree_params(scn), hd, scn.start.x, scn.start.y, scn.start.heading, (1 << scn.n_targets) - 1) <= k
 
 
 def test_depth_limit_below_initial_path_is_a_clear_error():

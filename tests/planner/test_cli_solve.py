@@ -12,7 +12,7 @@ import pytest
 from lrta_mav.cli import main
 from lrta_mav.planner import scenario_from_dict
 from lrta_mav.planner.check import check_claims
-from tests.planner.conftest import load_conformance
+from tests.helpers.planner import load_conformance
 
 CASE = load_conformance()[8]  # N3 dpsi 0.30
 

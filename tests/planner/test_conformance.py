@@ -6,7 +6,7 @@ import pytest
 
 from lrta_mav.planner import scenario_from_dict, solve
 from lrta_mav.planner.check import check_result
-from tests.planner.conftest import load_conformance
+from tests.helpers.planner import load_conformance
 
 CASES = load_conformance()
 IDS = [c["id"] for c in CASES]

@@ -15,11 +15,10 @@ import pytest
 
 from lrta_mav.bench.scenarios import paper_scenario
 from lrta_mav.planner import Footprint, Limits, Pose, Scenario, solve
-from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, evaluate, first_leg, prepare
+from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, HeuristicParams, evaluate, first_leg, prepare
 from lrta_mav.planner.reach import build_table
-from lrta_mav.planner.result import STATUS_CONVERGED
-from lrta_mav.planner.search import _ida_compiled
-from lrta_mav.planner.tree import child_pose, geometry, next_since, replay_moves, sensed_bits, turn_allowed
+from lrta_mav.planner.tree import replay_moves, tree_params
+from tests.helpers.planner import exact_remaining, random_node, root_node
 
 STEPS = (0.3, 0.4, 0.5)
 #: (step, paper_scenario options): the paper's setting at three steps (look-back 2, 2, 0), a
@@ -33,33 +32,6 @@ SEEDS = range(8)
 MAX_VISITS = 3_000_000
 
 
-def _truth(scenario: Scenario, node: tuple[float, float, float, int, int, int], upper: int) -> int | None:
-    """Exact fewest remaining moves from ``node`` = (x, y, psi, sensed, since_left, since_right)."""
-    g = geometry(scenario)
-    if node[3] == g.all_bits:
-        return 0
-    found, _, status, _ = _ida_compiled(g, prepare(scenario, "reach"), node, upper, None,
-                                        max_visits=MAX_VISITS)
-    if status != STATUS_CONVERGED or found is None:
-        return None
-    return len(found)
-
-
-def _random_node(scenario: Scenario, rng: np.random.Generator, depth: int
-                 ) -> tuple[float, float, float, int, int, int]:
-    g = geometry(scenario)
-    x, y, psi = scenario.start.x, scenario.start.y, scenario.start.heading
-    sl = sr = g.lookback
-    sensed = int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
-    for _ in range(depth):
-        allowed = [m for m in range(3) if turn_allowed(m, sl, sr, g.lookback)]
-        m = int(rng.choice(allowed))
-        x, y, psi = child_pose(x, y, psi, m, g.dpsi, g.chord, g.ds)
-        sl, sr = next_since(m, sl, sr, g.lookback)
-        sensed |= int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
-    return x, y, psi, sensed, sl, sr
-
-
 @pytest.mark.parametrize(("step", "options"), CASES)
 def test_admissible_heuristics_never_exceed_exact_remaining_depth(step: float, options: dict) -> None:
     rng = np.random.default_rng(1234)
@@ -71,7 +43,7 @@ def test_admissible_heuristics_never_exceed_exact_remaining_depth(step: float, o
         assert exact.converged
         k = exact.steps
         prepared = {name: prepare(s, name) for name in ADMISSIBLE}
-        g = geometry(s)
+        g = tree_params(s)
         # nodes along the optimal path: the remaining depth is exactly k - d
         rp = replay_moves(s, exact.moves)
         sensed = 0
@@ -79,17 +51,17 @@ def test_admissible_heuristics_never_exceed_exact_remaining_depth(step: float, o
             sensed |= int(rp.sensed[d])
             x, y, psi = rp.poses[d]
             for name, hd in prepared.items():
-                h = evaluate(hd, x, y, psi, g.all_bits & ~sensed)
+                h = evaluate(g, hd, x, y, psi, g.all_bits & ~sensed)
                 assert h <= k - d, (name, seed, step, d, h, k)
             checked_path += 1
         # random nodes, with their own turn history
         for _ in range(6):
-            node = _random_node(s, rng, int(rng.integers(0, k + 1)))
-            truth = _truth(s, node, 3 * k + 12)
+            node = random_node(s, rng, int(rng.integers(0, k + 1)))
+            truth = exact_remaining(s, node, 3 * k + 12, MAX_VISITS)
             if truth is None:
                 continue
             for name, hd in prepared.items():
-                h = evaluate(hd, node[0], node[1], node[2], g.all_bits & ~node[3])
+                h = evaluate(g, hd, node.x, node.y, node.psi, g.all_bits & ~node.sensed)
                 assert h <= truth, (name, seed, step, node, h, truth)
             checked_random += 1
     assert checked_path >= 8 * len(SEEDS)
@@ -121,12 +93,12 @@ def test_extended_first_sensing_table_is_a_lower_bound_beyond_its_enumerated_dep
         a = rng.uniform(0.0, 2 * math.pi)
         tx, ty = r * math.sin(a), r * math.cos(a)
         s = Scenario(targets=((tx, ty),), start=Pose(0.0, 0.0, 0.0), step=step, lookback=lookback)
-        g = geometry(s)
-        truth = _truth(s, (0.0, 0.0, 0.0, int(sensed_bits(0.0, 0.0, 0.0, g.tx, g.ty, g.half_length,
-                                                             g.half_width, g.eps)), lookback, lookback),
-                       60)
+        truth = exact_remaining(s, root_node(s), 60, MAX_VISITS)
         assert truth is not None
-        f = first_leg(tx, ty, 0.0, step, rho, tab.table, tab.origin, tab.cell, tab.cap, True)
+        heur = HeuristicParams(family=3, first_table=True, ordering=False, rho=rho, width=0.5,
+                               hp=np.zeros((1, 1), dtype=np.int32), table=tab.table, table_origin=tab.origin,
+                               table_cell=tab.cell, table_cap=tab.cap, table_top=max(int(tab.table.max()), tab.cap))
+        f = first_leg(tree_params(s), heur, tx, ty, 0.0, 1.0)
         assert f <= truth, (tx, ty, f, truth)
         deep += f > tab.cap
     assert deep >= 5  # the test exercised values the extension produced

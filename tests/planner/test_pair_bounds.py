@@ -12,14 +12,14 @@ import numpy as np
 import pytest
 
 from lrta_mav.bench.scenarios import paper_scenario
-from lrta_mav.planner import Limits, solve
-from lrta_mav.planner import compiled as C
+from lrta_mav.planner import Limits, PairBounds, solve
 from lrta_mav.planner.check import check_result
 from lrta_mav.planner.heuristics import prepare
+from lrta_mav.planner.kernels import load
+from lrta_mav.planner.kernels.records import ida_scratch
 from lrta_mav.planner.reference import pair_bound_reference
-from lrta_mav.planner.result import STATUS_CONVERGED
-from lrta_mav.planner.search import PairBounds, _ida_compiled
-from lrta_mav.planner.tree import child_pose, geometry, next_since, sensed_bits, turn_allowed
+from lrta_mav.planner.tree import tree_params
+from tests.helpers.planner import exact_remaining, random_node
 
 #: Pair bounds on from the first visit, so that small scenarios exercise them.
 EAGER = PairBounds(depth=3, after=0, budget=300_000)
@@ -29,51 +29,27 @@ TIGHT = PairBounds(depth=4, after=0, budget=40, exact_within=20, exact_budget=30
 NEAR = PairBounds(depth=-1, after=0, exact_within=12, exact_budget=5_000)
 
 
-def _node(scn, rng, depth):
-    g = geometry(scn)
-    x, y, psi = scn.start.x, scn.start.y, scn.start.heading
-    sl = sr = g.lookback
-    sensed = int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
-    for _ in range(depth):
-        m = int(rng.choice([m for m in range(3) if turn_allowed(m, sl, sr, g.lookback)]))
-        x, y, psi = child_pose(x, y, psi, m, g.dpsi, g.chord, g.ds)
-        sl, sr = next_since(m, sl, sr, g.lookback)
-        sensed |= int(sensed_bits(x, y, psi, g.tx, g.ty, g.half_length, g.half_width, g.eps))
-    return x, y, psi, sensed, sl, sr
-
-
-def _pair_args(g, hd, upper):
-    work = np.zeros((3, upper + 2))
-    iwork = np.zeros((5, upper + 2), dtype=np.int64)
-    ictr = np.zeros(C.N_ICOUNTERS, dtype=np.int64)
-    return (work, iwork, ictr, g.tx, g.ty, g.dpsi, g.chord, g.ds, g.half_length, g.half_width, g.eps,
-            g.lookback, hd.code, hd.rho, hd.width, hd.hp, hd.table, hd.table_origin, hd.table_cell,
-            hd.table_cap)
-
-
 @pytest.mark.parametrize("seed", range(6))
 def test_pair_bound_never_exceeds_exact_remaining_depth(seed):
     scn = paper_scenario(900 + seed, 3, 0.4)
-    g = geometry(scn)
+    g = tree_params(scn)
     hd = prepare(scn)
     rng = np.random.default_rng(seed)
     checked = 0
     for depth in (0, 2, 5, 9):
-        node = _node(scn, rng, depth)
-        if node[3] == g.all_bits:
+        node = random_node(scn, rng, depth)
+        if node.sensed == g.all_bits:
             continue
         upper = 60
-        found, _, status, _ = _ida_compiled(g, prepare(scn, "reach"), node, upper, None, max_visits=3_000_000)
-        if status != STATUS_CONVERGED or found is None:
+        exact = exact_remaining(scn, node, upper)
+        if exact is None:
             continue
-        exact = len(found)
-        x, y, psi, sensed, sl, sr = node
-        pb, _ = C.pair_bound(x, y, psi, sensed, sl, sr, g.all_bits & ~sensed, 0, upper, 10**9,
-                             *_pair_args(g, hd, upper))
+        left = g.all_bits & ~node.sensed
+        pb, _ = load().pair_bound(node, left, 0, upper, 10**9, ida_scratch(upper + 2), g, hd)
         assert pb <= exact
-        pr, _ = pair_bound_reference(g, hd, x, y, psi, sensed, sl, sr, g.all_bits & ~sensed, 0, upper, 10**9)
+        pr, _ = pair_bound_reference(node, left, 0, upper, 10**9, g, hd)
         assert pr == pb
-        if bin(g.all_bits & ~sensed).count("1") <= 2:  # one or two targets left: the exact depth
+        if bin(left).count("1") <= 2:  # one or two targets left: the exact depth
             assert pb == exact
         checked += 1
     assert checked >= 2

@@ -31,8 +31,8 @@ def _with(path: str, value):
 
 BAD = [
     ("step", KeyError, "step", "missing"),
-    ("step", 0.0, "step", "(0, pi/2]"),
-    ("step", 2.0, "step", "(0, pi/2]"),
+    ("step", 0.0, "step", "[0.01, 1.5708] rad"),
+    ("step", 2.0, "step", "[0.01, 1.5708] rad"),
     ("step", "0.2", "step", "number"),
     ("step", float("nan"), "step", "finite"),
     ("turn_radius", -1.0, "turn_radius", "positive"),
@@ -45,7 +45,7 @@ BAD = [
     ("targets", [], "targets", "non-empty"),
     ("targets", [[0.1]], "targets[0]", "[x, y]"),
     ("targets", [[0.1, float("inf")]], "targets[0][1]", "finite"),
-    ("lookback", -1, "lookback", ">= 0"),
+    ("lookback", -1, "lookback", "[0, 100] moves"),
     ("lookback", 1.5, "lookback", "integer"),
     ("colour", "red", "colour", "unknown"),
 ]

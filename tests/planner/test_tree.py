@@ -16,6 +16,7 @@ from lrta_mav.planner.tree import (
     next_since,
     replay_moves,
     sensed_bits,
+    tree_params,
     turn_allowed,
 )
 
@@ -25,11 +26,13 @@ def test_children_follow_the_formulas():
     c = chord_length(r, dpsi)
     assert c == pytest.approx(r * math.sqrt(2 * (1 - math.cos(dpsi))))
     x, y, psi = 1.0, -2.0, 0.7
-    lx, ly, lp = child_pose(x, y, psi, 0, dpsi, c, dpsi * r)
+    t = tree_params(Scenario(targets=((0.0, 0.0),), start=Pose(0, 0, 0), step=dpsi, turn_radius=r))
+    assert t.chord == c and t.ds == dpsi * r and (t.drift_x, t.drift_y) == (0.0, 0.0)
+    lx, ly, lp = child_pose(x, y, psi, 0, t)
     assert (lx, ly, lp) == (x + c * math.sin(psi - dpsi / 2), y + c * math.cos(psi - dpsi / 2), psi - dpsi)
-    sx, sy, sp = child_pose(x, y, psi, 1, dpsi, c, dpsi * r)
+    sx, sy, sp = child_pose(x, y, psi, 1, t)
     assert (sx, sy, sp) == (x + dpsi * r * math.sin(psi), y + dpsi * r * math.cos(psi), psi)
-    rx, ry, rp = child_pose(x, y, psi, 2, dpsi, c, dpsi * r)
+    rx, ry, rp = child_pose(x, y, psi, 2, t)
     assert (rx, ry, rp) == (x + c * math.sin(psi + dpsi / 2), y + c * math.cos(psi + dpsi / 2), psi + dpsi)
 
 

@@ -1,0 +1,38 @@
+"""The kernels compiled just in time by numba, with numba's on-disk cache in a folder per source digest.
+
+numba stamps a cached function with its own source file only, while the kernels inline the tree
+and heuristic functions of other files; keeping the cache in a folder named after the digest of
+every compiled source (:func:`lrta_mav.planner.kernels.source_digest`) means an edit anywhere gives
+a fresh folder, never a stale load. Importing this module imports numba and registers the plain
+functions of :func:`~lrta_mav.planner.kernels.source.jitable_functions` with it (numba's own
+registry; nothing is written); :func:`compile_entry_points` decorates the entry points.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numba
+from numba.extending import register_jitable
+
+from lrta_mav.planner.kernels import source
+
+for _fn in source.jitable_functions():
+    register_jitable(_fn)
+
+
+def compile_entry_points(cache_dir: Path | None) -> dict[str, Callable[..., object]]:
+    """numba dispatchers of :data:`~lrta_mav.planner.kernels.source.ENTRY_POINTS`, cached in ``cache_dir``.
+
+    ``None`` keeps numba's own cache choice. Compilation itself happens at each one's first call.
+    """
+    config: Any = numba.config
+    old = config.CACHE_DIR
+    if cache_dir is not None:
+        config.CACHE_DIR = str(cache_dir)
+    try:
+        return {name: numba.njit(cache=True)(getattr(source, name)) for name in source.ENTRY_POINTS}
+    finally:
+        config.CACHE_DIR = old

@@ -1,0 +1,656 @@
+"""The search kernels: LRTA* / NILRTA* trials, IDA*, the exact bounds and the first-sensing table loops.
+
+Plain Python over numpy arrays and the records of :mod:`.records`; :mod:`.jit` compiles these
+functions with numba just in time and :mod:`.aot` ahead of time, into the same machine code. The
+tree formulas, the sensing test, the look-back rule and the heuristic are the functions of
+:mod:`lrta_mav.planner.tree` and :mod:`lrta_mav.planner.heuristics`, called, not re-derived.
+
+All kernels are resumable where they can run long: their state lives in arrays owned by the
+caller, and each call stops after a budget of node visits, so the driver can check the clock,
+a stop callback and memory between calls. Heuristic values are whole moves; ``INF`` marks a node
+from which no branch can beat the best path known (a terminated branch, a dead end, a culled node).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from lrta_mav.planner.heuristics import HeuristicParams, h_value
+from lrta_mav.planner.kernels.records import (
+    C_BACKUPS,
+    C_BEST,
+    C_BLOCKS,
+    C_CREATED,
+    C_IMPROVED,
+    C_NFREE,
+    C_NOIMP,
+    C_PAIR_NODES,
+    C_PAIR_VISITS,
+    C_PEAK,
+    C_TRIALS,
+    C_V2B,
+    C_VISITS,
+    I_BOUND,
+    I_CREATED,
+    I_DEPTH,
+    I_FOUND,
+    I_NEXT,
+    I_VISITS,
+    IDA_BUDGET,
+    IDA_EXHAUSTED,
+    IDA_FOUND,
+    INF,
+    R_BUDGET,
+    R_CONVERGED,
+    R_GROW,
+    R_NO_IMPROVEMENT,
+    R_TRIALS,
+    BoundParams,
+    IdaScratch,
+    IdaStack,
+    LrtaControl,
+    LrtaPath,
+    LrtaStore,
+    NodeState,
+)
+from lrta_mav.planner.tree import TreeParams, child_pose, next_since, sense, turn_allowed
+
+#: Kernels callable from Python (compiled as entry points); the rest are helpers they call.
+ENTRY_POINTS = ("lrta_run", "ida_run", "subset_bound", "pair_bound", "reach_fill", "reach_frontier",
+                "reach_extend")
+
+
+def _alloc_block(store: LrtaStore, cap_blocks: int) -> int:
+    ctr = store.ctr
+    if ctr[C_NFREE] > 0:
+        ctr[C_NFREE] -= 1
+        return int(store.freelist[ctr[C_NFREE]])
+    if ctr[C_BLOCKS] >= cap_blocks:
+        return -1
+    b = int(ctr[C_BLOCKS])
+    ctr[C_BLOCKS] += 1
+    return b
+
+
+def _free_subtree(node: int, store: LrtaStore) -> None:
+    """Return every block below ``node`` to the free list and make ``node`` a leaf."""
+    child = store.child
+    if child[node] < 0:
+        return
+    stack = store.stack
+    freelist = store.freelist
+    ctr = store.ctr
+    top = 0
+    stack[top] = child[node] // 3
+    top += 1
+    child[node] = -1
+    while top > 0:
+        top -= 1
+        b = stack[top]
+        for k in range(3):
+            c = 3 * b + k
+            if child[c] >= 0:
+                stack[top] = child[c] // 3
+                top += 1
+                child[c] = -1
+        freelist[ctr[C_NFREE]] = b
+        ctr[C_NFREE] += 1
+
+
+def popcount(v: int) -> int:
+    """Number of set bits of ``v``."""
+    n = 0
+    while v:
+        v &= v - 1
+        n += 1
+    return n
+
+
+def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: HeuristicParams, bounds: BoundParams,
+             control: LrtaControl, scratch: IdaScratch) -> int:
+    """Run LRTA* trials until convergence, a limit, or ``control.visit_budget`` more node visits.
+
+    Slot 0 is the root (block 0). ``control.ni_limit > 0`` makes it NILRTA* (stop after that many
+    consecutive trials without a shorter path). Returns one of the ``R_*`` codes; ``R_GROW`` when
+    the store is full (the driver grows it or stops).
+
+    Exact bounds (``bounds.pair_depth >= 0`` or ``bounds.exact_within > 0``): once
+    ``bounds.pair_after`` node visits have been made, a trial that reaches a node not yet bounded
+    (``pflag == 0``) raises its ``h``, once, to :func:`pair_bound` if the node's depth is
+    ``<= pair_depth`` (at most ``pair_budget`` IDA* visits), else to the :func:`subset_bound` of all
+    its unsensed targets (the exact remaining depth, at most ``exact_budget`` IDA* visits) if it is
+    within ``exact_within`` moves of the best depth and has at most ``exact_left`` targets left;
+    IDA* visits are counted in ``C_VISITS`` and in ``C_PAIR_VISITS``. From then on every expanded
+    node also passes ``h - 1`` down to its children (pathmax), so a raised bound reaches the whole
+    subtree. ``scratch`` holds stacks of at least ``best + 2`` levels.
+    """
+    px = store.px
+    py = store.py
+    ppsi = store.ppsi
+    sensed = store.sensed
+    h = store.h
+    child = store.child
+    pflag = store.pflag
+    ctr = store.ctr
+    best_moves = path.best_moves
+    path_nodes = path.path_nodes
+    path_moves = path.path_moves
+    all_bits = tree.all_bits
+    lookback = tree.lookback
+    cap_blocks = h.shape[0] // 3
+    stop_visits = ctr[C_VISITS] + control.visit_budget
+    bounds_on = bounds.pair_depth >= 0 or bounds.exact_within > 0
+    while True:
+        best = ctr[C_BEST]
+        if h[0] >= best:
+            return R_CONVERGED
+        if control.ni_limit > 0 and ctr[C_NOIMP] >= control.ni_limit:
+            return R_NO_IMPROVEMENT
+        if control.trial_limit > 0 and ctr[C_TRIALS] >= control.trial_limit:
+            return R_TRIALS
+        if ctr[C_VISITS] >= stop_visits:
+            return R_BUDGET
+        if control.can_grow and cap_blocks - ctr[C_BLOCKS] + ctr[C_NFREE] <= best:
+            return R_GROW  # a trial allocates at most one block a level: grow before, never inside one
+        ctr[C_TRIALS] += 1
+        improved = False
+        node = 0
+        depth = 0
+        sl = lookback
+        sr = lookback
+        path_nodes[0] = 0
+        grow = False
+        while True:
+            if sensed[node] == all_bits:
+                h[node] = 0
+                if depth < best:
+                    best = depth
+                    ctr[C_BEST] = depth
+                    ctr[C_V2B] = ctr[C_VISITS]
+                    for k in range(depth):
+                        best_moves[k] = path_moves[k]
+                    improved = True
+                break
+            if bounds_on and pflag[node] == 0 and ctr[C_VISITS] >= bounds.pair_after and (
+                    depth <= bounds.pair_depth or (best - depth <= bounds.exact_within
+                                                   and popcount(all_bits & ~sensed[node]) <= bounds.exact_left)):
+                pflag[node] = 1
+                ctr[C_PAIR_NODES] += 1
+                here = NodeState(px[node], py[node], ppsi[node], sensed[node], sl, sr)
+                if depth <= bounds.pair_depth:  # pair_depth < 0: no pair bounds
+                    pb, pv = pair_bound(here, all_bits & ~sensed[node], h[node], best - depth,
+                                        bounds.pair_budget, scratch, tree, heur)
+                else:
+                    pb, pv = subset_bound(here, all_bits & ~sensed[node], h[node], best - depth,
+                                          bounds.exact_budget, scratch, tree, heur)
+                ctr[C_VISITS] += pv
+                ctr[C_PAIR_VISITS] += pv
+                if pb > h[node]:
+                    h[node] = pb
+            if depth + h[node] >= best:
+                break
+            if child[node] < 0:
+                b = _alloc_block(store, cap_blocks)
+                if b < 0:
+                    grow = True
+                    break
+                for m in range(3):
+                    c = 3 * b + m
+                    child[c] = -1
+                    pflag[c] = 0
+                    if not turn_allowed(m, sl, sr, lookback):
+                        h[c] = INF
+                        sensed[c] = 0
+                        continue
+                    x2, y2, p2 = child_pose(px[node], py[node], ppsi[node], m, tree)
+                    px[c] = x2
+                    py[c] = y2
+                    ppsi[c] = p2
+                    s2 = math.sin(p2)
+                    c2 = math.cos(p2)
+                    sb = sensed[node] | sense(tree, x2, y2, s2, c2)
+                    sensed[c] = sb
+                    if sb == all_bits:
+                        h[c] = 0
+                    else:
+                        h[c] = h_value(tree, heur, x2, y2, s2, c2, all_bits & ~sb)
+                    ctr[C_CREATED] += 1
+                child[node] = 3 * b
+                held = 3 * (ctr[C_BLOCKS] - ctr[C_NFREE])
+                if held > ctr[C_PEAK]:
+                    ctr[C_PEAK] = held
+            first = child[node]
+            if bounds_on and ctr[C_VISITS] >= bounds.pair_after:
+                # pathmax downwards: a child needs at least one move less than its parent
+                hp1 = h[node] - 1
+                for m in range(3):
+                    if h[first + m] < hp1:
+                        h[first + m] = hp1
+            fmin = INF
+            arg = 0
+            for m in range(3):
+                hc = h[first + m]
+                if hc < INF and hc + 1 < fmin:
+                    fmin = hc + 1
+                    arg = m
+            if fmin > h[node]:
+                h[node] = fmin
+            if h[node] >= INF or depth + h[node] >= best:
+                break
+            node = first + arg
+            path_moves[depth] = arg
+            sl, sr = next_since(arg, sl, sr, lookback)
+            depth += 1
+            path_nodes[depth] = node
+            ctr[C_VISITS] += 1
+        # back the learned values up the trial's path; terminate what cannot beat the best
+        for d in range(depth, -1, -1):
+            n = path_nodes[d]
+            old = h[n]
+            if child[n] >= 0:
+                first = child[n]
+                fmin = INF
+                for m in range(3):
+                    hc = h[first + m]
+                    if hc < INF and hc + 1 < fmin:
+                        fmin = hc + 1
+                if fmin > h[n]:
+                    h[n] = fmin
+            if h[n] < INF and d + h[n] >= best:
+                h[n] = INF
+            if h[n] >= INF:
+                _free_subtree(n, store)
+            if h[n] != old:
+                ctr[C_BACKUPS] += 1
+            elif d < depth:
+                break
+        if improved:
+            ctr[C_NOIMP] = 0
+            ctr[C_IMPROVED] = 1
+        else:
+            ctr[C_NOIMP] += 1
+        if grow:
+            return R_GROW
+
+
+def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicParams, goal: int,
+            visit_budget: int) -> int:
+    """One IDA* iteration (depth-first with ``g + h <= bound``), resumable.
+
+    The goal is a node that has sensed every target of ``goal`` (a subset of the targets when
+    bounding a pair; targets outside it are ignored). Stack level 0 must hold the root, ``ctr``
+    the ``I_*`` counters. Returns ``IDA_FOUND`` when a goal was found (its moves are
+    ``stack.smove[:ctr[I_FOUND]]``), ``IDA_EXHAUSTED`` when the iteration ended without a goal (then
+    ``ctr[I_NEXT]`` is the smallest ``f`` above the bound that was pruned: no goal lies below it),
+    ``IDA_BUDGET`` when the budget ran out.
+    """
+    sx = stack.sx
+    sy = stack.sy
+    spsi = stack.spsi
+    ssensed = stack.ssensed
+    ssl = stack.ssl
+    ssr = stack.ssr
+    snext = stack.snext
+    smove = stack.smove
+    lookback = tree.lookback
+    stop_visits = ctr[I_VISITS] + visit_budget
+    bound = ctr[I_BOUND]
+    d = ctr[I_DEPTH]
+    while d >= 0:
+        if ctr[I_VISITS] >= stop_visits:
+            ctr[I_DEPTH] = d
+            return IDA_BUDGET
+        m = snext[d]
+        if m > 2:
+            d -= 1
+            continue
+        snext[d] = m + 1
+        if not turn_allowed(m, ssl[d], ssr[d], lookback):
+            continue
+        x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, tree)
+        s2 = math.sin(p2)
+        c2 = math.cos(p2)
+        sb = ssensed[d] | (sense(tree, x2, y2, s2, c2) & goal)
+        ctr[I_CREATED] += 1
+        g = d + 1
+        if sb == goal:
+            if g > bound:
+                if g < ctr[I_NEXT]:
+                    ctr[I_NEXT] = g
+                continue
+            smove[d] = m
+            ctr[I_VISITS] += 1
+            ctr[I_FOUND] = g
+            ctr[I_DEPTH] = -1
+            return IDA_FOUND
+        if g >= bound:
+            # not a goal at the bound: at least one more move, and at least its heuristic
+            f = g + 1
+            if f < ctr[I_NEXT]:
+                ctr[I_NEXT] = f
+            continue
+        hv = h_value(tree, heur, x2, y2, s2, c2, goal & ~sb)
+        if g + hv > bound:
+            if g + hv < ctr[I_NEXT]:
+                ctr[I_NEXT] = g + hv
+            continue
+        ctr[I_VISITS] += 1
+        smove[d] = m
+        sl2, sr2 = next_since(m, ssl[d], ssr[d], lookback)
+        d = g
+        sx[d] = x2
+        sy[d] = y2
+        spsi[d] = p2
+        ssensed[d] = sb
+        ssl[d] = sl2
+        ssr[d] = sr2
+        snext[d] = 0
+    ctr[I_DEPTH] = -1
+    return IDA_EXHAUSTED
+
+
+def subset_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, scratch: IdaScratch,
+                 tree: TreeParams, heur: HeuristicParams) -> tuple[int, int]:
+    """Lower bound on the moves, from ``node``, to sense every target of ``mask``.
+
+    IDA* (:func:`ida_run` with the goal "every target of ``mask`` sensed") starting at the bound
+    ``max(1, lo, h)``, deepened until a goal is found, the bound reaches ``upper`` or ``budget``
+    visits are spent. Returns ``(r, visits)`` with ``lo <= r <= max(lo, exact)`` (``r = exact`` when
+    ``lo <= exact < upper`` and the budget sufficed; ``r = upper`` when no branch shallower than
+    ``upper`` senses ``mask``), so ``max(lo, r)`` is a lower bound whenever ``lo`` is one.
+    """
+    s0 = node.sensed & mask
+    if s0 == mask:
+        return 0, 0
+    hv = h_value(tree, heur, node.x, node.y, math.sin(node.psi), math.cos(node.psi), mask & ~s0)
+    b = max(1, max(lo, hv))
+    ictr = scratch.ictr
+    for k in range(ictr.shape[0]):
+        ictr[k] = 0
+    work = scratch.work
+    iwork = scratch.iwork
+    stack = IdaStack(work[0], work[1], work[2], iwork[0], iwork[1], iwork[2], iwork[3], iwork[4])
+    while True:
+        if b >= upper:
+            return upper, int(ictr[I_VISITS])
+        ictr[I_BOUND] = b
+        ictr[I_DEPTH] = 0
+        ictr[I_NEXT] = INF
+        stack.sx[0] = node.x
+        stack.sy[0] = node.y
+        stack.spsi[0] = node.psi
+        stack.ssensed[0] = s0
+        stack.ssl[0] = node.since_left
+        stack.ssr[0] = node.since_right
+        stack.snext[0] = 0
+        code = ida_run(stack, ictr, tree, heur, mask, budget - ictr[I_VISITS])
+        if code != IDA_EXHAUSTED:  # a goal at this bound (no shallower one), or the budget ran out
+            return b, int(ictr[I_VISITS])
+        b = max(b + 1, int(ictr[I_NEXT]))
+
+
+def pair_bound(node: NodeState, unsensed: int, lo: int, upper: int, budget: int, scratch: IdaScratch,
+               tree: TreeParams, heur: HeuristicParams) -> tuple[int, int]:
+    """Exact-pair lower bound [moves] at ``node``: the most moves any pair of unsensed targets needs.
+
+    Returns ``max(lo, that)``, where ``lo`` is any lower bound on the node's remaining depth (its
+    current ``h``): every IDA* starts at the bound ``lo``, which skips the iterations below it.
+    With one or two targets left it is the exact remaining depth. Pairs are tried hardest first by
+    their heuristic (ties by index, ``i < j`` lexicographic); each IDA* starts at the bound reached
+    so far, so an easier pair only costs the proof that it is no harder. Stops at ``upper`` (the
+    node cannot beat the best path) and after ``budget`` IDA* visits in all (the bound reached so
+    far stays a lower bound). Returns ``(bound, visits)``.
+    """
+    n = tree.tx.shape[0]
+    cnt = popcount(unsensed)
+    if cnt == 0:
+        return 0, 0
+    if cnt <= 2:
+        return subset_bound(node, unsensed, lo, upper, budget, scratch, tree, heur)
+    npairs = cnt * (cnt - 1) // 2
+    masks = np.zeros(npairs, dtype=np.int64)
+    hs = np.zeros(npairs, dtype=np.int64)
+    s = math.sin(node.psi)
+    c = math.cos(node.psi)
+    k = 0
+    for i in range(n):
+        if (unsensed >> i) & 1:
+            for j in range(i + 1, n):
+                if (unsensed >> j) & 1:
+                    masks[k] = (1 << i) | (1 << j)
+                    hs[k] = h_value(tree, heur, node.x, node.y, s, c, masks[k])
+                    k += 1
+    low = lo
+    visits = 0
+    done = np.zeros(npairs, dtype=np.bool_)
+    for _ in range(npairs):
+        arg = -1
+        for q in range(npairs):
+            if not done[q] and (arg < 0 or hs[q] > hs[arg]):
+                arg = q
+        done[arg] = True
+        if visits >= budget:
+            break
+        r, v = subset_bound(node, masks[arg], low, upper, budget - visits, scratch, tree, heur)
+        visits += v
+        if r > low:
+            low = r
+        if low >= upper:
+            break
+    return low, visits
+
+
+# ------------------------------------------------------------------ first-sensing table builders
+def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: TreeParams) -> None:
+    """Mark, in ``table``, the fewest moves after which a branch's grown footprint touches each cell.
+
+    Enumerates the still-air tree ``tree`` (no targets) from the origin, heading 0 (+along = North,
+    the table's first axis; cross = East), to ``depth``, skipping branches whose first turn is R
+    (the mirror images of first-turn-L branches; the caller adds them). A cell is marked when its
+    centre lies in the footprint grown by half the cell's diagonal. Lengths in R_t.
+    """
+    n = table.shape[0]
+    grow = cell * 0.7072  # half the cell diagonal, rounded up
+    hl = tree.half_length + 1e-9 + grow
+    hw = tree.half_width + 1e-9 + grow
+    lookback = tree.lookback
+    sx = np.zeros(depth + 1)
+    sy = np.zeros(depth + 1)
+    spsi = np.zeros(depth + 1)
+    ssl = np.zeros(depth + 1, dtype=np.int64)
+    ssr = np.zeros(depth + 1, dtype=np.int64)
+    snext = np.zeros(depth + 1, dtype=np.int64)
+    sturned = np.zeros(depth + 1, dtype=np.bool_)
+    ssl[0] = lookback
+    ssr[0] = lookback
+    d = 0
+    mark = True
+    while d >= 0:
+        if mark:
+            # rasterise the footprint of the node at depth d (vehicle frame: along = y, cross = x)
+            x = sx[d]
+            y = sy[d]
+            psi = spsi[d]
+            s = math.sin(psi)
+            c = math.cos(psi)
+            ext = hl * abs(s) + hw * abs(c)  # half extent on the cross (x) axis
+            eyt = hl * abs(c) + hw * abs(s)  # half extent on the along (y) axis
+            i0 = max(0, int(math.floor((y - eyt - origin) / cell)))
+            i1 = min(n - 1, int(math.floor((y + eyt - origin) / cell)))
+            j0 = max(0, int(math.floor((x - ext - origin) / cell)))
+            j1 = min(n - 1, int(math.floor((x + ext - origin) / cell)))
+            for ia in range(i0, i1 + 1):
+                cy = origin + (ia + 0.5) * cell
+                for jc in range(j0, j1 + 1):
+                    if table[ia, jc] <= d:
+                        continue
+                    cx = origin + (jc + 0.5) * cell
+                    dx = cx - x
+                    dy = cy - y
+                    along = dx * s + dy * c
+                    cross = dx * c - dy * s
+                    if abs(along) <= hl and abs(cross) <= hw:
+                        table[ia, jc] = d
+            mark = False
+        if d == depth or snext[d] > 2:
+            d -= 1
+            continue
+        m = snext[d]
+        snext[d] += 1
+        if m == 2 and not sturned[d]:
+            continue  # first turn R: the mirror image of a first-turn-L branch
+        if not turn_allowed(m, ssl[d], ssr[d], lookback):
+            continue
+        x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, tree)
+        sl2, sr2 = next_since(m, ssl[d], ssr[d], lookback)
+        d += 1
+        sx[d] = x2
+        sy[d] = y2
+        spsi[d] = p2
+        ssl[d] = sl2
+        ssr[d] = sr2
+        snext[d] = 0
+        sturned[d] = sturned[d - 1] or m != 1
+        mark = True
+
+
+def reach_frontier(depth: int, tree: TreeParams, out: np.ndarray) -> int:
+    """Write the pose ``(x, y, psi)`` of every depth-``depth`` node of the history-free tree into ``out``."""
+    lookback = tree.lookback
+    sx = np.zeros(depth + 1)
+    sy = np.zeros(depth + 1)
+    spsi = np.zeros(depth + 1)
+    ssl = np.zeros(depth + 1, dtype=np.int64)
+    ssr = np.zeros(depth + 1, dtype=np.int64)
+    snext = np.zeros(depth + 1, dtype=np.int64)
+    ssl[0] = lookback
+    ssr[0] = lookback
+    d = 0
+    n = 0
+    while d >= 0:
+        if d == depth:
+            out[n, 0] = sx[d]
+            out[n, 1] = sy[d]
+            out[n, 2] = spsi[d]
+            n += 1
+            d -= 1
+            continue
+        if snext[d] > 2:
+            d -= 1
+            continue
+        m = snext[d]
+        snext[d] += 1
+        if not turn_allowed(m, ssl[d], ssr[d], lookback):
+            continue
+        x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, tree)
+        sl2, sr2 = next_since(m, ssl[d], ssr[d], lookback)
+        d += 1
+        sx[d] = x2
+        sy[d] = y2
+        spsi[d] = p2
+        ssl[d] = sl2
+        ssr[d] = sr2
+        snext[d] = 0
+    return n
+
+
+def reach_extend(src: np.ndarray, dst: np.ndarray, todo: np.ndarray, origin: float, cell: float,
+                 kf: int, clusters: np.ndarray, ds: float, rho: float, out_value: int,
+                 radius: float) -> int:
+    """One frontier-extension pass: ``dst[p] = max(src[p], kf + min over groups of a bound)``.
+
+    For every cell ``p`` with ``todo[p]`` (no branch senses it within the table's depth), the
+    bound of a frontier group is the larger of ``src``'s minimum over every cell that the
+    group's nodes can see the cell ``p`` in (in their own frame) and the straight-line bound
+    from the nearest point of the group's box. Only the half ``cross >= 0`` is computed; the
+    mirror cell gets the same value (the tree is mirror-symmetric). Returns the number of
+    cells raised.
+
+    ``todo`` is cleared for cells whose minimum came from a value below ``out_value``: source
+    cells below it are never raised (only cells at ``out_value`` or above are), so a later pass
+    would give the same value.
+    """
+    n = src.shape[0]
+    half = 0.5 * cell
+    big = 1 << 29
+    best = np.full((n, n), big, dtype=np.int64)
+    r2 = radius * radius
+    for ia in range(n):
+        py = origin + (ia + 0.5) * cell
+        for jc in range(n // 2, n):
+            px = origin + (jc + 0.5) * cell
+            if todo[ia, jc] and px * px + py * py > r2:
+                todo[ia, jc] = False
+                todo[ia, n - 1 - jc] = False
+    for q in range(clusters.shape[0]):
+        cx = clusters[q, 0]
+        cy = clusters[q, 1]
+        ex = clusters[q, 3] + half
+        ey = clusters[q, 4] + half
+        psi = clusters[q, 2]
+        s = math.sin(psi)
+        c = math.cos(psi)
+        da = ex * abs(s) + ey * abs(c)
+        dc = ex * abs(c) + ey * abs(s)
+        for ia in range(n):
+            dy = origin + (ia + 0.5) * cell - cy
+            gy = max(0.0, abs(dy) - ey)
+            for jc in range(n // 2, n):
+                if not todo[ia, jc]:
+                    continue
+                dx = origin + (jc + 0.5) * cell - cx
+                gx = max(0.0, abs(dx) - ex)
+                b = best[ia, jc]
+                r = math.sqrt(gx * gx + gy * gy)
+                lb = 0
+                if r > rho:
+                    lb = int(math.ceil((r - rho) / ds - 1e-7))
+                if lb >= b:
+                    continue
+                along = dx * s + dy * c
+                cross = dx * c - dy * s
+                i0 = int(math.floor((along - da - origin) / cell))
+                i1 = int(math.floor((along + da - origin) / cell))
+                j0 = int(math.floor((cross - dc - origin) / cell))
+                j1 = int(math.floor((cross + dc - origin) / cell))
+                v = big
+                if i0 < 0 or j0 < 0 or i1 >= n or j1 >= n:
+                    v = out_value
+                for i in range(max(0, i0), min(n - 1, i1) + 1):
+                    for j in range(max(0, j0), min(n - 1, j1) + 1):
+                        t = src[i, j]
+                        if t < v:
+                            v = t
+                if lb > v:
+                    v = lb
+                if v < b:
+                    best[ia, jc] = v
+    raised = 0
+    for ia in range(n):
+        for jc in range(n // 2, n):
+            jm = n - 1 - jc
+            cur = src[ia, jc]
+            dst[ia, jc] = cur
+            dst[ia, jm] = cur
+            if not todo[ia, jc]:
+                continue
+            b = best[ia, jc]
+            if b < out_value:
+                todo[ia, jc] = False  # the minimum comes from a settled cell: final
+                todo[ia, jm] = False
+            if kf + b > cur:
+                dst[ia, jc] = kf + b
+                dst[ia, jm] = kf + b
+                raised += 1
+    return raised
+
+
+def jitable_functions() -> tuple:  # type: ignore[type-arg]
+    """Every plain function the kernels call (compiled into them): the tree's, the heuristic's and the helpers."""
+    from lrta_mav.planner import heuristics, tree
+
+    return (tree.child_pose, tree.sense, tree.sensed_bits_sc, tree.turn_allowed, tree.next_since,
+            heuristics.h_value, heuristics.first_leg, heuristics.table_value, heuristics.drift_moves,
+            _alloc_block, _free_subtree, popcount, ida_run, subset_bound, pair_bound)

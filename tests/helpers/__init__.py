@@ -1,0 +1,1 @@
+"""Importable test helpers (one module per area; never imported from a conftest)."""

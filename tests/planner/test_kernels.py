@@ -1,0 +1,63 @@
+"""The compiled kernels: ahead-of-time and just-in-time builds of the same sources give identical searches,
+and a warm ``lrta-mav solve`` with the ahead-of-time kernels runs without importing numba."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from lrta_mav.bench.scenarios import paper_scenario
+from lrta_mav.planner import Limits, solve
+from lrta_mav.planner.kernels import MODES, aot_buildable, load, source_digest
+
+CASES = [(seed, n, step) for seed in range(3) for n, step in ((3, 0.3), (4, 0.25), (3, 0.6))]
+
+
+def _aot_or_skip():
+    why = aot_buildable()
+    if why is not None:
+        pytest.skip(f"ahead-of-time kernels cannot be built here: {why}")
+    return load("aot")
+
+
+def test_modes_and_digest():
+    assert MODES == ("auto", "aot", "jit")
+    d = source_digest()
+    assert len(d) == 40 and d == source_digest()
+    with pytest.raises(ValueError, match="unknown kernel mode"):
+        load("fast")
+
+
+@pytest.mark.parametrize(("seed", "n", "step"), CASES)
+@pytest.mark.parametrize("algorithm", ["lrta", "nilrta", "astar"])
+def test_aot_and_jit_agree(seed, n, step, algorithm):
+    aot = _aot_or_skip()
+    assert aot.mode == "aot"
+    scn = paper_scenario(700 + seed, n, step)
+    lim = Limits(node_visits=400_000)
+    a = solve(scn, algorithm, limits=lim, ni_trials=500, kernels="aot")
+    b = solve(scn, algorithm, limits=lim, ni_trials=500, kernels="jit")
+    assert (a.stats.kernels, b.stats.kernels) == ("aot", "jit")
+    assert (a.moves, a.status, a.lower_bound_steps) == (b.moves, b.status, b.lower_bound_steps)
+    sa, sb = a.stats, b.stats
+    assert (sa.node_visits, sa.trials, sa.nodes_created, sa.peak_nodes, sa.bound_visits) == (
+        sb.node_visits, sb.trials, sb.nodes_created, sb.peak_nodes, sb.bound_visits)
+
+
+def test_warm_solve_does_not_import_numba_or_plotting(tmp_path):
+    _aot_or_skip()
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(paper_scenario(5, 3, 0.3).to_dict()))
+    code = ("import sys, io, contextlib\nfrom lrta_mav.cli import main\nbuf = io.StringIO()\n"
+            "with contextlib.redirect_stdout(buf):\n    rc = main(['solve', sys.argv[1], '--json'])\n"
+            "print(rc, sorted(m for m in ('numba', 'matplotlib', 'pymavlink', 'scipy') if m in sys.modules))\n"
+            "print(buf.getvalue())")
+    out = subprocess.run([sys.executable, "-c", code, str(p)], capture_output=True, text=True, timeout=300,
+                         env={**__import__("os").environ, "LRTA_MAV_KERNELS": "aot"})
+    assert out.returncode == 0, out.stderr
+    first, rest = out.stdout.split("\n", 1)
+    assert first == "0 []", first
+    assert json.loads(rest)["kernels"] == "aot"
