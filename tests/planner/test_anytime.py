@@ -31,13 +31,39 @@ def test_node_visit_limit(algorithm):
     assert res.stats.node_visits <= 5_000 + res.max_depth
 
 
-@pytest.mark.parametrize("algorithm", ["lrta", "astar"])
-def test_time_limit(algorithm):
+class StepClock:
+    """A fake monotonic clock that advances ``step`` seconds at every reading (independent of machine load)."""
+
+    def __init__(self, step: float) -> None:
+        self.t = 0.0
+        self.step = step
+        self.readings = 0
+
+    def __call__(self) -> float:
+        self.readings += 1
+        self.t += self.step
+        return self.t
+
+
+@pytest.mark.parametrize("algorithm", ["lrta", "nilrta", "astar"])
+def test_time_limit_is_read_on_the_injected_clock(algorithm):
     scn, k = _hard()
-    res = solve(scn, algorithm, limits=Limits(time_s=0.05))
+    clock = StepClock(0.1)
+    res = solve(scn, algorithm, limits=Limits(time_s=1.0, clock=clock))
     check_result(res, optimal_steps=k)
-    assert res.status in ("stopped:time", "converged")
-    assert res.stats.time_s < 2.0
+    assert res.status == "stopped:time"
+    # stopped at the first reading past the limit: search time (on that clock) just over 1 s
+    assert 1.0 <= res.stats.time_s <= 1.0 + 3 * clock.step
+    assert clock.readings < 40
+
+
+@pytest.mark.parametrize("algorithm", ["lrta", "astar"])
+def test_deadline_stops_the_search(algorithm):
+    scn, k = _hard()
+    clock = StepClock(0.1)
+    res = solve(scn, algorithm, limits=Limits(deadline=0.75, clock=clock))
+    check_result(res, optimal_steps=k)
+    assert res.status == "stopped:deadline" and not res.converged
 
 
 def test_trial_limit_and_callback():
@@ -62,6 +88,34 @@ def test_memory_cap_stops_with_a_feasible_path():
     check_result(res, optimal_steps=k)
     assert res.status == "stopped:memory"
     assert res.stats.peak_nodes <= 3 * 2000
+
+
+@pytest.mark.parametrize("cap", [1000, 3073, 6001, 6002, 300_001])
+def test_memory_cap_not_a_multiple_of_the_growth_step_stops_as_memory(cap):
+    # issue 13: growth to 3 * (cap // 3) against the stop test n >= cap looped for ever (one partial
+    # trial per copy of the whole store) when cap was not a multiple of 3; a cap below the first
+    # allocation was exceeded
+    scn, k = _hard()
+    res = solve(scn, "lrta", limits=Limits(max_nodes=cap, node_visits=3_000_000))
+    check_result(res, optimal_steps=k)
+    assert res.status == "stopped:memory"
+    assert res.stats.peak_nodes <= cap
+
+
+def test_filling_memory_is_reported_as_memory_not_time():
+    scn, k = _hard()
+    res = solve(scn, "lrta", limits=Limits(max_nodes=6001, time_s=5.0))
+    check_result(res, optimal_steps=k)
+    assert res.status == "stopped:memory"
+
+
+@pytest.mark.parametrize("cap", [1000, 6001])
+def test_memory_stop_is_the_same_in_both_engines(cap):
+    scn, _ = _hard()
+    a = solve(scn, "lrta", limits=Limits(max_nodes=cap))
+    b = solve(scn, "lrta", limits=Limits(max_nodes=cap), engine="python")
+    assert (a.status, a.moves, a.stats.node_visits, a.stats.trials, a.stats.peak_nodes) == (
+        b.status, b.moves, b.stats.node_visits, b.stats.trials, b.stats.peak_nodes)
 
 
 def test_lrta_lower_bound_never_exceeds_k_star_while_running():
