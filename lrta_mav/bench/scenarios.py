@@ -28,7 +28,8 @@ WORLD_HALF_SIDE = 1.0
 
 
 def paper_scenario(seed: int, n_targets: int, step_rad: float, *, lookback: int | None = None,
-                   footprint: Footprint | None = None, turn_radius: float = 1.0) -> Scenario:
+                   footprint: Footprint | None = None, turn_radius: float = 1.0,
+                   wind: tuple[float, float] = (0.0, 0.0)) -> Scenario:
     """One random scenario of the paper's protocol.
 
     Parameters
@@ -47,6 +48,8 @@ def paper_scenario(seed: int, n_targets: int, step_rad: float, *, lookback: int 
         ``turn_radius``.
     turn_radius : float
         ``R_t`` [length units]; the world and the default footprint scale with it.
+    wind : (float, float)
+        Wind over airspeed, East and North (not drawn: the same seed gives the same geometry).
 
     Returns
     -------
@@ -76,6 +79,7 @@ def paper_scenario(seed: int, n_targets: int, step_rad: float, *, lookback: int 
         footprint=footprint,
         turn_radius=float(turn_radius),
         lookback=default_lookback(step_rad) if lookback is None else int(lookback),
+        wind=(float(wind[0]), float(wind[1])),
     )
 
 
