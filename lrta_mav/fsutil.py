@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 import stat
 import tempfile
-import time
 from pathlib import Path
 
 #: Default size limit for an input file [bytes].
@@ -251,7 +251,7 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
     raw = data.encode("utf-8") if isinstance(data, str) else data
     try:
         _make_parents(dest)
-        fd, tmp = tempfile.mkstemp(prefix=f".{dest.name[:MAX_NAME_BYTES]}.", suffix=TMP_SUFFIX, dir=dest.parent)
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(dest.name), suffix=TMP_SUFFIX, dir=dest.parent)
     except OSError as exc:
         raise _err(f"cannot write file: {exc.strerror or exc}", path) from None
     try:
@@ -274,38 +274,236 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
         raise
 
 
-def remove_stale_temps(folder: str | os.PathLike[str], *, older_than_s: float = 0.0) -> list[Path]:
-    """Remove temporary files and folders a killed run of this module left in ``folder``.
+def _temp_prefix(name: str) -> str:
+    """``.NAME.PID.``: the prefix of this process's temporary files for ``name``."""
+    return f".{name[:MAX_NAME_BYTES]}.{os.getpid()}."
 
-    Only entries named ``.*<TMP_SUFFIX>`` (this module's pattern) whose modification time is at
-    least ``older_than_s`` seconds old are removed; folders are removed with their content.
+
+_TEMP_NAME = re.compile(r"^\.(?P<base>.+?)(?:\.(?P<pid>[0-9]+))?\.(?P<rand>[A-Za-z0-9_]+)(?P<old>\.old)?\.tmp$")
+
+
+def _pid_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
+
+
+def _stale(name: str, bases: set[str] | None) -> bool:
+    """Is ``name`` a temporary of this module whose writer is gone (for one of ``bases``)?"""
+    m = _TEMP_NAME.match(name)
+    if m is None or (bases is not None and m.group("base") not in bases):
+        return False
+    pid = m.group("pid")
+    if pid is None:  # written before temporaries carried their writer's pid: only for known bases
+        return bases is not None
+    return not _pid_alive(int(pid))
+
+
+def _remove(path: Path) -> bool:
+    import shutil
+
+    try:
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        else:
+            path.unlink()
+    except OSError:
+        return False
+    return True
+
+
+def remove_stale_temps(folder: str | os.PathLike[str], names: set[str] | None = None) -> list[Path]:
+    """Remove temporary files and folders that a killed run of this module left in ``folder``.
+
+    A temporary is named ``.NAME.PID.RANDOM.tmp`` (``.NAME.PID.RANDOM.old.tmp`` for a replaced
+    output set); it is stale when process PID no longer runs. With ``names``, only temporaries of
+    those names are considered, and those without a PID (written by older versions) count as
+    stale too.
 
     Returns
     -------
     list of pathlib.Path
         What was removed.
     """
-    import shutil
-
     base = Path(folder)
-    removed: list[Path] = []
     try:
-        entries = list(base.iterdir())
+        entries = sorted(base.iterdir())
     except OSError:
-        return removed
-    now = time.time()
-    for e in entries:
-        if not (e.name.startswith(".") and e.name.endswith(TMP_SUFFIX)):
-            continue
-        try:
-            st = e.lstat()
-            if now - st.st_mtime < older_than_s:
-                continue
-            if stat.S_ISDIR(st.st_mode):
-                shutil.rmtree(e)
+        return []
+    return [e for e in entries if _stale(e.name, names) and _remove(e)]
+
+
+def _fsync_dir(path: Path) -> None:
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _write_durable(path: Path, data: str | bytes) -> None:
+    with open(path, "wb") as f:
+        f.write(data.encode("utf-8") if isinstance(data, str) else data)
+        f.flush()
+        os.fsync(f.fileno())
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two paths atomically (Linux ``renameat2(RENAME_EXCHANGE)``); False where unsupported."""
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        fn = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    fn.restype = ctypes.c_int
+    at_fdcwd, rename_exchange = -100, 2
+    if fn(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+def _needs_per_file(dest: Path) -> str | None:
+    """Why ``dest`` cannot be replaced as a whole (None when it can)."""
+    if dest == Path.cwd() or dest.parent == dest:
+        return "the output folder is the current folder or the root"
+    if os.path.ismount(dest):
+        return "the output folder is a mount point"
+    try:
+        with os.scandir(dest) as it:
+            for e in it:
+                if e.is_dir(follow_symlinks=False):
+                    return f"the output folder holds a sub-folder ({e.name})"
+    except OSError:
+        return None
+    return None
+
+
+def write_file_set(folder: str | os.PathLike[str], files: dict[str, str | bytes]) -> str:
+    """Write a set of files into ``folder`` so that readers see the old set or the new one, never a mix.
+
+    The new files are written (and fsync'ed) into a temporary sibling folder
+    ``.FOLDER.PID.RANDOM.tmp``, together with hard links to every other file already in
+    ``folder``; the two folders are then swapped in one atomic step (``renameat2`` with
+    ``RENAME_EXCHANGE`` on Linux; elsewhere two renames, and a run killed between them leaves the
+    old set as ``.FOLDER.PID.RANDOM.old.tmp``, which the next run puts back), and the old one is
+    removed. Temporaries that a killed run left behind are removed first
+    (:func:`remove_stale_temps`).
+
+    When ``folder`` cannot be swapped (it is the current folder, a mount point, or holds a
+    sub-folder), each file is replaced on its own with :func:`write_atomic` (no file is ever
+    partial, but a kill can leave a mix of old and new files); the return value says so.
+
+    Parameters
+    ----------
+    folder : path-like
+        The output folder (created with its parents if needed).
+    files : dict of name -> str or bytes
+        File names (no folders) and their content (``str`` as UTF-8).
+
+    Returns
+    -------
+    str
+        ``"exchange"``, ``"rename"`` (the set was replaced as a whole) or ``"per-file"``.
+
+    Raises
+    ------
+    InputError
+        The folder cannot be written (names it and the system's reason).
+    """
+    dest = Path(os.path.abspath(folder))
+    parent = dest.parent
+    try:
+        _recover_set(dest)
+        remove_stale_temps(parent, {dest.name})
+        if dest.exists():
+            if not dest.is_dir():
+                raise _err("exists and is not a folder", folder)
+            remove_stale_temps(dest, set(files))
+            why = _needs_per_file(dest)
+            if why:
+                for name, data in files.items():
+                    write_atomic(dest / name, data)
+                return "per-file"
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=_temp_prefix(dest.name), suffix=TMP_SUFFIX, dir=parent))
+    except OSError as exc:
+        raise _err(f"cannot write the output folder: {exc.strerror or exc}", folder) from None
+    try:
+        for name, data in files.items():
+            _write_durable(tmp / name, data)
+        if dest.exists():
+            try:
+                with os.scandir(dest) as it:
+                    for e in it:
+                        if e.name not in files and not _TEMP_NAME.match(e.name):
+                            os.link(e.path, tmp / e.name, follow_symlinks=False)
+            except OSError:  # no hard links here: replace file by file
+                _remove(tmp)
+                for name, data in files.items():
+                    write_atomic(dest / name, data)
+                return "per-file"
+            os.chmod(tmp, stat.S_IMODE(os.stat(dest).st_mode))
+            _fsync_dir(tmp)
+            if _exchange(tmp, dest):
+                method = "exchange"
             else:
-                e.unlink()
-            removed.append(e)
-        except OSError:
-            continue
-    return removed
+                old = parent / (tmp.name[: -len(TMP_SUFFIX)] + ".old" + TMP_SUFFIX)
+                os.rename(dest, old)
+                try:
+                    os.rename(tmp, dest)
+                except BaseException:
+                    os.rename(old, dest)
+                    raise
+                tmp = old
+                method = "rename"
+            _fsync_dir(parent)
+            _remove(tmp)  # now the old set
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o777 & ~umask)
+            _fsync_dir(tmp)
+            os.rename(tmp, dest)
+            _fsync_dir(parent)
+            method = "rename"
+    except BaseException as exc:
+        _remove(tmp)
+        if isinstance(exc, OSError):
+            raise _err(f"cannot write the output folder: {exc.strerror or exc}", folder) from None
+        raise
+    return method
+
+
+def _recover_set(dest: Path) -> None:
+    """Put back an old output set that a run killed between its two renames left aside."""
+    if dest.exists():
+        return
+    try:
+        entries = sorted(dest.parent.iterdir())
+    except OSError:
+        return
+    for e in entries:
+        m = _TEMP_NAME.match(e.name)
+        if m and m.group("old") and m.group("base") == dest.name and e.is_dir():
+            os.rename(e, dest)
+            return

@@ -119,3 +119,28 @@ def has_home_item(items: Sequence[MissionItem]) -> bool:
     """True when seq 0 is ArduPilot's home item (so the mission starts at seq 1)."""
     return bool(items) and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
         and items[0].frame in _GLOBAL_FRAMES
+
+
+def items_digest(items: Sequence[MissionItem]) -> str:
+    """A digest of a mission's content, ``"sha256:<hex>"``, the same for the items a plan made and
+    for those read back from its ``.waypoints`` or ``.plan`` file.
+
+    Each item counts with its command, frame and autocontinue flag, params 1-4, latitude and
+    longitude to 8 decimals and altitude to 6 (exactly what a QGC WPL 110 file of this project
+    holds, so re-reading the file gives the same text), ``seq`` by its place and ``current`` not at
+    all (a vehicle changes it). The summary of ``lrta-mav plan`` records it so that ``replay`` can
+    tell a summary from the mission of another plan.
+    """
+    import hashlib
+
+    def q(v: float, decimals: int) -> str:
+        text = f"{float(v):.{decimals}f}"
+        return text[1:] if text.startswith("-") and not text.strip("-0.") else text  # -0.000 -> 0.000
+
+    h = hashlib.sha256()
+    for it in items:
+        row = (str(int(it.command)), str(int(it.frame)), str(int(it.autocontinue)),
+               *(q(p, 8) for p in (it.param1, it.param2, it.param3, it.param4)),
+               q(it.lat_deg, 8), q(it.lon_deg, 8), q(it.alt_m, 6))
+        h.update((",".join(row) + "\n").encode("ascii"))
+    return "sha256:" + h.hexdigest()

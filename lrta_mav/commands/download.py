@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from lrta_mav.commands.common import add_output_argument, check_output
 from lrta_mav.uplink.cliutil import ProgressPrinter, add_link_arguments, timing_from_args
 
 NAME = "download"
@@ -13,7 +14,7 @@ HELP = "download the autopilot's mission to a .waypoints (or .plan) file"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_link_arguments(parser)
-    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+    add_output_argument(parser, required=True, metavar="FILE",
                         help="output file: .waypoints (QGC WPL 110) or .plan")
 
 
@@ -25,6 +26,7 @@ def run(args: argparse.Namespace) -> int:
     suffix = Path(args.output).suffix.lower()
     if suffix not in (".waypoints", ".txt", ".plan"):
         raise InputError("output must be .waypoints or .plan", source=args.output, value=suffix)
+    check_output(args.output, option="--out")
     pp = ProgressPrinter(quiet=args.quiet)
     with open_session(args.connect, baud=args.baud, timing=timing_from_args(args),
                       log=pp.log) as s:

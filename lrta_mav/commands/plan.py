@@ -7,6 +7,8 @@ import json
 import math
 from pathlib import Path
 
+from lrta_mav.commands.common import add_output_argument, check_output
+
 NAME = "plan"
 HELP = "plan a mission file: search the path, make the waypoint mission, write .waypoints/.plan/maps"
 DESCRIPTION = (
@@ -14,13 +16,14 @@ DESCRIPTION = (
     "flies, search the shortest path that senses every target, turn it into plain NAV_WAYPOINT "
     "items with loiter-free turn spacing, check that the straight legs still bring every target into "
     "the footprint, and write NAME.waypoints, NAME.plan, NAME.geojson, NAME.kml, NAME.png and "
-    "NAME.summary.json into the output folder (each atomically).")
+    "NAME.summary.json into the output folder, replacing the previous set as a whole.")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("mission", help="mission file (YAML, schema_version 1)")
-    parser.add_argument("-o", "--output", metavar="DIR",
-                        help="output folder (created if needed; default: ./NAME_plan)")
+    add_output_argument(parser, metavar="DIR",
+                        help="output folder (created if needed; default: ./NAME_plan); its NAME.* files "
+                             "are replaced as one set")
     parser.add_argument("--algorithm", choices=("lrta", "nilrta", "astar"),
                         help="override planner.algorithm")
     parser.add_argument("--time-limit", type=float, metavar="S", help="override planner.time_limit_s [s]")
@@ -34,12 +37,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from lrta_mav.errors import InputError
-    from lrta_mav.formats.geojson import geojson_dict
-    from lrta_mav.formats.kml import kml_text
-    from lrta_mav.formats.plan import format_plan
-    from lrta_mav.formats.wpl import format_wpl
-    from lrta_mav.fsutil import write_atomic
-    from lrta_mav.mapplot import render_map_png
     from lrta_mav.mission import plan_mission_file
 
     if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
@@ -59,9 +56,8 @@ def run(args: argparse.Namespace) -> int:
                 raise InputError("must be guidance, tight or a positive radius in metres",
                                  field="--turn-radius", value=args.turn_radius)
     stem = Path(args.mission).stem
-    out = Path(args.output) if args.output else Path(f"{stem}_plan")
-    if out.exists() and not out.is_dir():
-        raise InputError("output exists and is not a folder", field="--output", value=str(out))
+    out = check_output(args.output or f"{stem}_plan", folder=True, option="--out")
+    assert out is not None
     try:
         pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit,
                                turn_radius=turn_radius)
@@ -69,29 +65,45 @@ def run(args: argparse.Namespace) -> int:
         if exc.field == "turn_radius":
             raise InputError(exc.message, field="--turn-radius", value=args.turn_radius) from None
         raise
-    # build every output in memory first: a failure leaves no file behind
+    files = output_files(pm, stem)
+    from lrta_mav.fsutil import write_file_set
+
+    method = write_file_set(out, files)
+    if args.json:
+        from lrta_mav.mission.outputs import summary_dict
+
+        print(json.dumps(summary_dict(pm), indent=2, allow_nan=False))
+        return 0
+    _report(pm, out, list(files))
+    if method == "per-file":
+        print(f"note: {out} is the current folder, a mount point or holds sub-folders: its files were "
+              f"replaced one by one (each atomically), not as one set")
+    return 0
+
+
+def output_files(pm: object, stem: str) -> dict[str, str | bytes]:
+    """Every output of ``plan`` for a planned mission, built in memory: name -> content."""
+    from lrta_mav.formats.geojson import geojson_text
+    from lrta_mav.formats.kml import kml_text
+    from lrta_mav.formats.plan import format_plan
+    from lrta_mav.formats.summary import summary_text
+    from lrta_mav.formats.wpl import format_wpl
+    from lrta_mav.mapplot import render_map_png
+    from lrta_mav.mission.outputs import plan_geometry, summary_dict
+    from lrta_mav.mission.pipeline import PlannedMission
+
+    assert isinstance(pm, PlannedMission)
     m = pm.mission
-    files = {
+    geom = plan_geometry(pm)
+    return {
         f"{stem}.waypoints": format_wpl(pm.items),
         f"{stem}.plan": format_plan(pm.items, autopilot=m.mission.autopilot,
                                     cruise_speed_m_s=m.vehicle.airspeed_m_s, home=pm.home),
-        f"{stem}.geojson": json.dumps(geojson_dict(pm), indent=1) + "\n",
-        f"{stem}.kml": kml_text(pm),
-        f"{stem}.summary.json": json.dumps(pm.summary, indent=2) + "\n",
+        f"{stem}.geojson": geojson_text(geom),
+        f"{stem}.kml": kml_text(geom),
+        f"{stem}.summary.json": summary_text(summary_dict(pm)),
+        f"{stem}.png": render_map_png(pm),
     }
-    png = render_map_png(pm)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        for name, text in files.items():
-            write_atomic(out / name, text)
-        write_atomic(out / f"{stem}.png", png)
-    except OSError as exc:
-        raise InputError(f"cannot write output: {exc.strerror}", field="--output", value=str(out)) from None
-    if args.json:
-        print(json.dumps(pm.summary, indent=2))
-        return 0
-    _report(pm, out, [*files, f"{stem}.png"])
-    return 0
 
 
 def _report(pm: object, out: Path, names: list[str]) -> None:

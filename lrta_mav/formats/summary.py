@@ -1,8 +1,9 @@
 """The JSON mission summary: what was planned, and what a telemetry replay needs to check it.
 
 Format ``lrta-mav-summary`` version 1, documented field by field in docs/MISSIONS.md ("Summary
-file"). :func:`summary_dict` builds it from a planned mission, :func:`write_summary` writes it
-atomically, :func:`read_summary` reads and checks it back into a :class:`MissionSummary`.
+file"). :func:`lrta_mav.mission.outputs.summary_dict` builds it from a planned mission;
+:func:`summary_text` / :func:`write_summary` serialise it (atomically), :func:`read_summary`
+reads and checks it back into a :class:`MissionSummary`.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -20,92 +21,19 @@ from lrta_mav.docload import read_json
 from lrta_mav.errors import InputError
 from lrta_mav.fsutil import write_atomic
 
-if TYPE_CHECKING:
-    from lrta_mav.mission.pipeline import PlannedMission
-
 SUMMARY_FORMAT = "lrta-mav-summary"
 SUMMARY_VERSION = 1
 
 
-def _r(v: float, nd: int = 3) -> float:
-    return round(float(v), nd)
-
-
-def summary_dict(pm: PlannedMission) -> dict[str, Any]:
-    """The summary of a planned mission as a JSON-ready dict (docs/MISSIONS.md)."""
-    m = pm.mission
-    frame = pm.frame
-    speed = m.vehicle.airspeed_m_s
-    ds = pm.step_length_m
-    plat, plon = frame.to_geodetic(pm.poses_m[:, 0], pm.poses_m[:, 1])
-    wlat, wlon = frame.to_geodetic(np.array([w.x_m for w in pm.waypoints]),
-                                   np.array([w.y_m for w in pm.waypoints]))
-    rank = {t: i for i, t in enumerate(pm.order)}
-    targets = []
-    for i, t in enumerate(m.targets):
-        d = pm.first_sensed_depth[i]
-        pc, fc = pm.planned_coverage[i], pm.flown_coverage[i]
-        targets.append({
-            "name": t.name, "lat_deg": t.lat_deg, "lon_deg": t.lon_deg,
-            "x_m": _r(pm.targets_m[i][0]), "y_m": _r(pm.targets_m[i][1]),
-            "order": rank[i], "first_sensed_depth": d,
-            "seen_at_m": _r(d * ds), "seen_at_s": _r(d * ds / speed),
-            "margin_planned_m": _r(pc.margin_m, 2), "margin_flown_m": _r(fc.margin_m, 2),
-            "flown_first_seen_at_m": None if fc.first_seen_along_m is None else _r(fc.first_seen_along_m),
-        })
-    wps = []
-    for j, w in enumerate(pm.waypoints):
-        wps.append({"seq": pm.waypoint_seqs[j], "role": w.role,
-                    "lat_deg": float(wlat[j]), "lon_deg": float(wlon[j]),
-                    "x_m": _r(w.x_m), "y_m": _r(w.y_m), "alt_m": m.altitude_m,
-                    "acceptance_radius_m": w.acceptance_radius_m, "turn_deg": _r(w.turn_deg, 2),
-                    "depth": w.depth, "sees": [m.targets[i].name for i in w.sees]})
-    res = pm.result
-    planner: dict[str, Any] = {"algorithm": None if res is None else res.algorithm,
-                               "step_rad": pm.scenario.step, "step_length_m": _r(ds),
-                               "lookback": pm.scenario.effective_lookback, "moves": pm.moves,
-                               "steps": len(pm.moves)}
-    if res is not None:
-        planner.update({"status": res.status, "converged": res.converged,
-                        "lower_bound_m": _r(res.lower_bound * pm.turn.radius_m),
-                        "node_visits": res.stats.node_visits, "trials": res.stats.trials,
-                        "time_s": _r(res.stats.time_s)})
-    tr = pm.turn
-    return {
-        "format": SUMMARY_FORMAT, "version": SUMMARY_VERSION,
-        "mission": {"name": m.name, "source": m.source, "description": m.description,
-                    "autopilot": m.mission.autopilot},
-        "origin": {"lat_deg": frame.origin_lat_deg, "lon_deg": frame.origin_lon_deg,
-                   "frame": "WGS-84 tangent plane at the start: x East, y North [m], heading "
-                            "clockwise from North"},
-        "home": {"lat_deg": pm.home[0], "lon_deg": pm.home[1], "alt_amsl_m": pm.home[2]},
-        "altitude_m": m.altitude_m,
-        "airspeed_m_s": speed,
-        "turn_radius": {"radius_m": _r(tr.radius_m), "binding": tr.binding, "reason": tr.reason,
-                        "l1_m": _r(tr.l1_m), "guidance_floor_m": _r(tr.guidance_floor_m),
-                        "airframe_floor_m": _r(tr.airframe_floor_m),
-                        "expected_flown_radius_m": _r(tr.expected_flown_radius_m),
-                        "suggestions": list(tr.suggestions)},
-        "spacing": {"spacing_deg": _r(pm.spacing.spacing_deg, 4), "sagitta_m": _r(pm.spacing.sagitta_m),
-                    "reason": pm.spacing.reason},
-        "footprint": {"length_m": m.sensor.length_m, "width_m": m.sensor.width_m,
-                      "planning_margin_m": _r(pm.planning_margin_m)},
-        "length_m": _r(pm.length_m), "legs_length_m": _r(pm.legs_length_m),
-        "flight_time_s": _r(pm.flight_time_s),
-        "order": [m.targets[i].name for i in pm.order],
-        "targets": targets,
-        "path": {"local_m": [[_r(x), _r(y), _r(p, 6)] for x, y, p in pm.poses_m],
-                 "latlon_deg": [[float(a), float(b)] for a, b in zip(plat, plon, strict=True)]},
-        "waypoints": wps,
-        "items": len(pm.items),
-        "planner": planner,
-        "notes": list(pm.notes),
-    }
+def summary_text(summary: Mapping[str, Any]) -> str:
+    """A summary dict as strict JSON text (RFC 8259: a NaN or Infinity would raise ValueError;
+    :func:`lrta_mav.mission.outputs.summary_dict` writes ``null`` for those)."""
+    return json.dumps(summary, indent=2, allow_nan=False) + "\n"
 
 
 def write_summary(path: str | os.PathLike[str], summary: Mapping[str, Any]) -> None:
     """Write a summary dict as JSON, atomically."""
-    write_atomic(path, json.dumps(summary, indent=2) + "\n")
+    write_atomic(path, summary_text(summary))
 
 
 @dataclass(frozen=True)
@@ -149,6 +77,9 @@ class MissionSummary:
         The same nodes as lat/lon [deg].
     raw : dict
         The whole JSON object.
+    items_digest : str or None
+        :func:`lrta_mav.items.items_digest` of the mission the summary describes (``None`` in
+        summaries written before it was recorded).
     """
 
     name: str
@@ -167,6 +98,7 @@ class MissionSummary:
     path_local_m: np.ndarray
     path_latlon_deg: np.ndarray
     raw: dict[str, Any]
+    items_digest: str | None = None
 
 
 def _get(d: Any, path: str, src: str) -> Any:
@@ -221,7 +153,15 @@ def parse_summary(data: Any, source: str = "<summary>") -> MissionSummary:
         footprint_width_m=_f(data, "footprint.width_m", source),
         length_m=_f(data, "length_m", source), flight_time_s=_f(data, "flight_time_s", source),
         order=tuple(str(n) for n in _get(data, "order", source)), targets=targets, waypoints=wps,
-        path_local_m=local, path_latlon_deg=latlon, raw=dict(data))
+        path_local_m=local, path_latlon_deg=latlon, raw=dict(data), items_digest=_digest(data, source))
+
+
+def _digest(data: Mapping[str, Any], source: str) -> str | None:
+    mission = data.get("mission")
+    value = mission.get("items_digest") if isinstance(mission, Mapping) else None
+    if value is not None and not (isinstance(value, str) and value.startswith("sha256:")):
+        raise InputError("must be 'sha256:<hex>'", source=source, field="mission.items_digest", value=value)
+    return value
 
 
 def read_summary(path: str | os.PathLike[str]) -> MissionSummary:

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field, replace
-from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -146,13 +145,6 @@ class PlannedMission:
         """The planned path (arcs and straights) as a fine polyline, shape (n, 2) [m]."""
         pts = path_points(self.poses_m, self.moves, self.turn.radius_m, math.radians(spacing_deg), set())
         return np.array([self.poses_m[0, :2]] + [(p[0], p[1]) for p in pts], dtype=np.float64)
-
-    @cached_property
-    def summary(self) -> dict[str, Any]:
-        """The JSON summary (docs/MISSIONS.md, "Summary file")."""
-        from lrta_mav.formats.summary import summary_dict
-
-        return summary_dict(self)
 
 
 def planning_margin_m(mission: Mission, turn: TurnRadius) -> float:

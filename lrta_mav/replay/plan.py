@@ -174,6 +174,7 @@ def _from_summary(path: str) -> ReplayPlan:
     from lrta_mav.formats.summary import read_summary
 
     s = read_summary(path)
+    _check_sibling_waypoints(path, s.items_digest)
     frame = LocalFrame(s.origin_lat_deg, s.origin_lon_deg)
     targets = tuple(PlanTarget(t.name, t.x_m, t.y_m) for t in s.targets)
     if s.path_local_m.shape[0] < 2:
@@ -183,6 +184,25 @@ def _from_summary(path: str) -> ReplayPlan:
     cum = cumulative_length_m(line)
     return ReplayPlan(s.name or Path(path).stem, "summary", frame, targets, s.footprint_length_m,
                       s.footprint_width_m, s.turn_radius_m, line, _summary_waypoints(s.waypoints, s.raw, line, cum))
+
+
+def _check_sibling_waypoints(path: str, digest: str | None) -> None:
+    """A summary and the ``.waypoints`` that ``plan`` wrote beside it must describe the same mission
+    (``mission.items_digest``); otherwise the folder mixes two plans and the replay would check the
+    flight against the wrong one."""
+    name = Path(path).name
+    if digest is None or not name.endswith(".summary.json"):
+        return
+    wpl = Path(path).with_name(name[: -len(".summary.json")] + ".waypoints")
+    if not wpl.is_file():
+        return
+    from lrta_mav.formats.wpl import read_wpl
+    from lrta_mav.items import items_digest
+
+    if items_digest(read_wpl(wpl)) != digest:
+        raise InputError(f"describes another mission than {wpl.name} beside it (mission.items_digest differs): "
+                         "the folder mixes two plans; plan again, or pass the matching files",
+                         source=path, field="mission.items_digest", value=digest[:19] + "...")
 
 
 def _summary_waypoints(wps: Any, raw: dict[str, Any], line: np.ndarray, cum: np.ndarray
@@ -252,7 +272,11 @@ def load_plan(path: str | os.PathLike[str]) -> ReplayPlan:
         return _from_summary(p)
     if suffix in (".waypoints", ".txt", ".wpl"):
         return _from_waypoints(p)
-    head = Path(p).read_bytes()[:16]
+    from lrta_mav.fsutil import check_input_file
+
+    check_input_file(p)
+    with open(p, "rb") as f:
+        head = f.read(16)
     if head.startswith(b"QGC WPL"):
         return _from_waypoints(p)
     raise InputError("unknown plan type: expected a mission .yaml, a plan summary .json or a .waypoints file",

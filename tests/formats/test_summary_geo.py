@@ -15,15 +15,19 @@ from lrta_mav.formats.geojson import geojson_dict, write_geojson
 from lrta_mav.formats.kml import write_kml
 from lrta_mav.formats.summary import read_summary, write_summary
 from lrta_mav.geo import LocalFrame
+from lrta_mav.items import items_digest
 from lrta_mav.mapplot import render_map_png
 from lrta_mav.mission import PlannedMission
+from lrta_mav.mission.outputs import plan_geometry, summary_dict
+from tests.helpers.formats import validate_geojson, validate_kml
 
 
 def test_summary_round_trip(planned_three: PlannedMission, tmp_path: Path) -> None:
     path = tmp_path / "s.json"
-    write_summary(path, planned_three.summary)
+    write_summary(path, summary_dict(planned_three))
     s = read_summary(path)
     pm = planned_three
+    assert s.items_digest == items_digest(pm.items)
     assert s.name == pm.mission.name
     assert s.footprint_length_m == pm.mission.sensor.length_m
     assert s.footprint_width_m == pm.mission.sensor.width_m
@@ -63,9 +67,10 @@ def test_summary_reader_rejects_other_files(tmp_path: Path) -> None:
 
 def test_geojson(planned_three: PlannedMission, tmp_path: Path) -> None:
     path = tmp_path / "m.geojson"
-    write_geojson(path, planned_three)
+    write_geojson(path, plan_geometry(planned_three))
+    validate_geojson(path)
     d = json.loads(path.read_text())
-    assert d == json.loads(json.dumps(geojson_dict(planned_three)))
+    assert d == json.loads(json.dumps(geojson_dict(plan_geometry(planned_three))))
     kinds = [f["properties"]["kind"] for f in d["features"]]
     pm = planned_three
     assert kinds.count("waypoint") == len(pm.waypoints) and kinds.count("target") == len(pm.mission.targets)
@@ -85,7 +90,8 @@ def test_geojson(planned_three: PlannedMission, tmp_path: Path) -> None:
 
 def test_kml(planned_three: PlannedMission, tmp_path: Path) -> None:
     path = tmp_path / "m.kml"
-    write_kml(path, planned_three)
+    write_kml(path, plan_geometry(planned_three))
+    validate_kml(path)
     root = ET.parse(path).getroot()
     ns = {"k": "http://www.opengis.net/kml/2.2"}
     marks = root.findall(".//k:Placemark", ns)

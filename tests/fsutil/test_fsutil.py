@@ -142,14 +142,20 @@ def test_write_atomic_leaves_no_temp_on_failure(tmp_path: Path, monkeypatch: pyt
 
 
 def test_remove_stale_temps(tmp_path: Path) -> None:
-    (tmp_path / ".a.waypoints.abc123.tmp").write_text("x")
-    (tmp_path / ".out.xyz.tmp").mkdir()
-    (tmp_path / ".out.xyz.tmp" / "f").write_text("x")
+    dead = int(subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                              text=True).stdout)
+    (tmp_path / f".a.waypoints.{dead}.abc123xy.tmp").write_text("x")
+    (tmp_path / f".out.{dead}.xyz_1234.tmp").mkdir()
+    (tmp_path / f".out.{dead}.xyz_1234.tmp" / "f").write_text("x")
+    (tmp_path / f".b.png.{os.getpid()}.abc123xy.tmp").write_text("x")  # a live writer's: kept
+    (tmp_path / ".c.png.abc123xy.tmp").write_text("x")  # no pid: only removed when named
     (tmp_path / "keep.tmp").write_text("x")  # not hidden: not ours
     (tmp_path / ".keep").write_text("x")
     removed = remove_stale_temps(tmp_path)
-    assert sorted(p.name for p in removed) == [".a.waypoints.abc123.tmp", ".out.xyz.tmp"]
-    assert sorted(p.name for p in tmp_path.iterdir()) == [".keep", "keep.tmp"]
+    assert sorted(p.name for p in removed) == [f".a.waypoints.{dead}.abc123xy.tmp", f".out.{dead}.xyz_1234.tmp"]
+    assert [p.name for p in remove_stale_temps(tmp_path, {"c.png"})] == [".c.png.abc123xy.tmp"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f".b.png.{os.getpid()}.abc123xy.tmp", ".keep",
+                                                          "keep.tmp"]
 
 
 def test_tlog_like_reader_uses_the_check(tmp_path: Path) -> None:
