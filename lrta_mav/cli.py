@@ -15,27 +15,37 @@ import importlib
 import sys
 from collections.abc import Sequence
 from types import ModuleType
+from typing import NoReturn
 
 from lrta_mav import __version__
 from lrta_mav.errors import LrtaMavError
 
-#: Sub-command modules, in the order ``--help`` lists them. A name whose module is not present
-#: is skipped (each stage of the pipeline adds its own).
+#: Sub-command modules, in the order ``--help`` lists them (every one must import: a missing
+#: module is a broken installation, reported as such, never skipped).
 COMMAND_MODULES = (
     "plan", "solve", "upload", "download", "clear", "mock_autopilot", "simulate", "replay", "bench",
     "validate",
 )
 
+#: argparse messages about a bad VALUE (one line is enough); other errors (an unknown or missing
+#: argument) come with the sub-command's usage.
+_VALUE_ERRORS = ("invalid ", "expected one argument", "not allowed with argument", "ignored explicit argument")
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line for a bad value, the usage of the (sub-)command
+    concerned plus one line otherwise; exit code 2 either way."""
+
+    def error(self, message: str) -> NoReturn:
+        text = one_line(message)
+        if not any(k in message for k in _VALUE_ERRORS):
+            self.print_usage(sys.stderr)
+        hint = f" (see {self.prog} --help)" if any(k in message for k in _VALUE_ERRORS) else ""
+        self.exit(2, f"{self.prog}: error: {text}{hint}\n")
+
 
 def _load_commands() -> list[ModuleType]:
-    mods = []
-    for name in COMMAND_MODULES:
-        try:
-            mods.append(importlib.import_module(f"lrta_mav.commands.{name}"))
-        except ModuleNotFoundError as exc:
-            if exc.name != f"lrta_mav.commands.{name}":
-                raise
-    return mods
+    return [importlib.import_module(f"lrta_mav.commands.{name}") for name in COMMAND_MODULES]
 
 
 def one_line(text: str) -> str:
@@ -55,7 +65,7 @@ def one_line(text: str) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every available sub-command."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="lrta-mav",
         description="Plan the shortest flyable path for a fixed-wing UAV to sense closely spaced "
                     "ground targets (LRTA* tree search), turn it into a MAVLink mission, upload it, "
@@ -69,10 +79,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _subparser(parser: argparse.ArgumentParser, name: str | None) -> argparse.ArgumentParser | None:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction) and name in action.choices:
+            sub: argparse.ArgumentParser = action.choices[name]
+            return sub
+    return None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``lrta-mav`` and ``python -m lrta_mav``; returns the exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        # an unknown argument after a sub-command: that sub-command's usage, not the top level's
+        sub = _subparser(parser, getattr(args, "command", None))
+        (sub or parser).error(f"unrecognized arguments: {' '.join(extra)}")
     if not getattr(args, "_run", None):
         parser.print_help()
         return 2

@@ -57,7 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                         help="run on this Dask scheduler instead of local processes "
                              "(needs lrta-mav[cluster])")
-    parser.add_argument("--out", default="bench-out", metavar="FOLDER",
+    parser.add_argument("-o", "--out", default="bench-out", metavar="FOLDER",
                         help="output folder (default bench-out)")
     parser.add_argument("--resume", action="store_true",
                         help="continue the sweep in --out, skipping finished runs")

@@ -5,11 +5,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import time
 from pathlib import Path
 
 from lrta_mav.commands.common import add_output_argument, check_output
+from lrta_mav.fsutil import MAX_NAME_BYTES
 
 NAME = "plan"
+#: Default overall time budget of ``plan`` [s].
+DEFAULT_TIME_BUDGET_S = 60.0
 HELP = "plan a mission file: search the path, make the waypoint mission, write .waypoints/.plan/maps"
 DESCRIPTION = (
     "Load and validate a mission file (docs/MISSIONS.md), choose the turn radius ArduPlane really "
@@ -26,7 +31,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "are replaced as one set")
     parser.add_argument("--algorithm", choices=("lrta", "nilrta", "astar"),
                         help="override planner.algorithm")
-    parser.add_argument("--time-limit", type=float, metavar="S", help="override planner.time_limit_s [s]")
+    parser.add_argument("--time-limit", type=float, metavar="S", help="override planner.time_limit_s [s] "
+                        "(the search alone)")
+    parser.add_argument("--time-budget", type=float, metavar="S", default=DEFAULT_TIME_BUDGET_S,
+                        help=f"the whole command's budget [s] (default {DEFAULT_TIME_BUDGET_S:g}): the search "
+                             "stops early enough that loading, searching, waypoints, checks and outputs fit "
+                             "in it (one-off compilation on a first run is paid from it too)")
     parser.add_argument("--turn-radius", metavar="MODE|M",
                         help="guidance (default: the calibrated L1 rule, waypoints on the arcs), tight "
                              "(the smallest radius the airframe tracks, >= 1.5 x the bank-limited radius, "
@@ -39,8 +49,11 @@ def run(args: argparse.Namespace) -> int:
     from lrta_mav.errors import InputError
     from lrta_mav.mission import plan_mission_file
 
+    t_start = time.monotonic()
     if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
         raise InputError("must be a positive number of seconds", field="--time-limit", value=args.time_limit)
+    if not (math.isfinite(args.time_budget) and 1.0 <= args.time_budget <= 86_400.0):
+        raise InputError("must be a number of seconds in [1, 86400]", field="--time-budget", value=args.time_budget)
     turn_radius: str | float | None = None
     if args.turn_radius is not None:
         from lrta_mav.mission.turnradius import TURN_RADIUS_MODES
@@ -58,9 +71,13 @@ def run(args: argparse.Namespace) -> int:
     stem = Path(args.mission).stem
     out = check_output(args.output or f"{stem}_plan", folder=True, option="--out")
     assert out is not None
+    longest = f"{stem}.summary.json"
+    if len(os.fsencode(longest)) > MAX_NAME_BYTES:
+        raise InputError(f"the output file names would be too long ({longest[:40]}...: at most {MAX_NAME_BYTES} "
+                         "bytes); rename the mission file", source=args.mission)
     try:
         pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit,
-                               turn_radius=turn_radius)
+                               turn_radius=turn_radius, deadline=t_start + args.time_budget)
     except InputError as exc:
         if exc.field == "turn_radius":
             raise InputError(exc.message, field="--turn-radius", value=args.turn_radius) from None
@@ -75,6 +92,11 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(summary_dict(pm), indent=2, allow_nan=False))
         return 0
     _report(pm, out, list(files))
+    res = pm.result
+    elapsed = time.monotonic() - t_start
+    print(f"time: {elapsed:.1f} s of the {args.time_budget:g} s budget"
+          + (f" (planner preparation {res.stats.prepare_s:.1f} s, search {res.stats.time_s:.1f} s)"
+             if res is not None else ""))
     if method == "per-file":
         print(f"note: {out} is the current folder, a mount point or holds sub-folders: its files were "
               f"replaced one by one (each atomically), not as one set")

@@ -45,7 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="per search [s]; unproven optima are left out of the ratios and counted")
     parser.add_argument("--example-seed", type=int, default=None,
                         help="seed of the scenario drawn in fig10_example.png (default --seed)")
-    parser.add_argument("--out", default=None, metavar="FOLDER",
+    parser.add_argument("-o", "--out", default=None, metavar="FOLDER",
                         help="also write validation.md, validation.csv and the Figure 10 plots here")
 
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 import os
+import re
+import unicodedata
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -21,6 +23,9 @@ from lrta_mav.mission.schema import (
     ALGORITHMS,
     AUTOPILOTS,
     END_ACTIONS,
+    MAX_DESCRIPTION_CHARS,
+    MAX_NAME_CHARS,
+    RANGES,
     SCHEMA_VERSION,
     Guidance,
     Home,
@@ -36,6 +41,8 @@ from lrta_mav.mission.schema import (
 
 #: Most targets the planner's bit masks hold.
 MAX_TARGETS = 16
+
+_INDEX = re.compile(r"\[[0-9]+\]")
 
 
 class _Node:
@@ -64,7 +71,7 @@ class _Node:
 
     def num(self, key: str, default: float | None = None, *, positive: bool = False,
             minimum: float | None = None, maximum: float | None = None,
-            open_min: bool = False) -> float:
+            open_min: bool = False, ranged: bool = True) -> float:
         if not self.has(key):
             if default is None:
                 raise self.error(key, "missing field")
@@ -72,9 +79,15 @@ class _Node:
         v = self.data[key]
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise self.error(key, "must be a number", v)
-        f = float(v)
+        try:
+            f = float(v)
+        except OverflowError:
+            f = math.inf
         if not math.isfinite(f):
             raise self.error(key, "must be a finite number", v)
+        rng = RANGES.get(_INDEX.sub("[]", self.sub(key))) if ranged else None
+        if rng is not None and not rng.contains(f):
+            raise self.error(key, f"must be in {rng.text()}", v)
         if positive and f <= 0.0:
             raise self.error(key, "must be positive", v)
         if minimum is not None and (f < minimum or (open_min and f == minimum)):
@@ -112,6 +125,25 @@ class _Node:
             raise self.error(key, "must be a non-empty string", v)
         return v.strip()
 
+    def name(self, key: str, default: str) -> str:
+        """A name (mission, target): printable text of at most :data:`MAX_NAME_CHARS` characters."""
+        v = self.text(key, default)
+        if len(v) > MAX_NAME_CHARS:
+            raise self.error(key, f"must be at most {MAX_NAME_CHARS} characters (has {len(v)})", v)
+        bad = _first_unprintable(v, allow="")
+        if bad is not None:
+            raise self.error(key, f"must be printable text (character {bad} is not)", v)
+        return v
+
+    def description(self, key: str, default: str) -> str:
+        v = self.text(key, default)
+        if len(v) > MAX_DESCRIPTION_CHARS:
+            raise self.error(key, f"must be at most {MAX_DESCRIPTION_CHARS} characters (has {len(v)})", v)
+        bad = _first_unprintable(v, allow="\n\t")
+        if bad is not None:
+            raise self.error(key, f"must be printable text (character {bad} is not)", v)
+        return v
+
     def child(self, key: str, known: set[str], required: bool = True) -> _Node | None:
         if not self.has(key):
             if required:
@@ -120,8 +152,8 @@ class _Node:
         return _Node(self.data[key], self.sub(key), self.source, known)
 
     def lat_lon(self) -> tuple[float, float]:
-        lat = self.num("lat")
-        lon = self.num("lon")
+        lat = self.num("lat", ranged=False)  # check_lat_lon: the range and the poles, in words
+        lon = self.num("lon", ranged=False)
         why = check_lat_lon(lat, 0.0)
         if why:
             raise self.error("lat", why, self.data["lat"])
@@ -129,6 +161,20 @@ class _Node:
         if why:
             raise self.error("lon", why, self.data["lon"])
         return lat, lon
+
+
+def _first_unprintable(text: str, allow: str) -> str | None:
+    """``U+XXXX (NAME)`` of the first character that is not printable (None if all are)."""
+    for ch in text:
+        if not ch.isprintable() and ch not in allow:
+            return f"U+{ord(ch):04X} ({unicodedata.name(ch, unicodedata.category(ch))})"
+    return None
+
+
+def _default_name(stem: str) -> str:
+    """A mission name from a file name: unprintable characters replaced, cut to the limit."""
+    clean = "".join(ch if ch.isprintable() else "?" for ch in stem).strip()
+    return clean[:MAX_NAME_CHARS] or "mission"
 
 
 def _vehicle(root: _Node) -> Vehicle:
@@ -215,7 +261,7 @@ def _targets(root: _Node, frame: LocalFrame) -> tuple[Target, ...]:
     names: set[str] = set()
     for i, item in enumerate(raw):
         t = _Node(item, f"targets[{i}]", root.source, {"name", "lat", "lon"})
-        name = t.text("name", f"T{i + 1}")
+        name = t.name("name", f"T{i + 1}")
         if name in names:
             raise t.error("name", "duplicate target name", name)
         names.add(name)
@@ -237,8 +283,9 @@ def _planner(root: _Node) -> PlannerOptions:
     lookback = None
     if p.has("lookback"):
         lb = p.data["lookback"]
-        if isinstance(lb, bool) or not isinstance(lb, int) or not 0 <= lb <= 20:
-            raise p.error("lookback", "must be an integer in 0-20", lb)
+        rng = RANGES["planner.lookback"]
+        if isinstance(lb, bool) or not isinstance(lb, int) or not rng.contains(lb):
+            raise p.error("lookback", f"must be an integer in {rng.text()}", lb)
         lookback = lb
     return PlannerOptions(step_rad=p.num("step_rad", d.step_rad, minimum=0.05, maximum=math.pi / 2),
                           algorithm=p.choice("algorithm", d.algorithm, ALGORITHMS),
@@ -298,7 +345,8 @@ def mission_from_dict(data: Any, source: str = "<mission>") -> Mission:
     start = _start(root)
     frame = LocalFrame(start.lat_deg, start.lon_deg)
     stem = Path(source).stem if source and not source.startswith("<") else "mission"
-    return Mission(source=source, name=root.text("name", stem), description=root.text("description", "-"),
+    return Mission(source=source, name=root.name("name", _default_name(stem)),
+                   description=root.description("description", "-"),
                    vehicle=_vehicle(root), guidance=_guidance(root), sensor=_sensor(root, altitude),
                    start=start, altitude_m=altitude, targets=_targets(root, frame),
                    planner=_planner(root), waypoints=_waypoint_options(root),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -30,7 +31,7 @@ from lrta_mav.items import (
 )
 from lrta_mav.mission.coverage import TargetCoverage, sample_legs, target_coverage
 from lrta_mav.mission.loader import load_mission
-from lrta_mav.mission.schema import Mission
+from lrta_mav.mission.schema import MAX_MISSION_ITEMS, Mission
 from lrta_mav.mission.turnradius import (
     DEFAULT_TURN_RADIUS,
     TurnRadius,
@@ -178,12 +179,60 @@ def build_scenario(mission: Mission, frame: LocalFrame, radius_m: float, margin_
     return scenario, targets_m
 
 
-def _solve(scenario: Scenario, algorithm: str, time_limit_s: float) -> SearchResult:
+#: Part of an overall time budget kept for the work after the search (waypoints, coverage check,
+#: flight-model placement, outputs): max(POST_SEARCH_RESERVE_S, POST_SEARCH_RESERVE_FRACTION x budget).
+POST_SEARCH_RESERVE_S = 2.0
+POST_SEARCH_RESERVE_FRACTION = 0.15
+
+#: Mission-file fields behind the planner scenario's, for messages in the file's own terms.
+_SCENARIO_FIELDS = {"step": "planner.step_rad", "lookback": "planner.lookback", "footprint.length": "sensor.length_m",
+                    "footprint.width": "sensor.width_m", "targets": "targets", "turn_radius": "vehicle"}
+
+
+def check_budgets(mission: Mission, scenario: Scenario, radius_m: float, spacing: SpacingRule) -> None:
+    """Refuse, before any search, a mission whose derived sizes exceed the budgets.
+
+    The planner's scenario ranges and its tree-depth budget (:func:`lrta_mav.planner.scenario.check_budget`,
+    docs/PLANNER.md), and the number of mission items the path would need at the arc spacing
+    (:data:`~lrta_mav.mission.schema.MAX_MISSION_ITEMS`). Messages name the mission-file field
+    and what to change.
+
+    Raises
+    ------
+    InputError
+    """
+    from lrta_mav.planner.scenario import estimated_depth, scenario_from_dict
+
     try:
-        from lrta_mav.planner import solve
+        scenario_from_dict(scenario.to_dict(), source=mission.source)  # the planner's ranges and budget
+    except InputError as exc:
+        field_ = _SCENARIO_FIELDS.get((exc.field or "").split("[")[0], exc.field)
+        hint = ""
+        if field_ == "targets":
+            far = max(math.hypot(x, y) for x, y in scenario.targets)
+            hint = (f"; the farthest target is {far:,.0f} turn radii away: bring the targets closer or "
+                    f"use a larger turn radius")
+        raise InputError(f"in planner units (turn radius {radius_m:.1f} m): {exc.message}{hint}",
+                         source=mission.source, field=field_) from None
+    depth = estimated_depth(scenario)
+    per_move = math.ceil(scenario.step / spacing.spacing_rad)
+    items = depth * per_move
+    if items > MAX_MISSION_ITEMS:
+        raise InputError(f"the path needs at least {depth:,} moves with {per_move:,} arc waypoints each "
+                         f"({spacing.reason}): about {items:,} mission items, more than {MAX_MISSION_ITEMS:,}; "
+                         f"raise waypoints.cross_track_tolerance_m or max_spacing_deg, or bring the targets "
+                         f"closer", source=mission.source, field="waypoints",
+                         value={"cross_track_tolerance_m": mission.waypoints.cross_track_tolerance_m,
+                                "max_spacing_deg": mission.waypoints.max_spacing_deg})
+
+
+def _solve(scenario: Scenario, algorithm: str, time_limit_s: float, deadline: float | None) -> SearchResult:
+    try:
+        from lrta_mav.planner import prepare
     except ImportError as exc:  # pragma: no cover - only while the planner is not installed
         raise PlanningError(f"the planner is not available ({exc})") from None
-    result: SearchResult = solve(scenario, algorithm=algorithm, limits=Limits(time_s=time_limit_s))
+    search = prepare(scenario, algorithm=algorithm)  # one-off work before the search clock starts
+    result: SearchResult = search.run(Limits(time_s=time_limit_s, deadline=deadline))
     return result
 
 
@@ -223,7 +272,7 @@ def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...
 
 def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
                  moves: str | None = None, turn_radius: str | float | None = None,
-                 _retry: int = 0) -> PlannedMission:
+                 deadline: float | None = None, _retry: int = 0) -> PlannedMission:
     """Plan a validated mission end to end.
 
     Parameters
@@ -240,9 +289,16 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         ``guidance`` (the calibrated L1 rule, waypoints on the arcs), ``tight`` (1.5 x the
         bank-limited radius, waypoints placed so the flown track follows the arcs) or a radius
         [m] flown with track-following waypoints; default ``DEFAULT_TURN_RADIUS``.
+    deadline : float, optional
+        ``time.monotonic()`` by which the whole planning should be done (``plan --time-budget``): the
+        search stops by ``deadline`` less a reserve for the work after it
+        (:data:`POST_SEARCH_RESERVE_S`, :data:`POST_SEARCH_RESERVE_FRACTION`), whatever
+        ``time_limit_s`` says; one-off preparation (kernels, tables) is paid from the same budget.
 
     Raises
     ------
+    InputError
+        A derived size exceeds its budget (:func:`check_budgets`).
     PlanningError
         The branch does not sense every target, or the straight legs miss a target even after
         densifying the arc waypoints.
@@ -265,10 +321,16 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     radius = turn.radius_m
     margin = planning_margin_m(mission, turn)
     scenario, targets_m = build_scenario(mission, frame, radius, margin)
+    check_budgets(mission, scenario, radius,
+                  spacing_rule(radius, mission.waypoints.cross_track_tolerance_m, mission.waypoints.max_spacing_deg))
     result: SearchResult | None = None
     if moves is None:
+        search_deadline = None
+        if deadline is not None:
+            budget = max(0.0, deadline - time.monotonic())
+            search_deadline = deadline - max(POST_SEARCH_RESERVE_S, POST_SEARCH_RESERVE_FRACTION * budget)
         result = _solve(scenario, algorithm or mission.planner.algorithm,
-                        mission.planner.time_limit_s if time_limit_s is None else time_limit_s)
+                        mission.planner.time_limit_s if time_limit_s is None else time_limit_s, search_deadline)
         moves = result.moves
     replay = replay_moves(scenario, moves)
     if not replay.all_sensed:
@@ -335,7 +397,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                 and _retry < TIGHT_RETRIES:
             wider = radius * TIGHT_RETRY_FACTOR
             pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=wider,
-                              _retry=_retry + 1)
+                              deadline=deadline, _retry=_retry + 1)
             why = (f"tight radius {radius:.1f} m: the flight-model track strayed {chk.max_offset_m:.1f} m "
                    f"(> 0.1 R) from the planned path; planned again at {wider:.1f} m")
             return replace(pm, turn=replace(pm.turn, reason=why + "; " + pm.turn.reason),
@@ -354,6 +416,10 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             notes.append(f"target {mission.targets[i].name}: margin {c.margin_m:.1f} m is below the "
                          f"{excess:.1f} m the aircraft is expected to fly outside the arcs")
     items, seqs = _mission_items(mission, frame, waypoints, home, radius)
+    if len(items) > MAX_MISSION_ITEMS:
+        raise InputError(f"the mission would have {len(items):,} items, more than {MAX_MISSION_ITEMS:,} "
+                         f"({spacing.reason}): raise waypoints.cross_track_tolerance_m or max_spacing_deg",
+                         source=mission.source, field="waypoints")
     return PlannedMission(mission=mission, frame=frame, turn=turn, spacing=spacing, scenario=scenario,
                           result=result, moves=moves, poses_m=poses_m, first_sensed_depth=first,
                           order=replay.order, targets_m=targets_m, waypoints=waypoints, items=items,
@@ -441,7 +507,7 @@ def _place_for_track(mission: Mission, frame: LocalFrame, poses_m: np.ndarray, m
 
 def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = None,
                       time_limit_s: float | None = None, moves: str | None = None,
-                      turn_radius: str | float | None = None) -> PlannedMission:
+                      turn_radius: str | float | None = None, deadline: float | None = None) -> PlannedMission:
     """Load, validate and plan a mission file (see :func:`plan_mission`).
 
     Raises
@@ -452,4 +518,4 @@ def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = N
         See :func:`plan_mission`.
     """
     return plan_mission(load_mission(path), algorithm=algorithm, time_limit_s=time_limit_s, moves=moves,
-                        turn_radius=turn_radius)
+                        turn_radius=turn_radius, deadline=deadline)

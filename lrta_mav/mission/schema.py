@@ -16,6 +16,73 @@ ARDUPLANE_NAVL1_PERIOD = 17.0
 ARDUPLANE_NAVL1_DAMPING = 0.75
 ARDUPLANE_WP_RADIUS_M = 90.0
 
+#: Longest mission or target name [characters] (names go into file names' neighbours, KML,
+#: GeoJSON, the map title and the terminal).
+MAX_NAME_CHARS = 64
+#: Longest free-text ``description`` [characters].
+MAX_DESCRIPTION_CHARS = 2000
+#: Most mission items a plan may make (MAVLink counts items in 16 bits; autopilots hold far fewer:
+#: ArduPilot boards without an SD card about 700).
+MAX_MISSION_ITEMS = 2000
+
+
+@dataclass(frozen=True)
+class FieldRange:
+    """The physical range of a numeric mission-file field: ``low .. high`` in ``unit``.
+
+    ``low_open`` excludes ``low`` itself. This table is the one home of every range: the loader
+    checks against it and docs/MISSIONS.md lists it (a test holds the two equal).
+    """
+
+    low: float
+    high: float
+    unit: str
+    low_open: bool = False
+
+    def contains(self, v: float) -> bool:
+        return (v > self.low if self.low_open else v >= self.low) and v <= self.high
+
+    def text(self) -> str:
+        lo = "(" if self.low_open else "["
+        return f"{lo}{self.low:g}, {self.high:g}] {self.unit}".rstrip()
+
+
+#: Every numeric field of a mission file (list items as ``targets[]``), with its physical range.
+RANGES: dict[str, FieldRange] = {
+    "altitude_m": FieldRange(1.0, 10_000.0, "m above home"),
+    "vehicle.airspeed_m_s": FieldRange(3.0, 100.0, "m/s"),
+    "vehicle.bank_limit_deg": FieldRange(5.0, 85.0, "deg"),
+    "vehicle.min_turn_radius_m": FieldRange(5.0, 5000.0, "m"),
+    "vehicle.turn_radius_margin": FieldRange(0.0, 2.0, "(fraction)"),
+    "vehicle.wind_m_s": FieldRange(0.0, 50.0, "m/s"),
+    "vehicle.climb_rate_m_s": FieldRange(0.5, 50.0, "m/s"),
+    "guidance.NAVL1_PERIOD": FieldRange(1.0, 60.0, "s"),
+    "guidance.NAVL1_DAMPING": FieldRange(0.6, 1.0, ""),
+    "guidance.WP_RADIUS": FieldRange(1.0, 32767.0, "m"),
+    "sensor.length_m": FieldRange(1.0, 10_000.0, "m"),
+    "sensor.width_m": FieldRange(1.0, 10_000.0, "m"),
+    "sensor.camera.fov_along_deg": FieldRange(1.0, 170.0, "deg"),
+    "sensor.camera.fov_across_deg": FieldRange(1.0, 170.0, "deg"),
+    "sensor.planning_margin_m": FieldRange(0.0, 5000.0, "m"),
+    "start.lat": FieldRange(-90.0, 90.0, "deg"),
+    "start.lon": FieldRange(-180.0, 180.0, "deg"),
+    "start.heading_deg": FieldRange(-360.0, 360.0, "deg"),
+    "start.lead_in_m": FieldRange(0.0, 10_000.0, "m", low_open=True),
+    "start.takeoff_leg_m": FieldRange(0.0, 10_000.0, "m", low_open=True),
+    "start.home.lat": FieldRange(-90.0, 90.0, "deg"),
+    "start.home.lon": FieldRange(-180.0, 180.0, "deg"),
+    "start.home.alt_amsl_m": FieldRange(-500.0, 9000.0, "m"),
+    "targets[].lat": FieldRange(-90.0, 90.0, "deg"),
+    "targets[].lon": FieldRange(-180.0, 180.0, "deg"),
+    "planner.step_rad": FieldRange(0.05, math.pi / 2, "rad"),
+    "planner.time_limit_s": FieldRange(0.0, 3600.0, "s", low_open=True),
+    "planner.lookback": FieldRange(0.0, 20.0, "moves (integer)"),
+    "waypoints.acceptance_radius_m": FieldRange(1.0, 255.0, "m"),
+    "waypoints.cross_track_tolerance_m": FieldRange(0.5, 1000.0, "m"),
+    "waypoints.max_spacing_deg": FieldRange(1.0, 45.0, "deg"),
+    "mission.takeoff_pitch_deg": FieldRange(0.0, 45.0, "deg"),
+}
+
 AUTOPILOTS = ("ardupilot", "px4")
 END_ACTIONS = ("rtl", "loiter", "none")
 ALGORITHMS = ("lrta", "nilrta", "astar")
