@@ -196,7 +196,7 @@ DEFAULT_TURN_RADIUS = "guidance"
 #: 0.8: 71 m at 45 deg): three_targets / eight_targets tracked to 0.05 / 0.045 R at 1.2 x (85 m),
 #: 0.13 / 0.98 R at 1.11 x (79 m), 0.56 / 0.38 R at 1.04 x (74 m = 1.5 x the 49.4 m bank-limited
 #: radius at 22 m/s).
-TRACK_BANK_HEADROOM = 1.3
+TRACK_BANK_HEADROOM = 1.6
 
 
 def tight_turn_radius(vehicle: Vehicle, guidance: Guidance, radius_m: float | None = None,

@@ -42,6 +42,10 @@ from lrta_mav.replay.plan import PlanWaypoint, ReplayPlan
 from lrta_mav.telemetry.resample import WindEstimate, estimate_wind, local_track
 from lrta_mav.telemetry.tlog import Track
 
+#: Cross-track of a leg is measured to the path from the waypoint before the leg's start to its
+#: target, widened by this many turn radii each side (waypoints placed off the path are switched
+#: at other places along it).
+LEG_SLACK_R = 0.5
 #: A waypoint reported reached this far from the vehicle [m] suggests a log of another mission
 #: (ArduPlane accepted waypoints up to 87 m away in the recorded cut arcs, sitl_recordings/README.md).
 MISMATCH_M = 250.0
@@ -255,6 +259,44 @@ def active_legs(track: Track, path: tuple[PlanWaypoint, ...]) -> tuple[np.ndarra
     return legs, method
 
 
+def _line_side(x: np.ndarray, y: np.ndarray, plan: ReplayPlan, w: PlanWaypoint) -> np.ndarray:
+    """Signed distance of samples past the line through waypoint ``w`` across the planned path [m]."""
+    cum = plan.path_cum_m
+    s0 = float(w.path_s_m) if w.path_s_m is not None else 0.0
+    a = max(0.0, s0 - 1.0)
+    b = min(float(cum[-1]), s0 + 1.0)
+    px = np.interp([a, b], cum, plan.path_xy_m[:, 0])
+    py = np.interp([a, b], cum, plan.path_xy_m[:, 1])
+    tx, ty = px[1] - px[0], py[1] - py[0]
+    n = math.hypot(tx, ty) or 1.0
+    return np.asarray(((x - w.x_m) * tx + (y - w.y_m) * ty) / n, dtype=np.float64)
+
+
+def _at_the_lines(in_win: np.ndarray, legs: np.ndarray, x: np.ndarray, y: np.ndarray, plan: ReplayPlan,
+                  path: tuple[PlanWaypoint, ...]) -> np.ndarray:
+    """The planned window cut where the track crosses the lines through the first and the last
+    path waypoint (across the path), not where the autopilot reported them reached: ArduPlane
+    accepts a waypoint early (its acceptance radius), which would make the window, and a target
+    sensed right at its end, depend on that radius. Limited to the leg before / after."""
+    out = in_win.copy()
+    pos = np.flatnonzero(in_win)
+    i0, i1 = int(pos[0]), int(pos[-1])
+    first, last = path[0], path[-1]
+    # start: drop samples of the first leg still short of the start waypoint's line
+    side0 = _line_side(x, y, plan, first)
+    j = i0
+    while j <= i1 and legs[j] == 1 and side0[j] < 0.0:
+        out[j] = False
+        j += 1
+    # end: add the samples after the report until the last waypoint's line is crossed
+    side1 = _line_side(x, y, plan, last)
+    j = i1 + 1
+    while j < x.size and legs[j] == len(path) and side1[j] < 0.0:
+        out[j] = True
+        j += 1
+    return out
+
+
 def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarray, t_rel: np.ndarray,
                      warnings: list[str]) -> tuple[np.ndarray, np.ndarray, PathWindow]:
     """Cross-track distance [m] of the samples flown on the planned path (module docstring).
@@ -274,6 +316,8 @@ def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarra
     legs, method = (active_legs(track, path) if len(path) >= 2
                     else (np.zeros(n, dtype=np.int64), "none"))
     in_win = (legs >= 1) & (legs <= len(path) - 1)
+    if method != "none" and in_win.any():
+        in_win = _at_the_lines(in_win, legs, x, y, plan, path)
     if method != "none" and not in_win.any():
         warnings.append("the log never shows the planned path being flown (MISSION_CURRENT / "
                         "MISSION_ITEM_REACHED never past its first waypoint): no cross-track")
@@ -281,11 +325,14 @@ def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarra
         d = np.empty(int(np.sum(in_win)))
         pos = np.flatnonzero(in_win)
         lv = legs[in_win]
+        pad = LEG_SLACK_R * plan.turn_radius_m if plan.kind != "waypoints" else 0.0
         for leg in np.unique(lv):
             sel = lv == leg
             w_lo = path[max(int(leg) - 2, 0)]
             w_hi = path[int(leg)]
-            piece = sub_polyline(line, cum, float(w_lo.path_s_m), float(w_hi.path_s_m))  # type: ignore[arg-type]
+            # dense (track-following) waypoints are passed off the path: a little slack each side
+            piece = sub_polyline(line, cum, float(w_lo.path_s_m) - pad,  # type: ignore[arg-type]
+                                 float(w_hi.path_s_m) + pad)  # type: ignore[arg-type]
             d[sel] = distance_to_polyline(x[pos[sel]], y[pos[sel]], piece)
         when = track.reached_index()
         first, last = path[0], path[-1]

@@ -151,9 +151,14 @@ def _project_in_order(line: np.ndarray, cum: np.ndarray, pts: list[tuple[float, 
 
 def _from_mission(path: str) -> ReplayPlan:
     from lrta_mav.mission import plan_mission_file
+
+    return plan_from_planned(plan_mission_file(path), Path(path).stem)
+
+
+def plan_from_planned(pm: Any, name: str | None = None) -> ReplayPlan:
+    """The replay plan of a :class:`lrta_mav.mission.pipeline.PlannedMission` (already planned)."""
     from lrta_mav.waypoints import path_points
 
-    pm = plan_mission_file(path)
     m = pm.mission
     targets = tuple(PlanTarget(t.name, float(x), float(y))
                     for t, (x, y) in zip(m.targets, pm.targets_m, strict=True))
@@ -166,7 +171,7 @@ def _from_mission(path: str) -> ReplayPlan:
     wps = tuple(PlanWaypoint(int(s), w.role, float(w.x_m), float(w.y_m),
                              None if w.depth is None else _s_of_depth(float(w.depth), depths, cum))
                 for s, w in zip(pm.waypoint_seqs, pm.waypoints, strict=True))
-    return ReplayPlan(m.name or Path(path).stem, "mission", pm.frame, targets, float(m.sensor.length_m),
+    return ReplayPlan(m.name or name or "mission", "mission", pm.frame, targets, float(m.sensor.length_m),
                       float(m.sensor.width_m), float(pm.turn_radius_m), line, wps)
 
 

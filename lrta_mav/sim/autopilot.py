@@ -92,7 +92,8 @@ class State:
     vn_m_s, ve_m_s, vz_m_s : float
         Ground velocity North, East, Down [m/s].
     yaw_rad, roll_rad, pitch_rad : float
-        Attitude [rad] (yaw clockwise from North).
+        Attitude [rad] (yaw = body heading, clockwise from North: the air-velocity direction
+        turned by the sideslip in a bank, :attr:`AircraftParams.sideslip_per_roll`).
     roll_rate_rad_s, yaw_rate_rad_s : float
         Body rates [rad/s].
     airspeed_m_s : float
@@ -422,6 +423,7 @@ class Simulator:
         """The current vehicle state."""
         vn, ve = self._ground_velocity()
         pitch = math.atan2(-self.vz, max(self.v_air, 1.0))
-        return State(self.t_s, self.n, self.e, self.alt, vn, ve, self.vz, self.yaw, self.roll, pitch,
+        body_yaw = (self.yaw - self.config.aircraft.sideslip_per_roll * self.roll) % (2 * math.pi)
+        return State(self.t_s, self.n, self.e, self.alt, vn, ve, self.vz, body_yaw, self.roll, pitch,
                      self.roll_rate, self.yaw_rate, self.v_air, self.current_seq, self.l1.crosstrack_m,
                      self._wp_dist, self._target_bearing)

@@ -43,6 +43,12 @@ class AircraftParams:
         (1 for a perfectly coordinated turn). The ArduPlane SITL "plane" recorded in
         ``sitl_recordings`` turned at about 0.8 of it at every bank angle (steady circles:
         mean roll 13-28 deg where 10-24 deg would do; see docs/FLIGHT_MODEL.md).
+    sideslip_per_roll : float
+        Body heading minus the direction of the air velocity, per unit of bank, negated [-]:
+        the nose points ``sideslip_per_roll * |roll|`` outside the turn. The ArduPlane SITL plane
+        did so by 0.087 deg per deg of bank (3.4 deg at 40 deg; ATTITUDE.yaw against the course
+        over ground, interpolated to the same autopilot time, three_targets at R = 114 m, no
+        wind); the footprint is body-fixed, so this turns it by that much.
     tas_ratio : float
         True airspeed flown per unit of the autopilot's ``AIRSPEED_CRUISE`` [-], used when the
         model is set from the autopilot's settings (:meth:`SimConfig.with_guidance`). ArduPlane
@@ -62,6 +68,7 @@ class AircraftParams:
     sink_rate_m_s: float = 5.0
     turn_efficiency: float = 0.8
     turn_speed_gain: float = 0.15
+    sideslip_per_roll: float = 0.087
     tas_ratio: float = SITL_TAS_M_S / SITL_AIRSPEED_CRUISE_M_S
 
 

@@ -57,6 +57,8 @@ class Track:
         Ground velocity North / East [m/s].
     att_idx, att_roll_rad, att_yaw_rad : numpy.ndarray
         File position, roll and yaw [rad] of each ``ATTITUDE``.
+    att_boot_s : numpy.ndarray
+        ``ATTITUDE.time_boot_ms`` / 1000 [s] (empty when unknown).
     hdg_deg : numpy.ndarray
         ``GLOBAL_POSITION_INT.hdg`` of each position sample [deg] (NaN when unknown).
     mission_current : list of (idx, t_s, seq)
@@ -93,6 +95,7 @@ class Track:
     att_roll_rad: np.ndarray
     att_yaw_rad: np.ndarray
     hdg_deg: np.ndarray
+    att_boot_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     mission_current: list[tuple[int, float, int]] = field(default_factory=list)
     reached: list[tuple[int, float, int]] = field(default_factory=list)
     texts: list[tuple[int, float, str]] = field(default_factory=list)
@@ -121,10 +124,18 @@ class Track:
     def heading_rad(self) -> np.ndarray:
         """Vehicle heading at each position sample [rad, clockwise from North].
 
-        The latest ``ATTITUDE.yaw`` before the sample when the log has attitude, else
-        ``GLOBAL_POSITION_INT.hdg``, else the course over ground.
+        ``ATTITUDE.yaw`` interpolated to the sample's autopilot time when both clocks are sane
+        (the ATTITUDE just before a position message in the file can be a whole telemetry period
+        older: 1.6 deg of heading at 40 deg of bank), else the latest ``ATTITUDE.yaw`` before the
+        sample in the file, else ``GLOBAL_POSITION_INT.hdg``, else the course over ground.
         """
         cog = np.arctan2(self.ve_m_s, self.vn_m_s)
+        tb = self.att_boot_s
+        if tb.size == self.att_idx.size and tb.size >= 2 and np.all(np.diff(tb) >= 0) \
+                and np.all(np.diff(self.boot_s) >= 0) and self.n_samples \
+                and tb[0] <= self.boot_s[0] + 1.0 and tb[-1] >= self.boot_s[-1] - 1.0:
+            yaw_u = np.unwrap(self.att_yaw_rad)
+            return np.asarray(np.interp(self.boot_s, tb, yaw_u), dtype=np.float64)
         if self.att_idx.size:
             j = np.searchsorted(self.att_idx, self.idx, side="right") - 1
             yaw = self.att_yaw_rad[np.clip(j, 0, None)]
@@ -306,6 +317,7 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     use = "GLOBAL_POSITION_INT" if counts.get("GLOBAL_POSITION_INT") else "GPS_RAW_INT"
     rows: list[tuple[float, ...]] = []
     att_idx: list[int] = []
+    att_boot: list[float] = []
     att_roll: list[float] = []
     att_yaw: list[float] = []
     cur: list[tuple[int, float, int]] = []
@@ -334,6 +346,7 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
                          v * math.cos(cog), v * math.sin(cog), math.nan))
         elif mt == "ATTITUDE":
             att_idx.append(k)
+            att_boot.append(m.time_boot_ms / 1000.0)  # type: ignore[attr-defined]
             att_roll.append(float(m.roll))  # type: ignore[attr-defined]
             att_yaw.append(float(m.yaw))  # type: ignore[attr-defined]
         elif mt == "MISSION_CURRENT":
@@ -372,6 +385,7 @@ def read_tlog(path: str | os.PathLike[str]) -> Track:
     return Track(source=src, t_s=a[:, 0], boot_s=a[:, 1], idx=a[:, 2].astype(np.int64),
                  lat_deg=a[:, 3], lon_deg=a[:, 4], alt_amsl_m=a[:, 5], rel_alt_m=a[:, 6],
                  vn_m_s=a[:, 7], ve_m_s=a[:, 8], att_idx=np.array(att_idx, dtype=np.int64),
+                 att_boot_s=np.array(att_boot, dtype=np.float64),
                  att_roll_rad=np.array(att_roll, dtype=np.float64),
                  att_yaw_rad=np.array(att_yaw, dtype=np.float64), hdg_deg=a[:, 9], mission_current=cur, reached=reached,
                  texts=texts, wind=wind, airspeed=airspeed, position_source=use, counts=dict(counts), warnings=warnings,

@@ -1,0 +1,342 @@
+"""Fly missions on the real ArduPlane SITL and in the flight model, side by side (issue 12).
+
+For every (mission, wind) case: plan the mission (``--turn-radius``), start the SITL binary in a
+private network namespace (``unshare -n``, loopback only) with its home at the mission's home
+and heading, set the mission's autopilot parameters and the wind (PARAM_SET, read back), upload
+the mission with lrta-mav's own uploader, arm in AUTO, record the telemetry until RTL (or the
+loiter) has flown ``--tail`` seconds, kill the SITL; then fly the same items in the flight model
+with the same settings, and score both logs with ``lrta-mav replay``'s code against the plan:
+targets seen inside the planned window, smallest margin, flown and planned length, cross-track,
+max roll (window / whole log), course error at the start waypoint, and the estimated wind.
+
+    python benchmarks/sitl_flights.py --missions three_targets eight_targets camera_survey \\
+        --winds 0 10@0 10@90 10@180 10@270 --turn-radius tight --speedup 8 \\
+        --out benchmarks/results/sitl_flights_tight.json --markdown benchmarks/results/sitl_flights_tight.md
+
+The SITL binary is found at ``$LRTA_MAV_SITL`` or ``../shared/sitl/arduplane`` (with
+``plane.parm`` beside it). One SITL instance at a time; run under ``nice``. Times printed are
+CPU seconds of this process (the SITL runs in its own process). Recorded logs are kept with
+``--keep DIR`` (each with a ``.json`` of its provenance).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from lrta_mav.formats.wpl import format_wpl  # noqa: E402
+from lrta_mav.mission import plan_mission_file  # noqa: E402
+from lrta_mav.mission.flightmodel import mission_config  # noqa: E402
+from lrta_mav.mission.turnradius import mission_guidance  # noqa: E402
+from lrta_mav.replay.analysis import ReplayReport, replay  # noqa: E402
+from lrta_mav.replay.plan import load_plan  # noqa: E402
+from lrta_mav.sim.config import Wind  # noqa: E402
+from lrta_mav.sim.run import simulate  # noqa: E402
+from lrta_mav.sim.telemetry import tlog_bytes  # noqa: E402
+from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
+
+
+def sitl_binary() -> Path | None:
+    env = os.environ.get("LRTA_MAV_SITL")
+    p = Path(env) if env else ROOT.parent / "shared" / "sitl" / "arduplane"
+    return p if p.is_file() else None
+
+
+# ----------------------------------------------------------------------------- inside the namespace
+def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
+    """Run one SITL flight (we are inside a private network namespace). Returns the result dict."""
+    from pymavlink import mavutil
+
+    from lrta_mav.items import MissionItem
+    from lrta_mav.uplink import upload_mission
+
+    subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
+    work = Path(req["workdir"])
+    home = req["home"]
+    cmd = [req["binary"], "--model", "plane", "--speedup", str(req["speedup"]), "--defaults", req["defaults"],
+           "--home", f"{home[0]:.7f},{home[1]:.7f},{home[2]:.1f},{home[3]:.1f}", "-w"]
+    sitl = subprocess.Popen(cmd, cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    out: dict[str, Any] = {"sitl_pid": sitl.pid, "command": " ".join(cmd)}
+    records: list[bytes] = []
+    try:
+        conn = None
+        for _ in range(60):
+            try:
+                conn = mavutil.mavlink_connection("tcp:127.0.0.1:5760", source_system=255, source_component=190,
+                                                  autoreconnect=False)
+                break
+            except OSError:
+                time.sleep(0.5)
+        if conn is None:
+            raise RuntimeError("no SITL connection")
+        conn.wait_heartbeat(timeout=60)
+
+        def pump(timeout: float = 0.1) -> Any:
+            m = conn.recv_match(blocking=True, timeout=timeout)
+            if m is not None and m.get_type() != "BAD_DATA":
+                records.append(struct.pack(">Q", int(time.time() * 1e6)) + bytes(m.get_msgbuf()))
+            return m
+
+        def heartbeat() -> None:
+            conn.mav.heartbeat_send(6, 8, 0, 0, 0)
+
+        # parameters
+        got: dict[str, float] = {}
+        for name, value in req["params"].items():
+            for _try in range(5):
+                conn.mav.param_set_send(conn.target_system, conn.target_component, name.encode(), float(value),
+                                        mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
+                t_end = time.monotonic() + 2.0
+                while time.monotonic() < t_end:
+                    m = pump()
+                    if m is not None and m.get_type() == "PARAM_VALUE" and m.param_id == name:
+                        got[name] = float(m.param_value)
+                        break
+                if name in got:
+                    break
+        out["params_read_back"] = got
+        for msg_id in (33, 30, 42, 62, 74, 168, 24):
+            conn.mav.command_long_send(conn.target_system, conn.target_component, 511, 0, msg_id, 100000,
+                                       0, 0, 0, 0, 0)
+        items = [MissionItem(**it) for it in req["items"]]
+        rep = None
+        for _try in range(5):
+            try:
+                rep = upload_mission(conn, items, verify=True, restore=False)
+                break
+            except Exception as exc:  # noqa: BLE001 - the SITL may refuse right after boot
+                out.setdefault("upload_errors", []).append(str(exc))
+                for _ in range(20):
+                    pump()
+        out["upload_verified"] = bool(rep is not None and rep.verified)
+        # arm in AUTO once GPS and EKF are ready
+        armed = False
+        t_arm = time.monotonic() + 240.0
+        last_try = 0.0
+        while not armed and time.monotonic() < t_arm:
+            m = pump()
+            if time.monotonic() - last_try > 2.0:
+                last_try = time.monotonic()
+                heartbeat()
+                conn.mav.command_long_send(conn.target_system, conn.target_component, 176, 0, 1, 10,
+                                           0, 0, 0, 0, 0)
+                conn.mav.command_long_send(conn.target_system, conn.target_component, 400, 0, 1, 0,
+                                           0, 0, 0, 0, 0)
+            if m is not None and m.get_type() == "HEARTBEAT" and m.get_srcSystem() == conn.target_system \
+                    and m.base_mode & 128 and m.custom_mode == 10:
+                armed = True
+        out["armed"] = armed
+        if not armed:
+            raise RuntimeError("SITL did not arm in AUTO")
+        end_seq = int(req["end_seq"])
+        t_end_wall = time.monotonic() + float(req["max_wall_s"])
+        boot_end: float | None = None
+        last_hb = 0.0
+        while time.monotonic() < t_end_wall:
+            m = pump()
+            if time.monotonic() - last_hb > 1.0:
+                last_hb = time.monotonic()
+                heartbeat()
+            if m is None:
+                continue
+            if m.get_type() == "MISSION_CURRENT" and m.seq >= end_seq and boot_end is None:
+                boot_end = -1.0
+            if boot_end is not None and m.get_type() == "GLOBAL_POSITION_INT":
+                if boot_end < 0:
+                    boot_end = m.time_boot_ms / 1000.0
+                elif m.time_boot_ms / 1000.0 - boot_end >= float(req["tail_s"]):
+                    break
+        out["completed"] = boot_end is not None
+    finally:
+        os.killpg(sitl.pid, signal.SIGTERM)
+        try:
+            sitl.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            os.killpg(sitl.pid, signal.SIGKILL)
+            sitl.wait()
+    Path(req["tlog"]).write_bytes(b"".join(records))
+    return out
+
+
+# ------------------------------------------------------------------------------------------ outside
+def fly_sitl(items: list[Any], params: dict[str, float], home: tuple[float, float, float, float],
+             tlog: Path, end_seq: int, speedup: float, tail_s: float = 40.0, max_wall_s: float = 900.0
+             ) -> dict[str, Any]:
+    """Fly ``items`` on the SITL (in ``unshare -n``), write the tlog; return the provenance."""
+    binary = sitl_binary()
+    if binary is None:
+        raise SystemExit("no SITL binary: set LRTA_MAV_SITL or put it at ../shared/sitl/arduplane")
+    work = Path(tempfile.mkdtemp(prefix="sitl_"))
+    req = {"binary": str(binary), "defaults": str(binary.parent / "plane.parm"), "workdir": str(work),
+           "home": list(home), "params": params, "tlog": str(tlog), "end_seq": end_seq, "speedup": speedup,
+           "tail_s": tail_s, "max_wall_s": max_wall_s,
+           "items": [it.__dict__ for it in items]}
+    reqf = work / "req.json"
+    reqf.write_text(json.dumps(req))
+    resf = work / "res.json"
+    proc = subprocess.run(["unshare", "-n", sys.executable, __file__, "--inside", str(reqf), str(resf)],
+                          capture_output=True, text=True, timeout=max_wall_s + 400)
+    if proc.returncode != 0:
+        raise RuntimeError(f"SITL flight failed: {proc.stderr[-2000:]}")
+    res = json.loads(resf.read_text())
+    shutil.rmtree(work, ignore_errors=True)
+    return dict(res)
+
+
+def score(rep: ReplayReport) -> dict[str, Any]:
+    margins = [t.margin_m for t in rep.targets if t.margin_m is not None]
+    wind = rep.wind
+    return {"seen": rep.targets_seen, "targets": len(rep.targets),
+            "smallest_margin_m": round(min(margins), 2) if margins else None,
+            "margins_m": {t.name: None if t.margin_m is None else round(t.margin_m, 2) for t in rep.targets},
+            "flown_m": round(rep.flown_length_m, 1), "planned_m": round(rep.planned_length_m, 1),
+            "xtrack_rms_m": round(rep.xtrack_rms_m, 2), "xtrack_max_m": round(rep.xtrack_max_m, 2),
+            "max_roll_deg": round(rep.max_roll_deg, 1),
+            "max_roll_whole_flight_deg": round(rep.max_roll_whole_flight_deg, 1),
+            "wind_estimate": None if wind is None else
+            {"speed_m_s": round(wind.speed_m_s, 2), "from_deg": round(wind.from_deg, 1), "method": wind.method},
+            "achieved": rep.achieved}
+
+
+def start_course_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: float) -> float | None:
+    """Course over ground minus the planned start heading when the start waypoint is reached [deg]."""
+    import numpy as np
+
+    k = track.reached_index().get(start_seq)
+    if k is None:
+        return None
+    i = min(track.sample_at(k), track.n_samples - 1)
+    j = min(i + 5, track.n_samples - 1)  # the next half second, past the waypoint switch
+    cog = math.atan2(float(np.mean(track.ve_m_s[i:j + 1])), float(np.mean(track.vn_m_s[i:j + 1])))
+    return round(math.degrees(math.remainder(cog - heading_rad, 2 * math.pi)), 1)
+
+
+def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup: float, keep: Path | None,
+             model_only: bool) -> dict[str, Any]:
+    pm = plan_mission_file(mission, turn_radius=turn_radius)
+    g = mission_guidance(pm.mission)
+    params = dict(g.params())
+    params.pop("NAVL1_XTRACK_I", None)
+    params.update({"SIM_WIND_SPD": wind[0], "SIM_WIND_DIR": wind[1], "SIM_WIND_T": 1.0, "SIM_WIND_TURB": 0.0})
+    m = pm.mission
+    if m.start.home is not None:
+        home = (m.start.home.lat_deg, m.start.home.lon_deg, m.start.home.alt_amsl_m, m.start.heading_deg)
+    else:
+        home = (m.start.lat_deg, m.start.lon_deg, 584.0, m.start.heading_deg)
+    end_seq = pm.items[-1].seq
+    tag = f"{mission.stem}_{turn_radius}_w{wind[0]:g}_{wind[1]:g}"
+    plan = load_plan(mission)
+    if turn_radius != "guidance":
+        plan = _plan_of(pm, mission)
+    start_i = next(i for i, w in enumerate(pm.waypoints) if w.depth == 0.0)
+    start_seq = pm.waypoint_seqs[start_i]
+    case: dict[str, Any] = {"mission": mission.stem, "turn_radius_mode": turn_radius,
+                            "R_m": round(pm.turn_radius_m, 1),
+                            "bank_limited_radius_m": round(pm.turn.bank_radius_m or math.nan, 1),
+                            "wind": {"speed_m_s": wind[0], "from_deg": wind[1]}, "items": len(pm.items)}
+    # flight model
+    cfg = replace(mission_config(pm.mission), wind=Wind(*wind), start_heading_deg=home[3])
+    t0 = time.process_time()
+    log = simulate(pm.items, cfg, source=tag)
+    mdir = keep or Path(tempfile.mkdtemp())
+    mlog = mdir / f"{tag}.model.tlog"
+    mlog.write_bytes(tlog_bytes(log))
+    mtrack = read_tlog(mlog)
+    case["model"] = score(replay(mtrack, plan))
+    case["model"]["start_course_error_deg"] = start_course_error_deg(mtrack, plan, start_seq, float(pm.poses_m[0, 2]))
+    case["model"]["cpu_s"] = round(time.process_time() - t0, 2)
+    if not model_only:
+        slog = (keep or Path(tempfile.mkdtemp())) / f"{tag}.sitl.tlog"
+        prov = fly_sitl(list(pm.items), params, home, slog, end_seq, speedup)
+        strack = read_tlog(slog)
+        case["sitl"] = score(replay(strack, plan))
+        case["sitl"]["start_course_error_deg"] = start_course_error_deg(strack, plan, start_seq,
+                                                                        float(pm.poses_m[0, 2]))
+        case["sitl"]["provenance"] = {k: v for k, v in prov.items() if k != "sitl_pid"}
+        if keep:
+            (keep / f"{tag}.waypoints").write_text(format_wpl(pm.items))
+            (keep / f"{tag}.json").write_text(json.dumps(case, indent=1))
+    return case
+
+
+def _plan_of(pm: Any, mission: Path) -> Any:
+    """The replay plan of an already planned mission (tight radius: the same items)."""
+    from lrta_mav.replay import plan as rplan
+
+    return rplan.plan_from_planned(pm)
+
+
+def markdown(cases: list[dict[str, Any]]) -> str:
+    lines = ["| mission | R m (x bank radius) | wind | who | seen | smallest margin m | flown / planned m | "
+             "xtrack RMS / max m | max roll window / all deg | start course deg | wind estimate |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for c in cases:
+        for who in ("sitl", "model"):
+            r = c.get(who)
+            if r is None:
+                continue
+            w = c["wind"]
+            we = r["wind_estimate"]
+            west = "-" if we is None else f"{we['speed_m_s']:.1f} from {we['from_deg']:.0f}"
+            ratio = c["R_m"] / c["bank_limited_radius_m"] if c["bank_limited_radius_m"] else math.nan
+            lines.append(
+                f"| {c['mission']} | {c['R_m']:.0f} ({ratio:.2f}) | {w['speed_m_s']:g}@{w['from_deg']:g} | {who} | "
+                f"{r['seen']}/{r['targets']} | {r['smallest_margin_m']:+.1f} | {r['flown_m']:.0f} / {r['planned_m']:.0f} | "
+                f"{r['xtrack_rms_m']:.1f} / {r['xtrack_max_m']:.1f} | {r['max_roll_deg']:.0f} / "
+                f"{r['max_roll_whole_flight_deg']:.0f} | {r['start_course_error_deg']} | {west} |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    if len(sys.argv) >= 2 and sys.argv[1] == "--inside":
+        req = json.loads(Path(sys.argv[2]).read_text())
+        res = _fly_in_namespace(req)
+        Path(sys.argv[3]).write_text(json.dumps(res))
+        return 0
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--missions", nargs="+", default=["three_targets", "eight_targets", "camera_survey"])
+    ap.add_argument("--winds", nargs="+", default=["0"], help="SPEED or SPEED@FROM_DEG")
+    ap.add_argument("--turn-radius", default="guidance")
+    ap.add_argument("--speedup", type=float, default=8.0)
+    ap.add_argument("--model-only", action="store_true")
+    ap.add_argument("--keep", type=Path)
+    ap.add_argument("--out", type=Path)
+    ap.add_argument("--markdown", type=Path)
+    args = ap.parse_args()
+    if args.keep:
+        args.keep.mkdir(parents=True, exist_ok=True)
+    cases = []
+    for name in args.missions:
+        mission = ROOT / "missions" / f"{name}.yaml" if not name.endswith(".yaml") else Path(name)
+        for w in args.winds:
+            sp, _, dr = w.partition("@")
+            c = run_case(mission, (float(sp), float(dr or 0.0)), args.turn_radius, args.speedup, args.keep,
+                         args.model_only)
+            cases.append(c)
+            print(json.dumps(c), flush=True)
+    if args.out:
+        args.out.write_text(json.dumps(cases, indent=1) + "\n")
+    if args.markdown:
+        args.markdown.write_text(markdown(cases))
+    print(markdown(cases))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
