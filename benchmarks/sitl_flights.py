@@ -40,11 +40,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from lrta_mav.formats.wpl import format_wpl  # noqa: E402
-from lrta_mav.mission import plan_mission_file  # noqa: E402
 from lrta_mav.mission.flightmodel import mission_config  # noqa: E402
 from lrta_mav.mission.turnradius import mission_guidance  # noqa: E402
 from lrta_mav.replay.analysis import ReplayReport, replay  # noqa: E402
-from lrta_mav.replay.plan import load_plan  # noqa: E402
 from lrta_mav.sim.config import Wind  # noqa: E402
 from lrta_mav.sim.run import simulate  # noqa: E402
 from lrta_mav.sim.telemetry import tlog_bytes  # noqa: E402
@@ -214,22 +212,34 @@ def score(rep: ReplayReport) -> dict[str, Any]:
             "achieved": rep.achieved}
 
 
-def start_course_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: float) -> float | None:
-    """Course over ground minus the planned start heading when the start waypoint is reached [deg]."""
+def start_heading_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: float) -> float | None:
+    """Vehicle heading (ATTITUDE.yaw at the sample's time) minus the planned start heading (the
+    pose's air heading) at the first sample past the start waypoint's line [deg]."""
     import numpy as np
 
     k = track.reached_index().get(start_seq)
     if k is None:
         return None
-    i = min(track.sample_at(k), track.n_samples - 1)
-    j = min(i + 5, track.n_samples - 1)  # the next half second, past the waypoint switch
-    cog = math.atan2(float(np.mean(track.ve_m_s[i:j + 1])), float(np.mean(track.vn_m_s[i:j + 1])))
-    return round(math.degrees(math.remainder(cog - heading_rad, 2 * math.pi)), 1)
+    from lrta_mav.telemetry.resample import local_track
+
+    lt = local_track(track, plan.frame)
+    w = next(w for w in plan.waypoints if w.seq == start_seq)
+    along = (lt.x_m - w.x_m) * math.sin(heading_rad) + (lt.y_m - w.y_m) * math.cos(heading_rad)
+    i0 = min(track.sample_at(k), track.n_samples - 1)
+    past = np.flatnonzero(along[i0:] >= 0.0)
+    i = i0 + int(past[0]) if past.size else i0
+    return round(math.degrees(math.remainder(float(lt.heading_rad[i]) - heading_rad, 2 * math.pi)), 1)
 
 
 def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup: float, keep: Path | None,
              model_only: bool) -> dict[str, Any]:
-    pm = plan_mission_file(mission, turn_radius=turn_radius)
+    from lrta_mav.mission import load_mission, plan_mission
+    from lrta_mav.mission.schema import MissionWind
+    from lrta_mav.replay.plan import plan_from_planned
+
+    m0 = load_mission(mission)
+    m0 = replace(m0, wind=MissionWind(wind[0], wind[1] % 360.0))  # planned for the wind it flies in
+    pm = plan_mission(m0, turn_radius=None if turn_radius == "file" else turn_radius)
     g = mission_guidance(pm.mission)
     params = dict(g.params())
     params.pop("NAVL1_XTRACK_I", None)
@@ -241,15 +251,16 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
         home = (m.start.lat_deg, m.start.lon_deg, 584.0, m.start.heading_deg)
     end_seq = pm.items[-1].seq
     tag = f"{mission.stem}_{turn_radius}_w{wind[0]:g}_{wind[1]:g}"
-    plan = load_plan(mission)
-    if turn_radius != "guidance":
-        plan = _plan_of(pm, mission)
+    plan = plan_from_planned(pm, mission.stem)
     start_i = next(i for i, w in enumerate(pm.waypoints) if w.depth == 0.0)
     start_seq = pm.waypoint_seqs[start_i]
     case: dict[str, Any] = {"mission": mission.stem, "turn_radius_mode": turn_radius,
+                            "planned_length_air_m": round(pm.length_m, 1),
                             "R_m": round(pm.turn_radius_m, 1),
                             "bank_limited_radius_m": round(pm.turn.bank_radius_m or math.nan, 1),
-                            "wind": {"speed_m_s": wind[0], "from_deg": wind[1]}, "items": len(pm.items)}
+                            "wind": {"speed_m_s": wind[0], "from_deg": wind[1]}, "items": len(pm.items),
+                            "placement_max_offset_m": None if pm.placement is None
+                            else round(pm.placement.check.max_offset_m, 2)}
     # flight model
     cfg = replace(mission_config(pm.mission), wind=Wind(*wind), start_heading_deg=home[3])
     t0 = time.process_time()
@@ -259,14 +270,14 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
     mlog.write_bytes(tlog_bytes(log))
     mtrack = read_tlog(mlog)
     case["model"] = score(replay(mtrack, plan))
-    case["model"]["start_course_error_deg"] = start_course_error_deg(mtrack, plan, start_seq, float(pm.poses_m[0, 2]))
+    case["model"]["start_heading_error_deg"] = start_heading_error_deg(mtrack, plan, start_seq, float(pm.poses_m[0, 2]))
     case["model"]["cpu_s"] = round(time.process_time() - t0, 2)
     if not model_only:
         slog = (keep or Path(tempfile.mkdtemp())) / f"{tag}.sitl.tlog"
         prov = fly_sitl(list(pm.items), params, home, slog, end_seq, speedup)
         strack = read_tlog(slog)
         case["sitl"] = score(replay(strack, plan))
-        case["sitl"]["start_course_error_deg"] = start_course_error_deg(strack, plan, start_seq,
+        case["sitl"]["start_heading_error_deg"] = start_heading_error_deg(strack, plan, start_seq,
                                                                         float(pm.poses_m[0, 2]))
         case["sitl"]["provenance"] = {k: v for k, v in prov.items() if k != "sitl_pid"}
         if keep:
@@ -275,16 +286,9 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
     return case
 
 
-def _plan_of(pm: Any, mission: Path) -> Any:
-    """The replay plan of an already planned mission (tight radius: the same items)."""
-    from lrta_mav.replay import plan as rplan
-
-    return rplan.plan_from_planned(pm)
-
-
 def markdown(cases: list[dict[str, Any]]) -> str:
     lines = ["| mission | R m (x bank radius) | wind | who | seen | smallest margin m | flown / planned m | "
-             "xtrack RMS / max m | max roll window / all deg | start course deg | wind estimate |",
+             "xtrack RMS / max m | max roll window / all deg | start heading deg | wind estimate |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in cases:
         for who in ("sitl", "model"):
@@ -297,9 +301,10 @@ def markdown(cases: list[dict[str, Any]]) -> str:
             ratio = c["R_m"] / c["bank_limited_radius_m"] if c["bank_limited_radius_m"] else math.nan
             lines.append(
                 f"| {c['mission']} | {c['R_m']:.0f} ({ratio:.2f}) | {w['speed_m_s']:g}@{w['from_deg']:g} | {who} | "
-                f"{r['seen']}/{r['targets']} | {r['smallest_margin_m']:+.1f} | {r['flown_m']:.0f} / {r['planned_m']:.0f} | "
+                f"{r['seen']}/{r['targets']} | {r['smallest_margin_m']:+.1f} | "
+                f"{r['flown_m']:.0f} / {r['planned_m']:.0f} | "
                 f"{r['xtrack_rms_m']:.1f} / {r['xtrack_max_m']:.1f} | {r['max_roll_deg']:.0f} / "
-                f"{r['max_roll_whole_flight_deg']:.0f} | {r['start_course_error_deg']} | {west} |")
+                f"{r['max_roll_whole_flight_deg']:.0f} | {r['start_heading_error_deg']} | {west} |")
     return "\n".join(lines) + "\n"
 
 
@@ -312,7 +317,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--missions", nargs="+", default=["three_targets", "eight_targets", "camera_survey"])
     ap.add_argument("--winds", nargs="+", default=["0"], help="SPEED or SPEED@FROM_DEG")
-    ap.add_argument("--turn-radius", default="guidance")
+    ap.add_argument("--turn-radius", default="file", help="guidance, tight, metres, or file (the mission's)")
     ap.add_argument("--speedup", type=float, default=8.0)
     ap.add_argument("--model-only", action="store_true")
     ap.add_argument("--keep", type=Path)

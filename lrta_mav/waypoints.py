@@ -22,6 +22,7 @@ Rule (reasoning and the recorded flights in docs/MISSIONS.md):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -129,7 +130,8 @@ def _arc_point(x: float, y: float, psi: float, sign: int, radius: float, angle: 
 
 
 def path_points(poses_m: np.ndarray, moves: str, turn_radius_m: float, spacing_rad: float,
-                breaks: set[int]) -> list[tuple[float, float, float, str]]:
+                breaks: set[int], track_at: Callable[[float], tuple[float, float]] | None = None
+                ) -> list[tuple[float, float, float, str]]:
     """Waypoint positions along a discrete path, start excluded.
 
     Parameters
@@ -144,6 +146,10 @@ def path_points(poses_m: np.ndarray, moves: str, turn_radius_m: float, spacing_r
         Largest heading change between arc waypoints [rad].
     breaks : set of int
         Node depths that must be waypoints (first-sensing nodes).
+    track_at : callable, optional
+        ``depth -> (x_m, y_m)``: the ground track at a fractional node depth (in wind, where a
+        turn is a trochoid on the ground: :func:`lrta_mav.planner.tree.ground_track`); ``None``
+        = still air, arcs of radius ``turn_radius_m``.
 
     Returns
     -------
@@ -165,12 +171,32 @@ def path_points(poses_m: np.ndarray, moves: str, turn_radius_m: float, spacing_r
             total = abs(poses_m[e, 2] - psi)
             n_seg = max(1, math.ceil(total / spacing_rad - 1e-9))
             for j in range(1, n_seg):
-                px, py = _arc_point(x, y, psi, sign, turn_radius_m, total * j / n_seg)
-                out.append((px, py, d + (e - d) * j / n_seg, ROLE_ARC))
+                dep = d + (e - d) * j / n_seg
+                if track_at is None:
+                    px, py = _arc_point(x, y, psi, sign, turn_radius_m, total * j / n_seg)
+                else:
+                    px, py = track_at(dep)
+                out.append((px, py, dep, ROLE_ARC))
         # the run's end is the tree node itself (exact pose from the replay)
         out.append((float(poses_m[e, 0]), float(poses_m[e, 1]), float(e), role_end))
         d = e
     return out
+
+
+def ground_track_at(scenario: object, moves: str, scale_m: float, samples_per_move: int = 32
+                    ) -> Callable[[float], tuple[float, float]]:
+    """``depth -> (x_m, y_m)`` along the planner's ground track of ``moves`` (wind included),
+    linear between ``samples_per_move`` samples a move, scaled from planner units by ``scale_m``."""
+    from lrta_mav.planner.tree import ground_track
+
+    g = ground_track(scenario, moves, samples_per_move)  # type: ignore[arg-type]
+    dep = np.arange(g.shape[0], dtype=np.float64) / samples_per_move
+    gx, gy = g[:, 0] * scale_m, g[:, 1] * scale_m
+
+    def at(depth: float) -> tuple[float, float]:
+        return float(np.interp(depth, dep, gx)), float(np.interp(depth, dep, gy))
+
+    return at
 
 
 def _bearing(x0: float, y0: float, x1: float, y1: float) -> float:
@@ -207,7 +233,8 @@ def acceptance_radii_m(xy: list[tuple[float, float]], l1_m: float, acceptance_ca
 
 def build_waypoints(poses_m: np.ndarray, moves: str, turn_radius_m: float, spacing_rad: float,
                     first_sensed_depth: tuple[int | None, ...], *, lead_in_m: float | None,
-                    exit_m: float, l1_m: float, acceptance_cap_m: float) -> tuple[Waypoint, ...]:
+                    exit_m: float, l1_m: float, acceptance_cap_m: float,
+                    track_at: Callable[[float], tuple[float, float]] | None = None) -> tuple[Waypoint, ...]:
     """All NAV_WAYPOINTs of the path, from the lead-in to the exit point.
 
     Parameters
@@ -231,6 +258,8 @@ def build_waypoints(poses_m: np.ndarray, moves: str, turn_radius_m: float, spaci
         L1 distance [m] (turn anticipation).
     acceptance_cap_m : float
         Largest acceptance radius [m].
+    track_at : callable, optional
+        The ground track at a fractional depth in wind (:func:`path_points`).
     """
     breaks = {d for d in first_sensed_depth if d is not None and d > 0}
     x0, y0, psi0 = (float(v) for v in poses_m[0])
@@ -238,7 +267,7 @@ def build_waypoints(poses_m: np.ndarray, moves: str, turn_radius_m: float, spaci
     if lead_in_m is not None:
         pts.append((x0 - lead_in_m * math.sin(psi0), y0 - lead_in_m * math.cos(psi0), None, ROLE_LEAD_IN))
     pts.append((x0, y0, 0.0, ROLE_SENSE if 0 in first_sensed_depth else ROLE_START))
-    pts.extend(path_points(poses_m, moves, turn_radius_m, spacing_rad, breaks))
+    pts.extend(path_points(poses_m, moves, turn_radius_m, spacing_rad, breaks, track_at))
     xe, ye, psie = (float(v) for v in poses_m[-1])
     pts.append((xe + exit_m * math.sin(psie), ye + exit_m * math.cos(psie), None, ROLE_EXIT))
     xy = [(p[0], p[1]) for p in pts]

@@ -29,9 +29,10 @@ def _positive(name: str, value: float | None, allow_zero: bool = False) -> None:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("mission", help="mission YAML (planned first) or QGC .waypoints")
     parser.add_argument("-o", "--out", required=True, metavar="FLIGHT.tlog", help="telemetry log to write")
-    parser.add_argument("--wind-speed", type=float, default=0.0, metavar="M_S", help="steady wind [m/s]")
+    parser.add_argument("--wind-speed", type=float, metavar="M_S",
+                        help="steady wind [m/s] (default: the mission file's wind:, else none)")
     parser.add_argument("--wind-from", type=float, default=0.0, metavar="DEG",
-                        help="direction the wind blows from, clockwise from North [deg]")
+                        help="direction the wind blows from, clockwise from North [deg] (with --wind-speed)")
     parser.add_argument("--airspeed", type=float, metavar="M_S", help="true airspeed [m/s]")
     parser.add_argument("--roll-limit", type=float, metavar="DEG", help="ROLL_LIMIT_DEG [deg]")
     parser.add_argument("--navl1-period", type=float, metavar="S", help="NAVL1_PERIOD [s]")
@@ -50,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     from lrta_mav.sim.run import simulate
     from lrta_mav.sim.telemetry import write_tlog
 
-    _positive("--wind-speed", args.wind_speed, allow_zero=True)
+    if args.wind_speed is not None:
+        _positive("--wind-speed", args.wind_speed, allow_zero=True)
     if not math.isfinite(args.wind_from):
         from lrta_mav.errors import InputError
 
@@ -73,8 +75,8 @@ def run(args: argparse.Namespace) -> int:
         g = replace(g, navl1_period_s=args.navl1_period)
     if args.wp_radius is not None:
         g = replace(g, wp_radius_m=args.wp_radius)
-    cfg = replace(cfg, aircraft=ac, guidance=g, wind=Wind(args.wind_speed, args.wind_from % 360.0),
-                  max_time_s=args.max_time)
+    wind = cfg.wind if args.wind_speed is None else Wind(args.wind_speed, args.wind_from % 360.0)
+    cfg = replace(cfg, aircraft=ac, guidance=g, wind=wind, max_time_s=args.max_time)
     log = simulate(sm.items, cfg, source=args.mission)
     nbytes = write_tlog(args.out, log)
     reached = log.reached()
@@ -83,15 +85,15 @@ def run(args: argparse.Namespace) -> int:
             "items_reached": len(reached), "samples": len(log.samples),
             "airspeed_m_s": ac.airspeed_m_s, "roll_limit_deg": g.roll_limit_deg,
             "navl1_period_s": g.navl1_period_s, "wp_radius_m": g.wp_radius_m,
-            "wind": {"speed_m_s": args.wind_speed, "from_deg": args.wind_from % 360.0}}
+            "wind": {"speed_m_s": wind.speed_m_s, "from_deg": wind.from_deg}}
     if args.json:
         print(json.dumps(info, indent=2))
     else:
         print(f"flew {args.mission} ({sm.kind}): {log.duration_s:.1f} s, {len(reached)} items reached, "
               f"ended by {log.end_reason}")
         print(f"  airspeed {ac.airspeed_m_s:g} m/s, roll limit {g.roll_limit_deg:g} deg, NAVL1_PERIOD "
-              f"{g.navl1_period_s:g} s, WP_RADIUS {g.wp_radius_m:g} m, wind {args.wind_speed:g} m/s from "
-              f"{args.wind_from % 360.0:g} deg")
+              f"{g.navl1_period_s:g} s, WP_RADIUS {g.wp_radius_m:g} m, wind {wind.speed_m_s:g} m/s from "
+              f"{wind.from_deg:g} deg")
         print(f"  wrote {args.out} ({nbytes} bytes, {len(log.samples)} samples at "
               f"{cfg.telemetry_rate_hz:g} Hz)")
     if log.end_reason == "max_time":

@@ -38,9 +38,16 @@ class SimMission:
 
 def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig:
     """The model configuration for a mission file: its autopilot settings
-    (:func:`lrta_mav.mission.turnradius.mission_guidance`) on top of ``base``."""
+    (:func:`lrta_mav.mission.turnradius.mission_guidance`) and its ``wind`` on top of ``base``."""
+    from dataclasses import replace
+
+    from lrta_mav.sim.config import Wind
+
     base = base or SimConfig()
-    return base.with_guidance(mission_guidance(mission, base.guidance))
+    cfg = base.with_guidance(mission_guidance(mission, base.guidance))
+    if mission.wind.speed_m_s > 0:
+        cfg = replace(cfg, wind=Wind(mission.wind.speed_m_s, mission.wind.from_deg))
+    return cfg
 
 
 def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None) -> SimMission:

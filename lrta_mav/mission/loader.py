@@ -27,10 +27,13 @@ from lrta_mav.mission.schema import (
     MAX_NAME_CHARS,
     RANGES,
     SCHEMA_VERSION,
+    WIND_FROM_RANGE_DEG,
+    WIND_SPEED_RANGE_M_S,
     Guidance,
     Home,
     Mission,
     MissionOptions,
+    MissionWind,
     PlannerOptions,
     Sensor,
     Start,
@@ -276,7 +279,8 @@ def _targets(root: _Node, frame: LocalFrame) -> tuple[Target, ...]:
 
 
 def _planner(root: _Node) -> PlannerOptions:
-    p = root.child("planner", {"step_rad", "algorithm", "time_limit_s", "lookback"}, required=False)
+    p = root.child("planner", {"step_rad", "algorithm", "time_limit_s", "lookback", "turn_radius"},
+                   required=False)
     d = PlannerOptions()
     if p is None:
         return d
@@ -291,7 +295,28 @@ def _planner(root: _Node) -> PlannerOptions:
                           algorithm=p.choice("algorithm", d.algorithm, ALGORITHMS),
                           time_limit_s=p.num("time_limit_s", d.time_limit_s, positive=True,
                                              maximum=3600.0),
-                          lookback=lookback)
+                          lookback=lookback, turn_radius=_turn_radius(p, d.turn_radius))
+
+
+def _turn_radius(p: _Node, default: str | float) -> str | float:
+    if not p.has("turn_radius"):
+        return default
+    v = p.data["turn_radius"]
+    if isinstance(v, str) and v.lower() in ("guidance", "tight"):
+        return v.lower()
+    if isinstance(v, str) or isinstance(v, bool):
+        raise p.error("turn_radius", "must be guidance, tight or a radius in metres (1-100000)", v)
+    return p.num("turn_radius", minimum=1.0, maximum=100_000.0)
+
+
+def _wind(root: _Node) -> MissionWind:
+    w = root.child("wind", {"speed_m_s", "from_deg"}, required=False)
+    if w is None:
+        return MissionWind()
+    lo, hi = WIND_SPEED_RANGE_M_S
+    flo, fhi = WIND_FROM_RANGE_DEG
+    return MissionWind(speed_m_s=w.num("speed_m_s", minimum=lo, maximum=hi),
+                       from_deg=w.num("from_deg", 0.0, minimum=flo, maximum=fhi) % 360.0)
 
 
 def _waypoint_options(root: _Node) -> WaypointOptions:
@@ -321,7 +346,7 @@ def _mission_options(root: _Node) -> MissionOptions:
                           camera_trigger=m.boolean("camera_trigger", d.camera_trigger))
 
 
-_TOP = {"schema_version", "name", "description", "vehicle", "guidance", "sensor", "start",
+_TOP = {"schema_version", "name", "description", "vehicle", "guidance", "sensor", "start", "wind",
         "altitude_m", "targets", "planner", "waypoints", "mission"}
 
 
@@ -350,7 +375,7 @@ def mission_from_dict(data: Any, source: str = "<mission>") -> Mission:
                    vehicle=_vehicle(root), guidance=_guidance(root), sensor=_sensor(root, altitude),
                    start=start, altitude_m=altitude, targets=_targets(root, frame),
                    planner=_planner(root), waypoints=_waypoint_options(root),
-                   mission=_mission_options(root))
+                   mission=_mission_options(root), wind=_wind(root))
 
 
 def load_mission(path: str | os.PathLike[str]) -> Mission:

@@ -33,7 +33,6 @@ from lrta_mav.mission.coverage import TargetCoverage, sample_legs, target_covera
 from lrta_mav.mission.loader import load_mission
 from lrta_mav.mission.schema import MAX_MISSION_ITEMS, Mission
 from lrta_mav.mission.turnradius import (
-    DEFAULT_TURN_RADIUS,
     TurnRadius,
     planning_turn_radius,
     tight_turn_radius,
@@ -41,7 +40,14 @@ from lrta_mav.mission.turnradius import (
 from lrta_mav.planner.result import Limits, SearchResult
 from lrta_mav.planner.scenario import Footprint, Pose, Scenario
 from lrta_mav.planner.tree import replay_moves
-from lrta_mav.waypoints import SpacingRule, Waypoint, build_waypoints, path_points, spacing_rule
+from lrta_mav.waypoints import (
+    SpacingRule,
+    Waypoint,
+    build_waypoints,
+    ground_track_at,
+    path_points,
+    spacing_rule,
+)
 
 #: Lead-in leg before the start, in L1 distances: the calibration saw the track settle within
 #: 0-2 L1 of a turn's end (NAVL1_PERIOD 7-20), so 3 L1 puts the aircraft on the start heading.
@@ -142,9 +148,18 @@ class PlannedMission:
         pts = [(w.x_m, w.y_m) for w in self.waypoints if w.depth is not None]
         return float(sum(math.dist(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True)))
 
+    @property
+    def track_at(self) -> Any:
+        """``depth -> (x_m, y_m)`` on the planned ground track in wind; ``None`` in still air."""
+        if not any(self.scenario.wind):
+            return None
+        return ground_track_at(self.scenario, self.moves, self.turn.radius_m)
+
     def dense_path_m(self, spacing_deg: float = 2.0) -> np.ndarray:
-        """The planned path (arcs and straights) as a fine polyline, shape (n, 2) [m]."""
-        pts = path_points(self.poses_m, self.moves, self.turn.radius_m, math.radians(spacing_deg), set())
+        """The planned path (arcs and straights; trochoids on the ground in wind) as a fine
+        polyline, shape (n, 2) [m]."""
+        pts = path_points(self.poses_m, self.moves, self.turn.radius_m, math.radians(spacing_deg), set(),
+                          self.track_at)
         return np.array([self.poses_m[0, :2]] + [(p[0], p[1]) for p in pts], dtype=np.float64)
 
 
@@ -162,6 +177,14 @@ def planning_margin_m(mission: Mission, turn: TurnRadius) -> float:
     return min(excess, 0.25 * min(mission.sensor.length_m, mission.sensor.width_m))
 
 
+def scenario_wind(mission: Mission) -> tuple[float, float]:
+    """The mission's wind as the planner's ``Scenario.wind``: the air mass's velocity (East,
+    North; the direction it blows TO) divided by the airspeed [-] (docs/PLANNER.md)."""
+    we, wn = mission.wind.velocity_en_m_s()
+    va = mission.vehicle.airspeed_m_s
+    return (we / va, wn / va) if mission.wind.speed_m_s > 0 else (0.0, 0.0)
+
+
 def build_scenario(mission: Mission, frame: LocalFrame, radius_m: float, margin_m: float = 0.0
                    ) -> tuple[Scenario, tuple[tuple[float, float], ...]]:
     """The normalised planner scenario (footprint shrunk by ``margin_m`` a side) and the targets [m]."""
@@ -175,7 +198,7 @@ def build_scenario(mission: Mission, frame: LocalFrame, radius_m: float, margin_
         start=Pose(0.0, 0.0, psi0), step=mission.planner.step_rad,
         footprint=Footprint((mission.sensor.length_m - 2.0 * margin_m) / radius_m,
                             (mission.sensor.width_m - 2.0 * margin_m) / radius_m),
-        turn_radius=1.0, lookback=mission.planner.lookback)
+        turn_radius=1.0, lookback=mission.planner.lookback, wind=scenario_wind(mission))
     return scenario, targets_m
 
 
@@ -288,7 +311,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     turn_radius : str or float, optional
         ``guidance`` (the calibrated L1 rule, waypoints on the arcs), ``tight`` (1.5 x the
         bank-limited radius, waypoints placed so the flown track follows the arcs) or a radius
-        [m] flown with track-following waypoints; default ``DEFAULT_TURN_RADIUS``.
+        [m] flown with track-following waypoints; default the file's ``planner.turn_radius``.
     deadline : float, optional
         ``time.monotonic()`` by which the whole planning should be done (``plan --time-budget``): the
         search stops by ``deadline`` less a reserve for the work after it
@@ -305,7 +328,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     """
     frame = LocalFrame(mission.start.lat_deg, mission.start.lon_deg)
     moves_given = moves
-    mode: str | float = DEFAULT_TURN_RADIUS if turn_radius is None else turn_radius
+    mode: str | float = mission.planner.turn_radius if turn_radius is None else turn_radius
     if mode == "guidance":
         turn = planning_turn_radius(mission.vehicle, mission.guidance)
     else:
@@ -315,7 +338,8 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         rmin = cfg.turn_radius_m() / cfg.aircraft.turn_efficiency
         try:
             turn = tight_turn_radius(mission.vehicle, mission.guidance,
-                                     None if mode == "tight" else float(mode), airframe_min_radius_m=rmin)
+                                     None if mode == "tight" else float(mode),
+                                     wind_m_s=mission.wind.speed_m_s, airframe_min_radius_m=rmin)
         except ValueError as exc:
             raise InputError(str(exc), source=mission.source, field="turn_radius", value=mode) from None
     radius = turn.radius_m
@@ -363,10 +387,11 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     hl_planned = [target_coverage(poses_m, None, t, mission.sensor.length_m, mission.sensor.width_m, radius)
                   for t in targets_m]
     spacing = spacing_rule(radius, wp_opts.cross_track_tolerance_m, wp_opts.max_spacing_deg)
+    track_at = ground_track_at(scenario, moves, radius) if any(scenario.wind) else None
     for attempt in range(MAX_DENSIFY + 1):
         waypoints = build_waypoints(poses_m, moves, radius, spacing.spacing_rad, replay.first_sensed_depth,
                                     lead_in_m=lead_in, exit_m=turn.l1_m, l1_m=turn.l1_m,
-                                    acceptance_cap_m=acc_cap)
+                                    acceptance_cap_m=acc_cap, track_at=track_at)
         # the flown model starts at the start waypoint: the lead-in is not part of the plan
         legs = [(w.x_m, w.y_m) for w in waypoints if w.role != "lead_in"]
         samples, along = sample_legs(legs, SAMPLE_M)
@@ -387,7 +412,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                               spacing.reason + "; halved to keep every target in the footprint")
     placement = None
     if turn.track_following:
-        placement = _place_for_track(mission, frame, poses_m, moves, radius, turn, waypoints, home,
+        placement = _place_for_track(mission, frame, scenario, poses_m, moves, radius, turn, waypoints, home,
                                      lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap)
         waypoints = placement.waypoints
         flown = [target_coverage(placement.track_poses, None, t, mission.sensor.length_m,
@@ -408,7 +433,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                          f"followed more closely")
         notes.append(f"track-following waypoints: flight-model track within {chk.max_offset_m:.1f} m of the "
                      f"planned path (RMS {chk.rms_offset_m:.1f} m, {chk.iterations} placement flights), "
-                     f"course at the start {chk.start_course_error_deg:+.1f} deg, max roll "
+                     f"heading at the start {chk.start_heading_error_deg:+.1f} deg, max roll "
                      f"{chk.max_roll_deg:.0f} deg on the path / {chk.max_roll_outside_deg:.0f} deg outside")
     excess = 0.0 if turn.track_following else turn.expected_excess_m
     for i, c in enumerate(flown):
@@ -449,7 +474,8 @@ TIGHT_RETRIES = 3
 TRACK_TOLERANCE_R = 0.1
 
 
-def _place_for_track(mission: Mission, frame: LocalFrame, poses_m: np.ndarray, moves: str, radius: float,
+def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, poses_m: np.ndarray, moves: str,
+                     radius: float,
                      turn: TurnRadius, waypoints: tuple[Waypoint, ...], home: tuple[float, float, float],
                      lead_in_m: float, acc_cap: float) -> Any:
     """Move the waypoints so that the flight model's track follows the planned path."""
@@ -467,6 +493,8 @@ def _place_for_track(mission: Mission, frame: LocalFrame, poses_m: np.ndarray, m
     # aircraft is launched) a gentle Dubins path to the lead-in, so no turn needs the bank limit;
     # a mission with a take-off leg (home form) climbs on the leg itself
     psi0 = float(poses_m[0, 2])
+    we, wn = scenario_wind(mission)
+    course0 = math.atan2(math.sin(psi0) + we, math.cos(psi0) + wn)  # ground course of the lead-in
     hx, hy = (float(v) for v in frame.to_local(home[0], home[1]))
     v = mission.vehicle.airspeed_m_s
     climb_m = ((mission.altitude_m / mission.vehicle.climb_rate_m_s + TAKEOFF_SETTLE_S) * v
@@ -479,8 +507,8 @@ def _place_for_track(mission: Mission, frame: LocalFrame, poses_m: np.ndarray, m
     else:
         climb_m += APPROACH_STRAIGHT_L1 * turn.l1_m
         t_end = (hx + climb_m * math.sin(psi0), hy + climb_m * math.cos(psi0), psi0)
-        lead_pose = (float(poses_m[0, 0]) - lead_in_m * math.sin(psi0),
-                     float(poses_m[0, 1]) - lead_in_m * math.cos(psi0), psi0)
+        lead_pose = (float(poses_m[0, 0]) - lead_in_m * math.sin(course0),
+                     float(poses_m[0, 1]) - lead_in_m * math.cos(course0), course0)
         r_app = max(radius, APPROACH_RADIUS_BANK * (turn.bank_radius_m or radius))
         app = approach_path(t_end, lead_pose, r_app)
         app_pts = [(t_end[0], t_end[1])] + dubins_points(app, math.radians(15.0))[:-1]
@@ -488,7 +516,8 @@ def _place_for_track(mission: Mission, frame: LocalFrame, poses_m: np.ndarray, m
         d_app = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(dense, axis=0).T))])
         app_st = [float(d_app[int(np.argmin(np.hypot(dense[:, 0] - x, dense[:, 1] - y)))]) for x, y in app_pts]
     pre_m = 0.0 if dense is None else float(np.sum(np.hypot(*np.diff(dense, axis=0).T)))
-    line, station, depth_of, runs = path_with_stations(poses_m, moves, radius, lead_in_m, dense)
+    track_at = ground_track_at(scenario, moves, radius) if any(scenario.wind) else None
+    line, station, depth_of, runs = path_with_stations(poses_m, moves, radius, lead_in_m, dense, track_at, course0)
     wps, stations = with_steering_points(waypoints, station, depth_of, runs, turn.l1_m, lead_in_m,
                                          app_pts, app_st)
     geom = PathGeometry.from_polyline(line)

@@ -101,8 +101,8 @@ class TrackCheck:
         Largest |offset| of a track sample in the planned window [m].
     rms_offset_m : float
         RMS offset in the window [m].
-    start_course_error_deg : float
-        Course over ground minus planned heading when leaving the start waypoint [deg].
+    start_heading_error_deg : float
+        Vehicle heading (body yaw) minus the planned (air) heading at the start [deg].
     max_roll_deg : float
         Largest bank in the window [deg].
     max_roll_outside_deg : float
@@ -117,7 +117,7 @@ class TrackCheck:
 
     max_offset_m: float
     rms_offset_m: float
-    start_course_error_deg: float
+    start_heading_error_deg: float
     max_roll_deg: float
     max_roll_outside_deg: float
     flown_length_m: float
@@ -168,8 +168,7 @@ def check_track(log: FlightLog, geom: PathGeometry, start_seq: int, end_seq: int
         counted[:] = True
     j0 = int(np.argmax(counted))
     s0 = smp[j0]
-    cog = math.atan2(s0.ve_m_s, s0.vn_m_s)
-    course = math.degrees(math.remainder(cog - start_heading_rad, 2.0 * math.pi))
+    course = math.degrees(math.remainder(s0.yaw_rad - start_heading_rad, 2.0 * math.pi))
     inside = np.zeros(roll.size, dtype=bool)
     inside[i0 + j0:i1] = True
     oc = off[counted]
@@ -371,7 +370,9 @@ def approach_path(takeoff_end: tuple[float, float, float], lead_pose: tuple[floa
 
 
 def path_with_stations(poses_m: np.ndarray, moves: str, turn_radius_m: float, lead_in_m: float,
-                       prefix: np.ndarray | None = None
+                       prefix: np.ndarray | None = None,
+                       track_at: Callable[[float], tuple[float, float]] | None = None,
+                       lead_course_rad: float | None = None
                        ) -> tuple[np.ndarray, Callable[[float], float], Callable[[float], float],
                                   list[tuple[float, float, bool]]]:
     """The planned path preceded by the straight lead-in (and ``prefix``), as a fine polyline [m].
@@ -379,14 +380,17 @@ def path_with_stations(poses_m: np.ndarray, moves: str, turn_radius_m: float, le
     Returns the polyline, the functions ``depth -> station`` and ``station -> depth`` [m]
     (station 0 = the polyline's first point; depth -1 at the lead-in's first point, below -1 on
     the prefix) and the runs ``(s_start, s_end, is_straight)`` (the prefix, as one curved run,
-    then the lead-in, straight).
+    then the lead-in, straight). ``track_at`` gives the ground track in wind
+    (:func:`lrta_mav.waypoints.path_points`); ``lead_course_rad`` the lead-in's ground course
+    (default the start heading; in wind the course the aircraft makes good with that heading).
     """
     from lrta_mav.planner.tree import MOVE_S, encode_moves
     from lrta_mav.waypoints import path_points
 
-    pts = path_points(poses_m, moves, turn_radius_m, math.radians(2.0), set())
+    pts = path_points(poses_m, moves, turn_radius_m, math.radians(2.0), set(), track_at)
     x0, y0, psi0 = (float(v) for v in poses_m[0])
-    lead = (x0 - lead_in_m * math.sin(psi0), y0 - lead_in_m * math.cos(psi0))
+    c0 = psi0 if lead_course_rad is None else lead_course_rad
+    lead = (x0 - lead_in_m * math.sin(c0), y0 - lead_in_m * math.cos(c0))
     line = np.array([lead, (x0, y0)] + [(p[0], p[1]) for p in pts], dtype=np.float64)
     depths = np.array([-1.0, 0.0] + [p[2] for p in pts], dtype=np.float64)
     pre_len = 0.0

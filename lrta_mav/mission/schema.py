@@ -217,12 +217,14 @@ class PlannerOptions:
     """Search options: ``step_rad`` (dpsi), ``algorithm``, ``time_limit_s`` [s], ``lookback``.
 
     ``lookback`` ``None`` means PLANNER.md's default (2 for ``step_rad < 0.5``, else 0).
+    ``turn_radius``: ``guidance``, ``tight`` or a radius [m] (docs/MISSIONS.md, "Turn radius").
     """
 
     step_rad: float = 0.2
     algorithm: str = "nilrta"
     time_limit_s: float = 20.0
     lookback: int | None = None
+    turn_radius: str | float = "guidance"
 
 
 @dataclass(frozen=True)
@@ -269,6 +271,33 @@ class MissionOptions:
     camera_trigger: bool = False
 
 
+#: Wind in a mission file: speed range [m/s] and direction range [deg] (docs/MISSIONS.md).
+WIND_SPEED_RANGE_M_S = (0.0, 40.0)
+WIND_FROM_RANGE_DEG = (-360.0, 360.0)
+
+
+@dataclass(frozen=True)
+class MissionWind:
+    """The steady wind a mission is planned and flown in (mission file ``wind:``).
+
+    Attributes
+    ----------
+    speed_m_s : float
+        Wind speed [m/s], 0-40.
+    from_deg : float
+        Direction the wind blows FROM, degrees clockwise from true North (meteorological; the
+        convention of ArduPilot's SIM_WIND_DIR and WIND message), kept in [0, 360).
+    """
+
+    speed_m_s: float = 0.0
+    from_deg: float = 0.0
+
+    def velocity_en_m_s(self) -> tuple[float, float]:
+        """The air mass's velocity, East and North [m/s] (the direction it blows TO)."""
+        a = math.radians(self.from_deg)
+        return -self.speed_m_s * math.sin(a), -self.speed_m_s * math.cos(a)
+
+
 @dataclass(frozen=True)
 class Mission:
     """A validated mission file.
@@ -295,3 +324,4 @@ class Mission:
     planner: PlannerOptions
     waypoints: WaypointOptions
     mission: MissionOptions
+    wind: MissionWind = MissionWind()

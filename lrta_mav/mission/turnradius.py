@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass, replace
 
 from lrta_mav import guidance as gd
-from lrta_mav.mission.schema import Guidance, Mission, Vehicle
+from lrta_mav.mission.schema import Guidance, Mission, PlannerOptions, Vehicle
 
 #: Model constant of r (r - R) = k L1^2, fitted k = 0.501 for 15 deg spacing.
 K_TRACK_15DEG = 0.5
@@ -186,8 +186,8 @@ def planning_turn_radius(vehicle: Vehicle, guidance: Guidance) -> TurnRadius:
 #: ``planner.turn_radius`` choices: the calibrated L1 rule above, or the tight radius flown
 #: with track-following waypoints (docs/MISSIONS.md, "Turn radius").
 TURN_RADIUS_MODES = ("guidance", "tight")
-#: The documented default: the calibrated rule (the example missions' radius).
-DEFAULT_TURN_RADIUS = "guidance"
+#: The documented default (the mission file's ``planner.turn_radius`` default).
+DEFAULT_TURN_RADIUS = PlannerOptions().turn_radius
 
 
 #: Tight radius: at least this many times the smallest radius the airframe can fly at all (its

@@ -324,7 +324,7 @@ def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarra
     if method != "none":
         d = np.empty(int(np.sum(in_win)))
         pos = np.flatnonzero(in_win)
-        lv = legs[in_win]
+        lv = np.minimum(legs[in_win], len(path) - 1)  # past the last waypoint, before its line
         pad = LEG_SLACK_R * plan.turn_radius_m if plan.kind != "waypoints" else 0.0
         for leg in np.unique(lv):
             sel = lv == leg

@@ -164,15 +164,16 @@ def plan_from_planned(pm: Any, name: str | None = None) -> ReplayPlan:
                     for t, (x, y) in zip(m.targets, pm.targets_m, strict=True))
     # the exact arcs and straights as a fine polyline (as PlannedMission.dense_path_m), with the
     # node depth of every point so each waypoint's depth gives its place along the path
-    pts = path_points(pm.poses_m, pm.moves, pm.turn.radius_m, math.radians(2.0), set())
+    pts = path_points(pm.poses_m, pm.moves, pm.turn.radius_m, math.radians(2.0), set(), pm.track_at)
     line = np.array([pm.poses_m[0, :2]] + [(p[0], p[1]) for p in pts], dtype=np.float64)
     depths = np.array([0.0] + [p[2] for p in pts], dtype=np.float64)
     cum = cumulative_length_m(line)
     wps = tuple(PlanWaypoint(int(s), w.role, float(w.x_m), float(w.y_m),
                              None if w.depth is None else _s_of_depth(float(w.depth), depths, cum))
                 for s, w in zip(pm.waypoint_seqs, pm.waypoints, strict=True))
+    wind = (m.wind.speed_m_s, m.wind.from_deg)
     return ReplayPlan(m.name or name or "mission", "mission", pm.frame, targets, float(m.sensor.length_m),
-                      float(m.sensor.width_m), float(pm.turn_radius_m), line, wps)
+                      float(m.sensor.width_m), float(pm.turn_radius_m), line, wps, wind)
 
 
 def _from_summary(path: str) -> ReplayPlan:

@@ -107,7 +107,9 @@ def test_mission_items(planned_examples: dict[str, PlannedMission], name: str) -
     else:
         assert not triggers
     # the arcs are flown at the planning radius: every arc waypoint lies on a circle of that radius
-    assert pm.turn_radius_m >= pm.turn.guidance_floor_m and pm.turn_radius_m >= pm.turn.airframe_floor_m
+    # (track-following waypoints: below the guidance floor, placed for the flown track)
+    assert pm.turn_radius_m >= pm.turn.airframe_floor_m
+    assert pm.turn.track_following or pm.turn_radius_m >= pm.turn.guidance_floor_m
 
 
 def test_plan_cli_writes_everything(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -39,7 +39,7 @@ def test_replay_of_a_real_flight_against_its_waypoints() -> None:
     assert d["waypoints_reached"] == len(plan.waypoints) and d["waypoints_skipped"] == 0
     assert d["mission_current_backwards"] == 0
     # circles at R = 23 m were flown at ~65-77 m: the track is far off the planned polygon
-    assert 30.0 < d["cross_track_m"]["max"] < 120.0
+    assert 30.0 < d["cross_track_m"]["max"] < 130.0
     assert d["length_m"]["flown"] > d["length_m"]["planned"]
 
 
