@@ -291,6 +291,11 @@ def markdown(cases: list[dict[str, Any]]) -> str:
              "xtrack RMS / max m | max roll window / all deg | start heading deg | wind estimate |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in cases:
+        if "error" in c:
+            w = c["wind"]
+            lines.append(f"| {c['mission']} | - | {w['speed_m_s']:g}@{w['from_deg']:g} | - | error: {c['error']} "
+                         "| | | | | | |")
+            continue
         for who in ("sitl", "model"):
             r = c.get(who)
             if r is None:
@@ -331,8 +336,12 @@ def main() -> int:
         mission = ROOT / "missions" / f"{name}.yaml" if not name.endswith(".yaml") else Path(name)
         for w in args.winds:
             sp, _, dr = w.partition("@")
-            c = run_case(mission, (float(sp), float(dr or 0.0)), args.turn_radius, args.speedup, args.keep,
-                         args.model_only)
+            try:
+                c = run_case(mission, (float(sp), float(dr or 0.0)), args.turn_radius, args.speedup, args.keep,
+                             args.model_only)
+            except Exception as exc:  # noqa: BLE001 - one failed case must not lose the others
+                c = {"mission": mission.stem, "wind": {"speed_m_s": float(sp), "from_deg": float(dr or 0.0)},
+                     "error": f"{type(exc).__name__}: {exc}"}
             cases.append(c)
             print(json.dumps(c), flush=True)
     if args.out:

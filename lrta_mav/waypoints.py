@@ -36,6 +36,10 @@ ROLE_LEG_END = "leg_end"
 ROLE_SENSE = "sense"
 ROLE_EXIT = "exit"
 
+#: Smallest heading change between arc waypoints [deg]: a tiny cross-track tolerance would ask
+#: for millions of waypoints (issue 10: 1e-9 m ran past 240 s); at 1 deg the chord is within
+#: 4e-5 R of the arc, far below any autopilot's tracking.
+MIN_SPACING_DEG = 1.0
 #: Largest acceptance radius ArduPlane can store in a NAV_WAYPOINT (one byte, LOWBYTE of p1) [m].
 ARDUPILOT_MAX_ACCEPTANCE_M = 255.0
 
@@ -109,7 +113,11 @@ def spacing_rule(turn_radius_m: float, cross_track_tolerance_m: float, max_spaci
     cap = math.radians(max_spacing_deg)
     ratio = min(1.0, cross_track_tolerance_m / turn_radius_m)
     sag_limited = 2.0 * math.acos(1.0 - ratio)
-    if sag_limited < cap:
+    floor = math.radians(MIN_SPACING_DEG)
+    if sag_limited < floor:
+        spacing, why = floor, (f"the {MIN_SPACING_DEG:g}-deg floor (cross-track tolerance "
+                               f"{cross_track_tolerance_m:g} m would need {math.degrees(sag_limited):.2g} deg)")
+    elif sag_limited < cap:
         spacing, why = sag_limited, (f"cross-track tolerance {cross_track_tolerance_m:g} m "
                                      f"(chord sagitta R(1-cos(d/2)) <= tolerance)")
     else:

@@ -398,7 +398,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         flown = [target_coverage(samples, along, t, mission.sensor.length_m, mission.sensor.width_m, radius)
                  for t in targets_m]
         missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
-        if not missed:
+        if not missed or turn.track_following:  # track-following: the flight model's track decides
             break
         if attempt == MAX_DENSIFY:
             worst = ", ".join(f"{mission.targets[i].name} (margin {c.margin_m:.1f} m)"
@@ -418,15 +418,21 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         flown = [target_coverage(placement.track_poses, None, t, mission.sensor.length_m,
                                  mission.sensor.width_m, radius) for t in targets_m]
         chk = placement.check
-        if chk.max_offset_m > TRACK_TOLERANCE_R * radius and (mode == "tight" or _retry) and moves_given is None \
-                and _retry < TIGHT_RETRIES:
+        model_missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
+        bad = chk.max_offset_m > TRACK_TOLERANCE_R * radius or bool(model_missed)
+        if bad and (mode == "tight" or _retry) and moves_given is None and _retry < TIGHT_RETRIES:
             wider = radius * TIGHT_RETRY_FACTOR
             pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=wider,
                               deadline=deadline, _retry=_retry + 1)
             why = (f"tight radius {radius:.1f} m: the flight-model track strayed {chk.max_offset_m:.1f} m "
-                   f"(> 0.1 R) from the planned path; planned again at {wider:.1f} m")
+                   f"from the planned path (0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m)"
+                   + (f" and missed {', '.join(model_missed)}" if model_missed else "")
+                   + f"; planned again at {wider:.1f} m")
             return replace(pm, turn=replace(pm.turn, reason=why + "; " + pm.turn.reason),
                            notes=(why, *pm.notes))
+        if model_missed:
+            raise PlanningError(f"{mission.source}: the flight model's track with track-following waypoints "
+                                f"misses {', '.join(model_missed)} at turn radius {radius:.1f} m")
         if chk.max_offset_m > TRACK_TOLERANCE_R * radius:
             notes.append(f"the flight-model track strays {chk.max_offset_m:.1f} m from the planned path, more "
                          f"than 0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m: a larger turn radius would be "

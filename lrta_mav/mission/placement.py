@@ -195,7 +195,8 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
                     offset_window_m: float | None = None, measure_from_m: float = 0.0,
                     start_index: int | None = None, max_offset_m: float = math.inf,
                     initial_offsets_m: np.ndarray | None = None,
-                    home_shift_m: tuple[float, float] = (0.0, 0.0), window_shift_m: float = 0.0) -> Placement:
+                    home_shift_m: tuple[float, float] = (0.0, 0.0), window_shift_m: float = 0.0,
+                    max_slope: float = 0.6) -> Placement:
     """Move the path's waypoints until the flight model's track follows ``geom`` (module docstring).
 
     Parameters
@@ -239,6 +240,10 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
     window_shift_m : float
         The offsets averaged for a waypoint are those this far before its station [m] (the
         track approaching a waypoint is steered by the leg that ends there).
+    max_slope : float
+        Neighbouring waypoints' offsets differ by at most this much per metre of station
+        between them [-]: no leg turns more than ``atan(max_slope)`` from the path, and moved
+        waypoints never bunch up into legs of a few metres (which made ArduPlane SITL loop).
 
     A step that makes the largest offset 20 % worse than the best so far is taken back and
     tried at half the gain (a moved waypoint can make the autopilot cut or loop).
@@ -303,9 +308,20 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
         step = -g * mean
         if improved:
             best_step = -gain * mean
-        offs = np.clip(offs + step, -max_offset_m, max_offset_m)
+        offs = _slope_limited(np.clip(offs + step, -max_offset_m, max_offset_m), st_w, max_slope)
     assert best is not None
     return Placement(best.waypoints, best.check, tuple(history), best.track_poses)
+
+
+def _slope_limited(offs: np.ndarray, st: np.ndarray, slope: float) -> np.ndarray:
+    """``offs`` changed as little as needed so that ``|o[i] - o[i-1]| <= slope * (s[i] - s[i-1])``."""
+    o = offs.copy()
+    gap = np.diff(st) * slope
+    for i in range(1, o.size):  # forward then backward pass: both neighbours' bounds hold
+        o[i] = min(max(o[i], o[i - 1] - gap[i - 1]), o[i - 1] + gap[i - 1])
+    for i in range(o.size - 2, -1, -1):
+        o[i] = min(max(o[i], o[i + 1] - gap[i]), o[i + 1] + gap[i])
+    return o
 
 
 def steer_stations(run_bounds: Sequence[tuple[float, float, bool]], l1_m: float) -> list[float]:

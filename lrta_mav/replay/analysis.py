@@ -438,7 +438,8 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
             wres.append(WaypointResult(w.seq, w.role, "skipped", None, closest))
         else:
             wres.append(WaypointResult(w.seq, w.role, "not reached", None, closest))
-    far = [w for w in wres if w.reached_dist_m is not None and w.reached_dist_m > MISMATCH_M]
+    on_path = {w.seq for w in plan.path_waypoints}
+    far = [w for w in wres if w.reached_dist_m is not None and w.reached_dist_m > MISMATCH_M and w.seq in on_path]
     if far:
         warnings.append(f"{len(far)} waypoint(s) reported reached more than {MISMATCH_M:g} m away from the "
                         f"planned position (seq {', '.join(str(w.seq) for w in far[:5])}"

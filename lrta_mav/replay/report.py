@@ -83,32 +83,92 @@ def format_report(rep: ReplayReport) -> str:
     return "\n".join(out)
 
 
-def write_plot(path: str | os.PathLike[str], rep: ReplayReport, track: Track, plan: ReplayPlan) -> None:
-    """PNG of the flown track over the planned path, waypoints and targets (metres, North up)."""
-    import matplotlib
+def render_plot_png(rep: ReplayReport, track: Track, plan: ReplayPlan) -> bytes:
+    """PNG of the flown track over the planned path, waypoints and targets (metres, North up).
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Shows the footprint where each target was first seen inside the planned window (or, for a
+    missed target, at its closest approach), the part of the track inside the planned window,
+    a legend for every mark and a scale bar.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch, Polygon
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
-    x, y = plan.frame.to_local(track.lat_deg, track.lon_deg)
-    fig, ax = plt.subplots(figsize=(8, 8), dpi=100)
-    ax.plot(plan.path_xy_m[:, 0], plan.path_xy_m[:, 1], "-", color="0.4", lw=2, label="planned path")
-    wx = [w.x_m for w in plan.waypoints]
-    wy = [w.y_m for w in plan.waypoints]
-    ax.plot(wx, wy, "s", ms=3, color="0.4", label="waypoints")
-    ax.plot(x, y, "-", color="tab:blue", lw=1, label="flown track")
-    for t, r in zip(plan.targets, rep.targets, strict=False):
-        ax.plot(t.x_m, t.y_m, "o", color="tab:green" if r.seen else "tab:red", ms=8)
-        ax.annotate(f"{t.name} {'seen' if r.seen else 'MISSED'}", (t.x_m, t.y_m), xytext=(5, 5),
+    from lrta_mav.mapplot import _nice_length
+    from lrta_mav.mission.coverage import footprint_corners_m
+    from lrta_mav.telemetry.resample import local_track
+
+    lt = local_track(track, plan.frame)
+    x, y, psi, t = lt.x_m, lt.y_m, lt.heading_rad, lt.t_s
+    fig = Figure(figsize=(8.0, 8.6))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.plot(plan.path_xy_m[:, 0], plan.path_xy_m[:, 1], "-", color="0.4", lw=2)
+    ax.plot([w.x_m for w in plan.waypoints], [w.y_m for w in plan.waypoints], "s", ms=3, color="0.4")
+    ax.plot(x, y, "-", color="tab:blue", lw=0.8, alpha=0.6)
+    win = rep.window
+    if win.start_s is not None and win.end_s is not None:
+        sel = (t >= win.start_s) & (t <= win.end_s)
+        ax.plot(np.where(sel, x, np.nan), np.where(sel, y, np.nan), "-", color="tab:blue", lw=1.8)
+    have_fp = bool(plan.footprint_length_m and plan.footprint_width_m)
+    for tg, r in zip(plan.targets, rep.targets, strict=False):
+        if have_fp:
+            i = (int(np.argmin(np.abs(t - r.first_seen_s))) if r.first_seen_s is not None
+                 else int(np.argmin(np.hypot(x - tg.x_m, y - tg.y_m))))
+            ax.add_patch(Polygon(footprint_corners_m(float(x[i]), float(y[i]), float(psi[i]),
+                                                     float(plan.footprint_length_m or 0.0),
+                                                     float(plan.footprint_width_m or 0.0)),
+                                 closed=True, facecolor="none", lw=1.0,
+                                 edgecolor="darkorange" if r.seen else "tab:red"))
+        ax.plot(tg.x_m, tg.y_m, "o", color="tab:green" if r.seen else "tab:red", ms=8)
+        margin = "" if r.margin_m is None else f" {r.margin_m:+.0f} m"
+        ax.annotate(f"{tg.name} {'seen' if r.seen else 'MISSED'}{margin}", (tg.x_m, tg.y_m), xytext=(5, 5),
                     textcoords="offset points", fontsize=8)
-    ax.set_aspect("equal")
+    handles = [Line2D([], [], color="0.4", lw=2, label="planned path"),
+               Line2D([], [], color="0.4", marker="s", ms=3, ls="none", label="waypoints"),
+               Line2D([], [], color="tab:blue", lw=0.8, alpha=0.6, label="flown track (whole log)"),
+               Line2D([], [], color="tab:blue", lw=1.8, label="flown inside the planned window (scored)")]
+    if plan.targets:
+        handles += [Line2D([], [], color="tab:green", marker="o", ls="none", label="target seen (margin)"),
+                    Line2D([], [], color="tab:red", marker="o", ls="none", label="target missed (by how much)")]
+        if have_fp:
+            handles += [Patch(facecolor="none", edgecolor="darkorange",
+                              label="footprint where the target was first seen"),
+                        Patch(facecolor="none", edgecolor="tab:red",
+                              label="footprint at a missed target's closest approach")]
+    ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("East [m]")
     ax.set_ylabel("North [m]")
     seen = f", {rep.targets_seen}/{len(rep.targets)} targets seen" if rep.targets else ""
     ax.set_title(f"{plan.name}: flown vs planned (x-track RMS {_f(rep.xtrack_rms_m)} m{seen})", fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.08), fontsize=7.5, frameon=False,
+              ncol=2)
+    # the view: the plan, its targets and the scored part of the track (a stray fix far away, e.g.
+    # before the GPS settled, must not shrink the plan to a dot)
+    px = [plan.path_xy_m[:, 0], np.array([tg.x_m for tg in plan.targets] or [0.0])]
+    py = [plan.path_xy_m[:, 1], np.array([tg.y_m for tg in plan.targets] or [0.0])]
+    if win.start_s is not None and win.end_s is not None:
+        sel = (t >= win.start_s) & (t <= win.end_s)
+        px.append(x[sel])
+        py.append(y[sel])
+    ax_, ay_ = np.concatenate(px), np.concatenate(py)
+    pad = 0.15 * max(float(np.ptp(ax_)), float(np.ptp(ay_)), 100.0) + 0.5 * float(plan.footprint_length_m or 0.0)
+    cx, cy = 0.5 * (float(np.min(ax_)) + float(np.max(ax_))), 0.5 * (float(np.min(ay_)) + float(np.max(ay_)))
+    half = 0.5 * max(float(np.ptp(ax_)), float(np.ptp(ay_))) + pad
+    ax.set_xlim(cx - half, cx + half)
+    ax.set_ylim(cy - half, cy + half)
+    xmin, xmax = ax.get_xlim()
+    bar = _nice_length(xmax - xmin)
+    ax.add_artist(AnchoredSizeBar(ax.transData, bar, f"{bar:g} m", loc="lower right", pad=0.5,
+                                  frameon=True, size_vertical=(xmax - xmin) / 200.0))
     buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    plt.close(fig)
-    write_atomic(path, buf.getvalue())
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+    return buf.getvalue()
+
+
+def write_plot(path: str | os.PathLike[str], rep: ReplayReport, track: Track, plan: ReplayPlan) -> None:
+    """Write :func:`render_plot_png` atomically to ``path``."""
+    write_atomic(path, render_plot_png(rep, track, plan))

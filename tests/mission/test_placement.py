@@ -62,3 +62,20 @@ def test_flight_model_track_stays_within_a_tenth_of_the_radius(tight) -> None:  
 def test_a_radius_below_one_and_a_half_bank_radii_is_refused() -> None:
     with pytest.raises(InputError, match="below the airframe floor"):
         plan_mission_file(THREE, turn_radius=30.0)
+
+
+def test_a_tiny_cross_track_tolerance_is_floored_not_a_hang() -> None:
+    """Issue 10: ``cross_track_tolerance_m: 1e-9`` ran past 240 s (millions of arc waypoints)."""
+    import time
+
+    from lrta_mav.mission import load_mission, plan_mission
+    from lrta_mav.waypoints import MIN_SPACING_DEG, spacing_rule
+
+    rule = spacing_rule(184.8, 1e-9, 15.0)
+    assert rule.spacing_deg == pytest.approx(MIN_SPACING_DEG) and "floor" in rule.reason
+    m = load_mission(THREE)
+    m = replace(m, waypoints=replace(m.waypoints, cross_track_tolerance_m=1e-9))
+    t0 = time.process_time()
+    pm = plan_mission(m)
+    assert time.process_time() - t0 < 60.0
+    assert len(pm.waypoints) < 1000
