@@ -24,11 +24,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
-import shutil
-import signal
-import struct
-import subprocess
 import sys
 import tempfile
 import time
@@ -47,154 +42,7 @@ from lrta_mav.sim.config import Wind  # noqa: E402
 from lrta_mav.sim.run import simulate  # noqa: E402
 from lrta_mav.sim.telemetry import tlog_bytes  # noqa: E402
 from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
-
-
-def sitl_binary() -> Path | None:
-    env = os.environ.get("LRTA_MAV_SITL")
-    p = Path(env) if env else ROOT.parent / "shared" / "sitl" / "arduplane"
-    return p if p.is_file() else None
-
-
-# ----------------------------------------------------------------------------- inside the namespace
-def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
-    """Run one SITL flight (we are inside a private network namespace). Returns the result dict."""
-    from pymavlink import mavutil
-
-    from lrta_mav.items import MissionItem
-    from lrta_mav.uplink import upload_mission
-
-    subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
-    work = Path(req["workdir"])
-    home = req["home"]
-    cmd = [req["binary"], "--model", "plane", "--speedup", str(req["speedup"]), "--defaults", req["defaults"],
-           "--home", f"{home[0]:.7f},{home[1]:.7f},{home[2]:.1f},{home[3]:.1f}", "-w"]
-    sitl = subprocess.Popen(cmd, cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    out: dict[str, Any] = {"sitl_pid": sitl.pid, "command": " ".join(cmd)}
-    records: list[bytes] = []
-    try:
-        conn = None
-        for _ in range(60):
-            try:
-                conn = mavutil.mavlink_connection("tcp:127.0.0.1:5760", source_system=255, source_component=190,
-                                                  autoreconnect=False)
-                break
-            except OSError:
-                time.sleep(0.5)
-        if conn is None:
-            raise RuntimeError("no SITL connection")
-        conn.wait_heartbeat(timeout=60)
-
-        def pump(timeout: float = 0.1) -> Any:
-            m = conn.recv_match(blocking=True, timeout=timeout)
-            if m is not None and m.get_type() != "BAD_DATA":
-                records.append(struct.pack(">Q", int(time.time() * 1e6)) + bytes(m.get_msgbuf()))
-            return m
-
-        def heartbeat() -> None:
-            conn.mav.heartbeat_send(6, 8, 0, 0, 0)
-
-        # parameters
-        got: dict[str, float] = {}
-        for name, value in req["params"].items():
-            for _try in range(5):
-                conn.mav.param_set_send(conn.target_system, conn.target_component, name.encode(), float(value),
-                                        mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
-                t_end = time.monotonic() + 2.0
-                while time.monotonic() < t_end:
-                    m = pump()
-                    if m is not None and m.get_type() == "PARAM_VALUE" and m.param_id == name:
-                        got[name] = float(m.param_value)
-                        break
-                if name in got:
-                    break
-        out["params_read_back"] = got
-        for msg_id in (33, 30, 42, 62, 74, 168, 24):
-            conn.mav.command_long_send(conn.target_system, conn.target_component, 511, 0, msg_id, 100000,
-                                       0, 0, 0, 0, 0)
-        items = [MissionItem(**it) for it in req["items"]]
-        rep = None
-        for _try in range(5):
-            try:
-                rep = upload_mission(conn, items, verify=True, restore=False)
-                break
-            except Exception as exc:  # noqa: BLE001 - the SITL may refuse right after boot
-                out.setdefault("upload_errors", []).append(str(exc))
-                for _ in range(20):
-                    pump()
-        out["upload_verified"] = bool(rep is not None and rep.verified)
-        # arm in AUTO once GPS and EKF are ready
-        armed = False
-        t_arm = time.monotonic() + 240.0
-        last_try = 0.0
-        while not armed and time.monotonic() < t_arm:
-            m = pump()
-            if time.monotonic() - last_try > 2.0:
-                last_try = time.monotonic()
-                heartbeat()
-                conn.mav.command_long_send(conn.target_system, conn.target_component, 176, 0, 1, 10,
-                                           0, 0, 0, 0, 0)
-                conn.mav.command_long_send(conn.target_system, conn.target_component, 400, 0, 1, 0,
-                                           0, 0, 0, 0, 0)
-            if m is not None and m.get_type() == "HEARTBEAT" and m.get_srcSystem() == conn.target_system \
-                    and m.base_mode & 128 and m.custom_mode == 10:
-                armed = True
-        out["armed"] = armed
-        if not armed:
-            raise RuntimeError("SITL did not arm in AUTO")
-        end_seq = int(req["end_seq"])
-        t_end_wall = time.monotonic() + float(req["max_wall_s"])
-        boot_end: float | None = None
-        last_hb = 0.0
-        while time.monotonic() < t_end_wall:
-            m = pump()
-            if time.monotonic() - last_hb > 1.0:
-                last_hb = time.monotonic()
-                heartbeat()
-            if m is None:
-                continue
-            if m.get_type() == "MISSION_CURRENT" and m.seq >= end_seq and boot_end is None:
-                boot_end = -1.0
-            if boot_end is not None and m.get_type() == "GLOBAL_POSITION_INT":
-                if boot_end < 0:
-                    boot_end = m.time_boot_ms / 1000.0
-                elif m.time_boot_ms / 1000.0 - boot_end >= float(req["tail_s"]):
-                    break
-        out["completed"] = boot_end is not None
-    finally:
-        os.killpg(sitl.pid, signal.SIGTERM)
-        try:
-            sitl.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            os.killpg(sitl.pid, signal.SIGKILL)
-            sitl.wait()
-    Path(req["tlog"]).write_bytes(b"".join(records))
-    return out
-
-
-# ------------------------------------------------------------------------------------------ outside
-def fly_sitl(items: list[Any], params: dict[str, float], home: tuple[float, float, float, float],
-             tlog: Path, end_seq: int, speedup: float, tail_s: float = 40.0, max_wall_s: float = 900.0
-             ) -> dict[str, Any]:
-    """Fly ``items`` on the SITL (in ``unshare -n``), write the tlog; return the provenance."""
-    binary = sitl_binary()
-    if binary is None:
-        raise SystemExit("no SITL binary: set LRTA_MAV_SITL or put it at ../shared/sitl/arduplane")
-    work = Path(tempfile.mkdtemp(prefix="sitl_"))
-    req = {"binary": str(binary), "defaults": str(binary.parent / "plane.parm"), "workdir": str(work),
-           "home": list(home), "params": params, "tlog": str(tlog), "end_seq": end_seq, "speedup": speedup,
-           "tail_s": tail_s, "max_wall_s": max_wall_s,
-           "items": [it.__dict__ for it in items]}
-    reqf = work / "req.json"
-    reqf.write_text(json.dumps(req))
-    resf = work / "res.json"
-    proc = subprocess.run(["unshare", "-n", sys.executable, __file__, "--inside", str(reqf), str(resf)],
-                          capture_output=True, text=True, timeout=max_wall_s + 400)
-    if proc.returncode != 0:
-        raise RuntimeError(f"SITL flight failed: {proc.stderr[-2000:]}")
-    res = json.loads(resf.read_text())
-    shutil.rmtree(work, ignore_errors=True)
-    return dict(res)
+from tests.helpers.sitl_flight import fly_sitl  # noqa: E402
 
 
 def score(rep: ReplayReport) -> dict[str, Any]:
@@ -314,11 +162,10 @@ def markdown(cases: list[dict[str, Any]]) -> str:
 
 
 def main() -> int:
-    if len(sys.argv) >= 2 and sys.argv[1] == "--inside":
-        req = json.loads(Path(sys.argv[2]).read_text())
-        res = _fly_in_namespace(req)
-        Path(sys.argv[3]).write_text(json.dumps(res))
-        return 0
+    if len(sys.argv) >= 2 and sys.argv[1] == "--inside":  # older callers: the flight runs in the helper
+        from tests.helpers.sitl_flight import main as inside
+
+        return inside()
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--missions", nargs="+", default=["three_targets", "eight_targets", "camera_survey"])
     ap.add_argument("--winds", nargs="+", default=["0"], help="SPEED or SPEED@FROM_DEG")

@@ -36,6 +36,7 @@ def render_map_png(pm: PlannedMission, dpi: int = 120) -> bytes:
     waypoints also the flight model's track, the targets with their margins, the start pose and
     a scale bar [m]. Every mark is in the legend, the margin's meaning included.
     """
+    from matplotlib.artist import Artist
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
@@ -77,7 +78,7 @@ def render_map_png(pm: PlannedMission, dpi: int = 120) -> bytes:
     ax.add_patch(FancyArrow(x0, y0, 0.4 * r * math.sin(p0), 0.4 * r * math.cos(p0), width=0.03 * r,
                             color="black"))
     tracked = placement is not None
-    handles = [
+    handles: list[Artist] = [
         Line2D([], [], color="crimson", lw=2.0, label=f"planned path {pm.length_m:.0f} m (R = {r:.0f} m)"),
         Line2D([], [], color="royalblue", lw=0.8, ls="--", marker="o", ms=3,
                label=(f"waypoints on the path ({len(seg)}), placed so the flown track follows it"

@@ -54,7 +54,8 @@ def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None
     """Read ``path`` and build the items and the configuration to fly them.
 
     A mission YAML is planned with :func:`lrta_mav.mission.plan_mission_file`; its vehicle
-    (airspeed, bank limit) and guidance (NAVL1_PERIOD, NAVL1_DAMPING, WP_RADIUS) set the model.
+    (airspeed, bank limit), guidance (NAVL1_PERIOD, NAVL1_DAMPING, WP_RADIUS) and wind set the model;
+    a tight (track-following) mission is launched along its start heading, as its approach assumes.
     A ``.waypoints`` file keeps ``base`` (ArduPlane's firmware defaults unless given).
 
     Raises
@@ -71,7 +72,12 @@ def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None
         from lrta_mav.mission.pipeline import plan_mission_file
 
         pm = plan_mission_file(p)
-        return SimMission(tuple(pm.items), mission_config(pm.mission, base), "mission")
+        cfg = mission_config(pm.mission, base)
+        if pm.turn.track_following:  # its approach was placed for a launch along the start heading
+            from dataclasses import replace
+
+            cfg = replace(cfg, start_heading_deg=pm.mission.start.heading_deg)
+        return SimMission(tuple(pm.items), cfg, "mission")
     from lrta_mav.formats.wpl import read_wpl
 
     try:

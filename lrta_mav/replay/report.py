@@ -90,6 +90,7 @@ def render_plot_png(rep: ReplayReport, track: Track, plan: ReplayPlan) -> bytes:
     missed target, at its closest approach), the part of the track inside the planned window,
     a legend for every mark and a scale bar.
     """
+    from matplotlib.artist import Artist
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
@@ -126,7 +127,7 @@ def render_plot_png(rep: ReplayReport, track: Track, plan: ReplayPlan) -> bytes:
         margin = "" if r.margin_m is None else f" {r.margin_m:+.0f} m"
         ax.annotate(f"{tg.name} {'seen' if r.seen else 'MISSED'}{margin}", (tg.x_m, tg.y_m), xytext=(5, 5),
                     textcoords="offset points", fontsize=8)
-    handles = [Line2D([], [], color="0.4", lw=2, label="planned path"),
+    handles: list[Artist] = [Line2D([], [], color="0.4", lw=2, label="planned path"),
                Line2D([], [], color="0.4", marker="s", ms=3, ls="none", label="waypoints"),
                Line2D([], [], color="tab:blue", lw=0.8, alpha=0.6, label="flown track (whole log)"),
                Line2D([], [], color="tab:blue", lw=1.8, label="flown inside the planned window (scored)")]

@@ -24,7 +24,6 @@ import os
 import struct
 from collections import Counter
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -236,31 +235,14 @@ MAX_LOG_BYTES = 2_000_000_000
 
 
 def _read_log_bytes(path: str | os.PathLike[str]) -> bytes:
-    """The bytes of a log file, or an :class:`InputError` saying what the path is."""
-    import stat
+    """The bytes of a log file (:func:`lrta_mav.fsutil.read_bytes`: a regular file within
+    ``MAX_LOG_BYTES``, or an :class:`InputError` saying what the path is instead)."""
+    from lrta_mav.fsutil import read_bytes
 
-    src = str(path)
-    try:
-        st = os.stat(path)
-    except FileNotFoundError:
-        raise InputError("no such file", source=src) from None
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror or exc}", source=src) from None
-    if stat.S_ISDIR(st.st_mode):
-        raise InputError("is a directory, not a .tlog file", source=src)
-    if not stat.S_ISREG(st.st_mode):
-        kind = ("a character device" if stat.S_ISCHR(st.st_mode) else "a block device"
-                if stat.S_ISBLK(st.st_mode) else "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode)
-                else "a socket" if stat.S_ISSOCK(st.st_mode) else "not a regular file")
-        raise InputError(f"is {kind}, not a .tlog file", source=src)
-    if st.st_size == 0:
-        raise InputError("the log is empty", source=src)
-    if st.st_size > MAX_LOG_BYTES:
-        raise InputError(f"the log is larger than {MAX_LOG_BYTES / 1e9:g} GB ({st.st_size} bytes)", source=src)
-    try:
-        return Path(path).read_bytes()
-    except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror or exc}", source=src) from None
+    raw = read_bytes(path, max_bytes=MAX_LOG_BYTES)
+    if not raw:
+        raise InputError("the log is empty", source=str(path))
+    return raw
 
 
 def read_tlog(path: str | os.PathLike[str]) -> Track:

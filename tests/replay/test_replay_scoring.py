@@ -97,7 +97,7 @@ def test_log_with_implausible_timestamps_still_has_its_positions(flown: tuple[Pa
 
 
 def test_a_directory_or_device_given_as_a_log_says_what_it_is(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match="is a directory"):
+    with pytest.raises(InputError, match="is a folder"):
         read_tlog(tmp_path)
     with pytest.raises(InputError, match="character device"):
         read_tlog("/dev/null")
