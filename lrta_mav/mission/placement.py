@@ -38,6 +38,10 @@ from lrta_mav.waypoints import ROLE_ARC, Waypoint, acceptance_radii_m, turn_angl
 
 #: Role of a hidden steering point on a straight run (not a tree node, not on an arc).
 ROLE_STEER = "steer"
+#: A steering point is added only this far (in L1) from every other waypoint along the path:
+#: two waypoints a few metres apart make a leg of arbitrary direction, and ArduPlane SITL looped
+#: back over such a pair (eight_targets, tight: waypoints 2 m apart, passed 136 m away).
+STEER_MIN_GAP_L1 = 0.25
 
 
 @dataclass(frozen=True)
@@ -466,12 +470,25 @@ def with_steering_points(waypoints: Sequence[Waypoint], station: Callable[[float
         extra.append(f * l1_m)
         f += 0.5
     have = [s for s, _w, st in wl if st is not None]
+    gap = STEER_MIN_GAP_L1 * l1_m
     for s in sorted(set(extra)):
-        if min((abs(s - h) for h in have), default=math.inf) < 3.0:
+        if min((abs(s - h) for h in have), default=math.inf) < gap:
             continue
+        have.append(s)
         if s < pre + lead_in_m:
             wl.append((s, Waypoint(0.0, 0.0, "lead_in", None), s))
         else:
             wl.append((s, Waypoint(0.0, 0.0, ROLE_STEER, depth_of(s)), s))
     wl.sort(key=lambda t: t[0])
-    return [w for _s, w, _st in wl], [st for _s, _w, st in wl]
+    # thin out: no two waypoints closer than the gap along the path (in wind the arc waypoints
+    # crowd upwind), except the ones that must stay (start, sensing nodes, fixed points)
+    kept: list[tuple[float, Waypoint, float | None]] = []
+    for s_i, w, st in wl:
+        must = st is None or w.role in ("start", "sense") or bool(w.sees)
+        if kept and not must and kept[-1][2] is not None and s_i - kept[-1][0] < gap:
+            continue
+        if kept and must and not (kept[-1][2] is None or kept[-1][1].role in ("start", "sense")
+                                  or kept[-1][1].sees) and s_i - kept[-1][0] < gap and len(kept) > 1:
+            kept.pop()  # a must-keep point displaces a movable one just before it
+        kept.append((s_i, w, st))
+    return [w for _s, w, _st in kept], [st for _s, _w, st in kept]

@@ -59,8 +59,12 @@ def test_windy_example_follows_its_ground_track_in_the_flight_model() -> None:
     t0 = next(e.t_s for e in log.events if e.kind == "reached" and e.seq == seq0)
     t1 = next(e.t_s for e in log.events if e.kind == "reached" and e.seq == seq1)
     win = [s for s in log.samples if t0 <= s.t_s <= t1]
-    d = distance_to_polyline(np.array([s.east_m for s in win]), np.array([s.north_m for s in win]),
-                             pm.dense_path_m(1.0))
+    # the autopilot reports the start reached a few metres early: measure from its line on
+    path = pm.dense_path_m(1.0)
+    u = path[1] - path[0]
+    u = u / np.hypot(*u)
+    win = [s for s in win if (s.east_m - path[0, 0]) * u[0] + (s.north_m - path[0, 1]) * u[1] >= 0.0]
+    d = distance_to_polyline(np.array([s.east_m for s in win]), np.array([s.north_m for s in win]), path)
     assert float(np.max(d)) < 0.1 * pm.turn_radius_m
     # the planned ground track is not the still-air one: the wind drifts it
     from lrta_mav.planner.tree import replay_moves
