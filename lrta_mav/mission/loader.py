@@ -27,8 +27,6 @@ from lrta_mav.mission.schema import (
     MAX_NAME_CHARS,
     RANGES,
     SCHEMA_VERSION,
-    WIND_FROM_RANGE_DEG,
-    WIND_SPEED_RANGE_M_S,
     Guidance,
     Home,
     Mission,
@@ -305,18 +303,16 @@ def _turn_radius(p: _Node, default: str | float) -> str | float:
     if isinstance(v, str) and v.lower() in ("guidance", "tight"):
         return v.lower()
     if isinstance(v, str) or isinstance(v, bool):
-        raise p.error("turn_radius", "must be guidance, tight or a radius in metres (1-100000)", v)
-    return p.num("turn_radius", minimum=1.0, maximum=100_000.0)
+        rng = RANGES["planner.turn_radius"]
+        raise p.error("turn_radius", f"must be guidance, tight or a radius in {rng.text()}", v)
+    return p.num("turn_radius")
 
 
 def _wind(root: _Node) -> MissionWind:
     w = root.child("wind", {"speed_m_s", "from_deg"}, required=False)
     if w is None:
         return MissionWind()
-    lo, hi = WIND_SPEED_RANGE_M_S
-    flo, fhi = WIND_FROM_RANGE_DEG
-    return MissionWind(speed_m_s=w.num("speed_m_s", minimum=lo, maximum=hi),
-                       from_deg=w.num("from_deg", 0.0, minimum=flo, maximum=fhi) % 360.0)
+    return MissionWind(speed_m_s=w.num("speed_m_s"), from_deg=w.num("from_deg", 0.0) % 360.0)
 
 
 def _waypoint_options(root: _Node) -> WaypointOptions:

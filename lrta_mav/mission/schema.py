@@ -77,6 +77,9 @@ RANGES: dict[str, FieldRange] = {
     "planner.step_rad": FieldRange(0.05, math.pi / 2, "rad"),
     "planner.time_limit_s": FieldRange(0.0, 3600.0, "s", low_open=True),
     "planner.lookback": FieldRange(0.0, 20.0, "moves (integer)"),
+    "planner.turn_radius": FieldRange(1.0, 100_000.0, "m (or guidance / tight)"),
+    "wind.speed_m_s": FieldRange(0.0, 40.0, "m/s"),
+    "wind.from_deg": FieldRange(-360.0, 360.0, "deg (the direction it blows FROM)"),
     "waypoints.acceptance_radius_m": FieldRange(1.0, 255.0, "m"),
     "waypoints.cross_track_tolerance_m": FieldRange(0.5, 1000.0, "m"),
     "waypoints.max_spacing_deg": FieldRange(1.0, 45.0, "deg"),
@@ -271,11 +274,6 @@ class MissionOptions:
     camera_trigger: bool = False
 
 
-#: Wind in a mission file: speed range [m/s] and direction range [deg] (docs/MISSIONS.md).
-WIND_SPEED_RANGE_M_S = (0.0, 40.0)
-WIND_FROM_RANGE_DEG = (-360.0, 360.0)
-
-
 @dataclass(frozen=True)
 class MissionWind:
     """The steady wind a mission is planned and flown in (mission file ``wind:``).
@@ -283,7 +281,7 @@ class MissionWind:
     Attributes
     ----------
     speed_m_s : float
-        Wind speed [m/s], 0-40.
+        Wind speed [m/s] (range: ``RANGES["wind.speed_m_s"]``).
     from_deg : float
         Direction the wind blows FROM, degrees clockwise from true North (meteorological; the
         convention of ArduPilot's SIM_WIND_DIR and WIND message), kept in [0, 360).
