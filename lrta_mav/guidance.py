@@ -57,6 +57,17 @@ def bank_limited_radius_m(speed_m_s: float, bank_limit_deg: float) -> float:
     return speed_m_s * speed_m_s / (GRAVITY_M_S2 * math.tan(math.radians(bank_limit_deg)))
 
 
+#: Model constant of ``r (r - R) = k L1^2`` for waypoints every 15 deg on an arc (ArduPlane 4.6 SITL
+#: calibration, least-squares k = 0.501; docs/FLIGHT_MODEL.md).
+K_TRACK_15DEG = 0.5
+
+
+def flown_radius_m(commanded_radius_m: float, l1_m: float, k: float = K_TRACK_15DEG) -> float:
+    """Radius ArduPlane flies round waypoints on a circle of ``commanded_radius_m``: ``r (r - R) = k L1^2`` [m]."""
+    r = commanded_radius_m
+    return r / 2.0 + math.sqrt(r * r / 4.0 + k * l1_m * l1_m)
+
+
 @dataclass(frozen=True)
 class Guidance:
     """The autopilot settings a mission is planned for and flown with (ArduPlane names).

@@ -1,8 +1,11 @@
 """The autopilot mission as plain values: one :class:`MissionItem` per MAVLink mission item.
 
 This is the data that crosses from the mission layer to the file formats and to the uploader.
-Coordinates are kept as float degrees here; the uploader converts them to ``degE7`` integers
-with ``round()`` (never truncation) when it builds ``MISSION_ITEM_INT``.
+Coordinates are kept as float degrees here; :mod:`lrta_mav.wire` converts them to ``degE7``
+integers with ``round()`` (never truncation) when it builds ``MISSION_ITEM_INT``.
+
+The ``MAV_CMD_*`` / ``MAV_FRAME_*`` names below are pymavlink's own definitions (MAVLink
+``common.xml``), re-exported for the modules that build missions; nothing is redefined here.
 """
 
 from __future__ import annotations
@@ -10,23 +13,30 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
+from pymavlink.dialects.v20 import ardupilotmega as _mavlink
+
 from lrta_mav.errors import InputError
 
-# MAV_CMD ids used by the project
-MAV_CMD_NAV_WAYPOINT = 16
-MAV_CMD_NAV_LOITER_UNLIM = 17
-MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
-MAV_CMD_NAV_TAKEOFF = 22
-MAV_CMD_DO_SET_CAM_TRIGG_DIST = 206
-MAV_CMD_DO_DIGICAM_CONTROL = 203
-MAV_CMD_IMAGE_START_CAPTURE = 2000
+# MAV_CMD ids used by the project (pymavlink's values)
+MAV_CMD_NAV_WAYPOINT: int = _mavlink.MAV_CMD_NAV_WAYPOINT
+MAV_CMD_NAV_LOITER_UNLIM: int = _mavlink.MAV_CMD_NAV_LOITER_UNLIM
+MAV_CMD_NAV_LOITER_TURNS: int = _mavlink.MAV_CMD_NAV_LOITER_TURNS
+MAV_CMD_NAV_LOITER_TIME: int = _mavlink.MAV_CMD_NAV_LOITER_TIME
+MAV_CMD_NAV_RETURN_TO_LAUNCH: int = _mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH
+MAV_CMD_NAV_LAND: int = _mavlink.MAV_CMD_NAV_LAND
+MAV_CMD_NAV_TAKEOFF: int = _mavlink.MAV_CMD_NAV_TAKEOFF
+MAV_CMD_DO_SET_CAM_TRIGG_DIST: int = _mavlink.MAV_CMD_DO_SET_CAM_TRIGG_DIST
+MAV_CMD_DO_DIGICAM_CONTROL: int = _mavlink.MAV_CMD_DO_DIGICAM_CONTROL
+MAV_CMD_IMAGE_START_CAPTURE: int = _mavlink.MAV_CMD_IMAGE_START_CAPTURE
 
 # MAV_FRAME ids
-MAV_FRAME_GLOBAL = 0
-MAV_FRAME_MISSION = 2
-MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
-MAV_FRAME_GLOBAL_RELATIVE_ALT_INT = 6
-MAV_FRAME_GLOBAL_TERRAIN_ALT = 10
+MAV_FRAME_GLOBAL: int = _mavlink.MAV_FRAME_GLOBAL
+MAV_FRAME_MISSION: int = _mavlink.MAV_FRAME_MISSION
+MAV_FRAME_GLOBAL_RELATIVE_ALT: int = _mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT
+MAV_FRAME_GLOBAL_INT: int = _mavlink.MAV_FRAME_GLOBAL_INT
+MAV_FRAME_GLOBAL_RELATIVE_ALT_INT: int = _mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
+MAV_FRAME_GLOBAL_TERRAIN_ALT: int = _mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT
+MAV_FRAME_GLOBAL_TERRAIN_ALT_INT: int = _mavlink.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT
 
 
 @dataclass(frozen=True)
@@ -77,11 +87,27 @@ def renumber(items: list[MissionItem] | tuple[MissionItem, ...]) -> tuple[Missio
     return tuple(it.with_seq(i) for i, it in enumerate(items))
 
 
+def command_name(command: int) -> str:
+    """``MAV_CMD`` name of a command id without the prefix (``NAV_WAYPOINT``), or ``command 31999``."""
+    entry = _mavlink.enums["MAV_CMD"].get(int(command))
+    if entry is None or entry.name.endswith("ENUM_END"):
+        return f"command {command}"
+    return entry.name.removeprefix("MAV_CMD_")
+
+
+def frame_name(frame: int) -> str:
+    """``MAV_FRAME`` name of a frame id without the prefix (``GLOBAL_RELATIVE_ALT``)."""
+    entry = _mavlink.enums["MAV_FRAME"].get(int(frame))
+    if entry is None or entry.name.endswith("ENUM_END"):
+        return f"frame {frame}"
+    return entry.name.removeprefix("MAV_FRAME_")
+
+
 #: Navigation commands that carry a position (waypoint, loiters, RTL, land, take-off).
-_POSITIONED_NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_LOITER_UNLIM, 18, 19, MAV_CMD_NAV_RETURN_TO_LAUNCH, 21,
-                   MAV_CMD_NAV_TAKEOFF)
+_POSITIONED_NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_LOITER_UNLIM, MAV_CMD_NAV_LOITER_TURNS, MAV_CMD_NAV_LOITER_TIME,
+                   MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_CMD_NAV_LAND, MAV_CMD_NAV_TAKEOFF)
 #: Frames whose altitude is above mean sea level (GLOBAL and GLOBAL_INT).
-_GLOBAL_FRAMES = (MAV_FRAME_GLOBAL, 5)
+_GLOBAL_FRAMES = (MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_INT)
 
 
 @dataclass(frozen=True)
@@ -91,6 +117,18 @@ class Home:
     lat_deg: float
     lon_deg: float
     alt_amsl_m: float
+
+
+def is_home_row(item: MissionItem) -> bool:
+    """True when ``item`` has the form of a home row: seq 0, ``NAV_WAYPOINT``, an absolute frame
+    (``GLOBAL`` / ``GLOBAL_INT``) and params 1-4 zero.
+
+    This is the QGC WPL convention for row 0 that QGroundControl, Mission Planner and ArduPilot's
+    own download follow (the one home of the rule: the mission-file reader, the uploader and the
+    flight model use it).
+    """
+    return (item.seq == 0 and item.command == MAV_CMD_NAV_WAYPOINT and item.frame in _GLOBAL_FRAMES
+            and item.param1 == 0 and item.param2 == 0 and item.param3 == 0 and item.param4 == 0)
 
 
 def mission_home(items: Sequence[MissionItem], source: str = "<mission>") -> Home:
@@ -105,8 +143,7 @@ def mission_home(items: Sequence[MissionItem], source: str = "<mission>") -> Hom
     InputError
         No item carries a position.
     """
-    if items and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
-            and items[0].frame in _GLOBAL_FRAMES and (items[0].lat_deg or items[0].lon_deg):
+    if items and is_home_row(items[0]) and (items[0].lat_deg or items[0].lon_deg):
         it = items[0]
         return Home(it.lat_deg, it.lon_deg, it.alt_m)
     for it in items:
@@ -116,9 +153,8 @@ def mission_home(items: Sequence[MissionItem], source: str = "<mission>") -> Hom
 
 
 def has_home_item(items: Sequence[MissionItem]) -> bool:
-    """True when seq 0 is ArduPilot's home item (so the mission starts at seq 1)."""
-    return bool(items) and items[0].seq == 0 and items[0].command == MAV_CMD_NAV_WAYPOINT \
-        and items[0].frame in _GLOBAL_FRAMES
+    """True when seq 0 is a home row (:func:`is_home_row`), so the mission proper starts at seq 1."""
+    return bool(items) and is_home_row(items[0])
 
 
 def items_digest(items: Sequence[MissionItem]) -> str:

@@ -24,11 +24,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--listen", required=True, metavar="URL",
                         help="udpin:HOST:PORT (GCS uses udpout:), tcpin:HOST:PORT (GCS uses tcp:), "
                              "udpout:HOST:PORT (GCS uses udpin:), fd:N, or a serial device")
-    parser.add_argument("--personality", choices=("ardupilot", "px4"), default="ardupilot")
+    parser.add_argument("--personality", choices=("ardupilot", "px4", "generic"), default="ardupilot",
+                        help="vehicle behaviour: ardupilot (home at seq 0, AP_Mission storage), px4, or generic "
+                             "(like MAVSDK's MissionRawServer); default ardupilot")
+    parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                        help="start with this parameter value (repeatable), e.g. NAVL1_PERIOD=15")
     parser.add_argument("--fault", action="append", default=[], metavar="SPEC", help=FAULT_HELP)
     parser.add_argument("--baud", type=int, default=57600, help="serial baud rate")
     parser.add_argument("--mission", action="append", default=[], metavar="FILE",
-                        help="FILE.waypoints: mission stored at start; FILE.yaml (with --fly): a mission file "
+                        help="a .waypoints/.plan (by content): mission stored at start; a mission YAML (with --fly): "
+                             "a mission file "
                              "whose vehicle/guidance settings (airspeed, bank limit, NAVL1_PERIOD, "
                              "NAVL1_DAMPING, WP_RADIUS) the flight model uses (nothing is stored: upload the "
                              "planned mission). May be given twice, once of each kind")
@@ -53,15 +58,14 @@ _FLY_ONLY = ("airspeed", "roll_limit", "navl1_period", "wp_radius", "record")
 
 
 def _missions(paths: list[str], fly: bool) -> tuple[str | None, str | None]:
-    """Split ``--mission`` values into (items to store, settings YAML); at most one of each."""
-    from pathlib import Path
-
+    """Split ``--mission`` values into (items to store, settings YAML) by content; at most one of each."""
     from lrta_mav.errors import InputError
+    from lrta_mav.formats.reader import sniff
 
     store: str | None = None
     settings: str | None = None
     for p in paths:
-        if Path(p).suffix.lower() in (".yaml", ".yml"):
+        if sniff(p) == "mission":
             if settings is not None:
                 raise InputError("give at most one mission YAML", field="--mission", value=p)
             if not fly:
@@ -73,6 +77,25 @@ def _missions(paths: list[str], fly: bool) -> tuple[str | None, str | None]:
                 raise InputError("give at most one mission to store", field="--mission", value=p)
             store = p
     return store, settings
+
+
+def _params(specs: list[str]) -> dict[str, float]:
+    import math
+
+    from lrta_mav.errors import InputError
+
+    out: dict[str, float] = {}
+    for spec in specs:
+        name, sep, val = spec.partition("=")
+        try:
+            v = float(val)
+        except ValueError:
+            v = float("nan")
+        if not sep or not name or len(name) > 16 or not math.isfinite(v):
+            raise InputError("expected NAME=VALUE (name up to 16 characters, a finite number)", field="--param",
+                             value=spec)
+        out[name] = v
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -105,13 +128,16 @@ def run(args: argparse.Namespace) -> int:
             raise _as_option(exc) from None
     mission: tuple[MissionItem, ...] = ()
     if store:
-        from lrta_mav.formats.wpl import read_wpl
+        from lrta_mav.autopilots import by_name
+        from lrta_mav.formats.reader import read_mission_file
 
-        mission = read_wpl(store)
+        mf = read_mission_file(store)
+        mission = mf.rows() if by_name(args.personality).home_at_seq0 else mf.items
+    params = _params(args.param)
     try:
         mock = MockAutopilot(args.listen, personality=args.personality, faults=faults,
                              system_id=args.sysid, component_id=args.compid, mission=mission,
-                             baud=args.baud)
+                             baud=args.baud, params=params)
     except (OSError, ValueError) as exc:
         raise InputError(f"cannot listen: {exc}", field="--listen", value=args.listen) from None
     if args.fly:

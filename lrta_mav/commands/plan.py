@@ -107,10 +107,10 @@ def output_files(pm: object, stem: str) -> dict[str, str | bytes]:
     """Every output of ``plan`` for a planned mission, built in memory: name -> content."""
     from lrta_mav.formats.geojson import geojson_text
     from lrta_mav.formats.kml import kml_text
-    from lrta_mav.formats.plan import format_plan
     from lrta_mav.formats.summary import summary_text
-    from lrta_mav.formats.wpl import format_wpl
+    from lrta_mav.formats.writer import mission_text
     from lrta_mav.mapplot import render_map_png
+    from lrta_mav.mission.files import mission_of_planned
     from lrta_mav.mission.outputs import plan_geometry, summary_dict
     from lrta_mav.mission.pipeline import PlannedMission
 
@@ -118,9 +118,9 @@ def output_files(pm: object, stem: str) -> dict[str, str | bytes]:
     m = pm.mission
     geom = plan_geometry(pm)
     return {
-        f"{stem}.waypoints": format_wpl(pm.items),
-        f"{stem}.plan": format_plan(pm.items, autopilot=m.mission.autopilot,
-                                    cruise_speed_m_s=m.vehicle.airspeed_m_s, home=pm.home),
+        # the home row / plannedHomePosition kept apart from the items for every autopilot (formats/writer.py)
+        f"{stem}.waypoints": mission_text(mission_of_planned(pm), "waypoints"),
+        f"{stem}.plan": mission_text(mission_of_planned(pm), "plan", cruise_speed_m_s=m.vehicle.airspeed_m_s),
         f"{stem}.geojson": geojson_text(geom),
         f"{stem}.kml": kml_text(geom),
         f"{stem}.summary.json": summary_text(summary_dict(pm)),

@@ -8,9 +8,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from pathlib import Path
 
-from lrta_mav.errors import InputError
 from lrta_mav.items import MissionItem
 from lrta_mav.mission.schema import Mission
 from lrta_mav.mission.turnradius import mission_guidance
@@ -65,26 +63,18 @@ def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None
     """
     p = str(path)
     base = base or SimConfig()
-    if not Path(p).is_file():
-        raise InputError("no such file", source=p)
-    suffix = Path(p).suffix.lower()
-    if suffix in (".yaml", ".yml"):
-        from lrta_mav.mission.pipeline import plan_mission_file
+    from lrta_mav.mission.files import load_any_mission
 
-        pm = plan_mission_file(p)
+    loaded = load_any_mission(p)  # the format is read from the content (lrta_mav/formats/reader.py)
+    if loaded.planned is not None:
+        pm = loaded.planned
         cfg = mission_config(pm.mission, base)
         if pm.turn.track_following:  # its approach was placed for a launch along the start heading
             from dataclasses import replace
 
             cfg = replace(cfg, start_heading_deg=pm.mission.start.heading_deg)
         return SimMission(tuple(pm.items), cfg, "mission")
-    from lrta_mav.formats.wpl import read_wpl
-
-    try:
-        items = read_wpl(p)
-    except InputError:
-        if suffix in (".waypoints", ".txt", ".wpl"):
-            raise
-        raise InputError("unknown mission type: expected a mission .yaml or a QGC .waypoints file",
-                         source=p, value=suffix) from None
-    return SimMission(items, base, "waypoints")
+    mf = loaded.mission
+    # the flight model takes the QGC WPL layout: a home row first when the file gives a home
+    items = mf.rows() if mf.home is not None else mf.items
+    return SimMission(tuple(items), base, "waypoints")

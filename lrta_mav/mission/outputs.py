@@ -26,10 +26,17 @@ def _r(v: float, nd: int = 3) -> float | None:
     return round(f, nd) if math.isfinite(f) else None
 
 
+def _wpl_rows(pm: PlannedMission) -> tuple[Any, ...]:
+    from lrta_mav.mission.files import mission_of_planned
+
+    return mission_of_planned(pm).rows()
+
+
 def summary_dict(pm: PlannedMission) -> dict[str, Any]:
     """The summary of a planned mission as a JSON-ready dict (docs/MISSIONS.md, "Summary file").
 
-    ``mission.items_digest`` is :func:`lrta_mav.items.items_digest` of ``pm.items``.
+    ``mission.items_digest`` is :func:`lrta_mav.items.items_digest` of the rows ``NAME.waypoints``
+    holds (``pm.items`` for ArduPilot; a home row + ``pm.items`` for PX4).
     """
     m = pm.mission
     frame = pm.frame
@@ -72,7 +79,9 @@ def summary_dict(pm: PlannedMission) -> dict[str, Any]:
     return {
         "format": SUMMARY_FORMAT, "version": SUMMARY_VERSION,
         "mission": {"name": m.name, "source": m.source, "description": m.description,
-                    "autopilot": m.mission.autopilot, "items_digest": items_digest(pm.items)},
+                    "autopilot": m.mission.autopilot,
+                    # the rows of NAME.waypoints (home row first for every autopilot, formats/writer.py)
+                    "items_digest": items_digest(_wpl_rows(pm))},
         "origin": {"lat_deg": frame.origin_lat_deg, "lon_deg": frame.origin_lon_deg,
                    "frame": "WGS-84 tangent plane at the start: x East, y North [m], heading "
                             "clockwise from North"},

@@ -18,10 +18,9 @@ import math
 from dataclasses import dataclass, replace
 
 from lrta_mav import guidance as gd
+from lrta_mav.guidance import K_TRACK_15DEG, flown_radius_m
 from lrta_mav.mission.schema import Guidance, Mission, PlannerOptions, Vehicle
 
-#: Model constant of r (r - R) = k L1^2, fitted k = 0.501 for 15 deg spacing.
-K_TRACK_15DEG = 0.5
 #: Relative radius error accepted: flown radius within 10 % of the commanded one.
 RADIUS_TOLERANCE = 0.10
 #: R >= GUIDANCE_FLOOR_FACTOR * L1 keeps r <= 1.1 R: k L1^2 = r (r - R) <= 1.1 R * 0.1 R gives 2.13.
@@ -50,12 +49,6 @@ def mission_guidance(mission: Mission, base: gd.Guidance | None = None) -> gd.Gu
 def l1_distance_m(guidance: Guidance, ground_speed_m_s: float) -> float:
     """ArduPlane's L1 distance for a mission file's guidance section [m] (:func:`lrta_mav.guidance.l1_distance_m`)."""
     return gd.l1_distance_m(guidance.navl1_period_s, guidance.navl1_damping, ground_speed_m_s)
-
-
-def flown_radius_m(commanded_radius_m: float, l1_m: float, k: float = K_TRACK_15DEG) -> float:
-    """Radius flown round waypoints on a circle of ``commanded_radius_m``: ``r (r - R) = k L1^2`` [m]."""
-    r = commanded_radius_m
-    return r / 2.0 + math.sqrt(r * r / 4.0 + k * l1_m * l1_m)
 
 
 @dataclass(frozen=True)

@@ -2,18 +2,28 @@
 
 :class:`MockAutopilot` listens on a real UDP or TCP socket, a serial device or a file descriptor
 (see :mod:`lrta_mav.mock.transport`), sends HEARTBEAT, and implements mission upload, download
-and clear with the behaviour of ArduPilot or PX4 (:data:`ARDUPILOT`, :data:`PX4`), plus the
-faults of :mod:`lrta_mav.mock.faults`.
+and clear, and the parameter protocol, with the behaviour of ArduPilot, PX4 or a generic vehicle
+(:data:`ARDUPILOT`, :data:`PX4`, :data:`GENERIC`), plus the faults of :mod:`lrta_mav.mock.faults`.
 
-ArduPilot personality (as recorded from ArduPlane 4.6, ``sitl_fixtures/protocol/``): requests
-items with ``MISSION_REQUEST`` (id 40); keeps home at seq 0 and returns the real home there on
-read-back with ``current`` cleared; returns RTL with frame 0; acks a wrong seq with
-``INVALID_SEQUENCE`` and carries on; re-requests every 1 s and aborts an upload 8 s after the
-last item with ``OPERATION_CANCELLED``; writes items in place as they arrive (so a failed upload
-leaves a mixed mission); rejects unknown frames (``UNSUPPORTED_FRAME``) and commands
-(``UNSUPPORTED``). PX4 personality: ``MISSION_REQUEST_INT``, no home item, drops messages whose
-``target_component`` is not its own, 190 or 0, re-requests every 0.25 s, gives up silently
-after 5 s, and commits a mission only when complete.
+Each personality is an autopilot profile of :mod:`lrta_mav.autopilots` (the same one the ground
+station uses) plus timings: what the vehicle reads back is the profile's storage model applied to
+what it received, so the mock and the uploader agree only where the real autopilots were modelled.
+
+ArduPilot personality (as recorded from ArduPlane 4.6, ``sitl_fixtures/protocol/``, and as
+ArduPilot's MissionItemProtocol does it): requests items with ``MISSION_REQUEST`` (id 40); keeps
+home at seq 0 and returns the real home there; reads back in AP_Mission's stored form (frame 0 and
+no position for commands without one, integer parameters, centimetre altitudes); acks a wrong seq
+with ``INVALID_SEQUENCE`` and carries on; re-requests every 1 s and aborts an upload 8 s after the
+last item with ``OPERATION_CANCELLED``; a new ``MISSION_COUNT`` from the same ground station
+restarts an upload, ``MISSION_REQUEST_LIST`` during one is ``DENIED``; writes items in place as they
+arrive (so a failed upload leaves a mixed mission); rejects unknown commands (``UNSUPPORTED``) and
+frames it cannot store for a command with a position (``UNSUPPORTED_FRAME``). PX4 personality:
+``MISSION_REQUEST_INT``, no home item, drops messages whose ``target_component`` is not its own,
+190 or 0, re-requests every 0.25 s, gives up silently after 5 s, honours a ground station's
+cancel, and commits a mission only when complete. Generic personality (modelled on MAVSDK's
+``MissionRawServer``): no home item, stores exactly what it receives, requests each item 5 times
+0.5 s apart and then gives up silently keeping the items received so far, ignores a new
+``MISSION_COUNT`` while receiving.
 
 Extension point (for a flight model, e.g. ``lrta_mav/mock/flight.py``)
 --------------------------------------------------------------------
@@ -50,67 +60,93 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
-from lrta_mav.items import MAV_CMD_NAV_RETURN_TO_LAUNCH, MissionItem
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+from lrta_mav.autopilots import ARDUPILOT as AP_PROFILE
+from lrta_mav.autopilots import ARDUPILOT_FRAMES, ARDUPILOT_LOCATION_COMMANDS, Profile
+from lrta_mav.autopilots import GENERIC as GENERIC_PROFILE
+from lrta_mav.autopilots import PX4 as PX4_PROFILE
+from lrta_mav.items import MissionItem
 from lrta_mav.mock.faults import Faults, LinkFaults
 from lrta_mav.mock.transport import Transport, open_transport
+from lrta_mav.wire import decode_item, wire_of
 
-MAV_TYPE_FIXED_WING = 1
-MAV_AUTOPILOT_ARDUPILOTMEGA = 3
-MAV_AUTOPILOT_PX4 = 12
-MAV_COMP_ID_MISSIONPLANNER = 190
-MAV_STATE_STANDBY = 3
+ACCEPTED = mavlink.MAV_MISSION_ACCEPTED
+ERROR = mavlink.MAV_MISSION_ERROR
+UNSUPPORTED_FRAME = mavlink.MAV_MISSION_UNSUPPORTED_FRAME
+UNSUPPORTED = mavlink.MAV_MISSION_UNSUPPORTED
+NO_SPACE = mavlink.MAV_MISSION_NO_SPACE
+INVALID_SEQUENCE = mavlink.MAV_MISSION_INVALID_SEQUENCE
+DENIED = mavlink.MAV_MISSION_DENIED
+OPERATION_CANCELLED = mavlink.MAV_MISSION_OPERATION_CANCELLED
 
-ACCEPTED, ERROR, UNSUPPORTED_FRAME, UNSUPPORTED, NO_SPACE = 0, 1, 2, 3, 4
-INVALID_SEQUENCE, OPERATION_CANCELLED = 13, 15
-
-#: Frames ArduPilot accepts for mission items.
-ARDUPILOT_FRAMES = frozenset({0, 2, 3, 5, 6, 10, 11})
+#: Frames PX4 accepts (global, relative, their _INT twins, and MAV_FRAME_MISSION).
+PX4_FRAMES = frozenset({mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT, mavlink.MAV_FRAME_GLOBAL_INT,
+                        mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, mavlink.MAV_FRAME_MISSION})
 
 
 @dataclass(frozen=True)
 class Personality:
-    """How the mock behaves; see the module docstring.
+    """How the mock behaves: an autopilot profile (:mod:`lrta_mav.autopilots`) plus its timings.
 
     Attributes
     ----------
-    name : str
-        ``"ardupilot"`` or ``"px4"``.
-    autopilot : int
-        ``HEARTBEAT.autopilot`` (3 ArduPilot, 12 PX4).
-    request_msg : str
-        ``"MISSION_REQUEST"`` or ``"MISSION_REQUEST_INT"``.
-    home_at_zero : bool
-        Item 0 is home; read back as the real home with ``current`` 0.
-    rtl_frame_zero : bool
-        RTL items are read back with frame 0.
-    strict_component : bool
-        Drop messages whose ``target_component`` is not ours, 190 or 0.
-    write_in_place : bool
-        Store items as they arrive (True) or only when the upload completes (False).
-    ack_invalid_sequence : bool
-        Answer an item with the wrong seq with ``MISSION_ACK(INVALID_SEQUENCE)`` (else ignore it).
-    cancel_ack_on_timeout : bool
-        Send ``MISSION_ACK(OPERATION_CANCELLED)`` when the upload times out.
+    profile : Profile
+        What the vehicle stores and reads back, home at seq 0 or not, request message, writes in
+        place or commits complete missions, restarts an upload on a new MISSION_COUNT.
     rerequest_s : float
         Re-request an item after this long without it [s].
     upload_timeout_s : float
         Abort an upload this long after the last item [s].
+    max_requests : int or None
+        Give up an item after this many requests (MAVSDK: 5), silently; None = only the timeout.
+    strict_component : bool
+        Drop messages whose ``target_component`` is not ours, 190 or 0.
+    ack_invalid_sequence : bool
+        Answer an item with the wrong seq with ``MISSION_ACK(INVALID_SEQUENCE)`` (else ignore it).
+    cancel_ack_on_timeout : bool
+        Send ``MISSION_ACK(OPERATION_CANCELLED)`` when the upload times out.
+    honours_gcs_cancel : bool
+        A ``MISSION_ACK(OPERATION_CANCELLED)`` from the ground station ends an open upload.
+    busy_download_denied : bool
+        ``MISSION_REQUEST_LIST`` / ``MISSION_REQUEST`` during an upload get ``DENIED`` (ArduPilot).
     heartbeat_s : float
         HEARTBEAT period [s].
+    mav_type : int
+        ``HEARTBEAT.type`` (fixed wing).
     """
 
-    name: str
-    autopilot: int
-    request_msg: str
-    home_at_zero: bool
-    rtl_frame_zero: bool
-    strict_component: bool
-    write_in_place: bool
-    ack_invalid_sequence: bool
-    cancel_ack_on_timeout: bool
+    profile: Profile
     rerequest_s: float
     upload_timeout_s: float
+    max_requests: int | None
+    strict_component: bool
+    ack_invalid_sequence: bool
+    cancel_ack_on_timeout: bool
+    honours_gcs_cancel: bool
+    busy_download_denied: bool
     heartbeat_s: float = 1.0
+    mav_type: int = mavlink.MAV_TYPE_FIXED_WING
+
+    @property
+    def name(self) -> str:
+        return self.profile.name
+
+    @property
+    def autopilot(self) -> int:
+        return self.profile.mav_autopilot
+
+    @property
+    def request_msg(self) -> str:
+        return self.profile.request_message
+
+    @property
+    def home_at_zero(self) -> bool:
+        return self.profile.home_at_seq0
+
+    @property
+    def write_in_place(self) -> bool:
+        return self.profile.writes_in_place
 
     def scaled(self, factor: float) -> Personality:
         """The same behaviour with every time multiplied by ``factor`` (for fast tests)."""
@@ -119,17 +155,19 @@ class Personality:
                        heartbeat_s=self.heartbeat_s * factor)
 
 
-ARDUPILOT = Personality("ardupilot", MAV_AUTOPILOT_ARDUPILOTMEGA, "MISSION_REQUEST", True, True,
-                        False, True, True, True, rerequest_s=1.02, upload_timeout_s=8.0)
-PX4 = Personality("px4", MAV_AUTOPILOT_PX4, "MISSION_REQUEST_INT", False, False, True, False,
-                  False, False, rerequest_s=0.25, upload_timeout_s=5.0)
-PERSONALITIES = {"ardupilot": ARDUPILOT, "px4": PX4}
-
-
-def _dialect() -> Any:
-    from pymavlink.dialects.v20 import ardupilotmega
-
-    return ardupilotmega
+#: ArduPlane 4.6 as recorded (sitl_fixtures/protocol/) and as AP_Mission / MissionItemProtocol do it.
+ARDUPILOT = Personality(AP_PROFILE, rerequest_s=1.02, upload_timeout_s=8.0, max_requests=None, strict_component=False,
+                        ack_invalid_sequence=True, cancel_ack_on_timeout=True, honours_gcs_cancel=False,
+                        busy_download_denied=True)
+#: PX4 (mavlink_mission.cpp): 250 ms re-request, silent give-up after 5 s, complete missions only.
+PX4 = Personality(PX4_PROFILE, rerequest_s=0.25, upload_timeout_s=5.0, max_requests=None, strict_component=True,
+                  ack_invalid_sequence=False, cancel_ack_on_timeout=False, honours_gcs_cancel=True,
+                  busy_download_denied=False)
+#: A generic vehicle modelled on MAVSDK's MissionRawServer: 0.5 s x 5 requests, then gives up silently.
+GENERIC = Personality(GENERIC_PROFILE, rerequest_s=0.5, upload_timeout_s=1e9, max_requests=5, strict_component=False,
+                      ack_invalid_sequence=False, cancel_ack_on_timeout=False, honours_gcs_cancel=True,
+                      busy_download_denied=False)
+PERSONALITIES = {"ardupilot": ARDUPILOT, "px4": PX4, "generic": GENERIC}
 
 
 @dataclass
@@ -143,6 +181,7 @@ class _Upload:
     staged: list[MissionItem]
     fault: bool
     stalled: bool = False  # a "no response" fault: no re-requests
+    requests: int = 0  # requests for next_seq so far
 
 
 class MockAutopilot:
@@ -154,7 +193,7 @@ class MockAutopilot:
         Transport URL (``udpin:127.0.0.1:0``, ``tcpin:127.0.0.1:5760``, ``udpout:HOST:PORT``,
         ``fd:N``, a serial device).
     personality : str or Personality
-        ``"ardupilot"`` (default) or ``"px4"``.
+        ``"ardupilot"`` (default), ``"px4"`` or ``"generic"``.
     faults : Faults, optional
         What to break.
     system_id, component_id : int
@@ -169,13 +208,15 @@ class MockAutopilot:
         Serial baud rate [bit/s].
     clock : callable
         Monotonic clock [s].
+    params : dict, optional
+        Parameter values to start with (over the profile's firmware defaults).
     """
 
     def __init__(self, listen: str, *, personality: str | Personality = "ardupilot",
                  faults: Faults | None = None, system_id: int = 1, component_id: int = 1,
                  home: tuple[float, float, float] = (-35.3632610, 149.1652299, 584.09),
                  mission: Sequence[MissionItem] = (), time_scale: float = 1.0, baud: int = 57600,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+                 clock: Callable[[], float] = time.monotonic, params: dict[str, float] | None = None) -> None:
         p = PERSONALITIES[personality] if isinstance(personality, str) else personality
         self.personality = p.scaled(time_scale) if time_scale != 1.0 else p
         self.faults = faults or Faults()
@@ -185,14 +226,18 @@ class MockAutopilot:
         self.clock = clock
         self.transport: Transport = open_transport(listen, baud)
         self.address = self.transport.address
-        m = _dialect()
-        self.mav = m.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
+        self.mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
         self.mav.robust_parsing = True
-        self._parser = m.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
-        self._parser.robust_parsing = True
-        self._known_cmds = frozenset(m.enums["MAV_CMD"].keys())
+        self._parser = self._new_parser()
+        self._known_cmds = frozenset(mavlink.enums["MAV_CMD"].keys())
         self.heartbeat_fields: dict[str, int] = {"base_mode": 0, "custom_mode": 0,
-                                                 "system_status": MAV_STATE_STANDBY}
+                                                 "system_status": mavlink.MAV_STATE_STANDBY}
+        #: The vehicle's parameters (name -> value), served with the MAVLink parameter protocol.
+        self.params: dict[str, float] = dict(self.personality.profile.default_params)
+        if params:
+            self.params.update(params)
+        #: PARAM_SET requests received, as (name, value) -- for tests.
+        self.param_sets: list[tuple[str, float]] = []
         self._lock = threading.RLock()
         self._mission: list[MissionItem] = list(mission)
         self._rng_up = random.Random(self.faults.seed * 2 + 1)
@@ -281,19 +326,36 @@ class MockAutopilot:
     def __exit__(self, *exc: object) -> None:
         self.stop()
 
+    def _new_parser(self) -> Any:
+        parser = mavlink.MAVLink(None, srcSystem=self.system_id, srcComponent=self.component_id)
+        parser.robust_parsing = True
+        return parser
+
     def serve_forever(self) -> None:
-        """Run the protocol loop until :meth:`stop` (blocking)."""
+        """Run the protocol loop until :meth:`stop` (blocking).
+
+        Every chunk available is read at once; a UDP datagram is parsed on its own (a fresh
+        parser), so a corrupted datagram from one sender never delays another sender's messages.
+        """
+        datagrams = self.transport.datagrams
         while not self._stop.is_set():
             now = self.clock()
             wait = min(0.02, max(self._next_timer() - now, 0.0))
-            data = self.transport.read(wait)
-            now = self.clock()
-            if data:
-                for msg in self._parser.parse_buffer(data) or []:
+            chunks = self.transport.read_chunks(wait)
+            for _peer, data in chunks:
+                parser = self._new_parser() if datagrams else self._parser
+                try:
+                    msgs = parser.parse_buffer(data) or []
+                except Exception:  # noqa: BLE001 - a malformed frame must never stop the vehicle
+                    msgs = []
+                    if not datagrams:
+                        self._parser = self._new_parser()
+                for msg in msgs:
                     if msg.get_type() == "BAD_DATA":
                         continue
                     with self._lock:
                         self._through_faults("in", msg, self.faults.uplink, self._rng_up)
+            now = self.clock()
             self._run_due(now)
             self._timers(now)
 
@@ -365,12 +427,15 @@ class MockAutopilot:
             p = self.personality
             if up is not None and not self._silent:
                 if now - up.last_item >= p.upload_timeout_s:
-                    self._upload = None
+                    self._end_upload(up, "timeout")
                     if p.cancel_ack_on_timeout:
                         self._ack(up.gcs, OPERATION_CANCELLED)
                     self._statustext("Mission upload timeout", 4)
                 elif not up.stalled and now - up.last_request >= p.rerequest_s:
-                    self._request(up, up.next_seq, now)
+                    if p.max_requests is not None and up.requests >= p.max_requests:
+                        self._end_upload(up, "timeout")  # MAVSDK: gives up silently
+                    else:
+                        self._request(up, up.next_seq, now)
             ticks = list(self._ticks)
         for t in ticks:
             if now >= t[1]:
@@ -384,7 +449,7 @@ class MockAutopilot:
     def _heartbeat(self) -> None:
         self._last_hb = self.clock()
         f = self.heartbeat_fields
-        self.send(self.mav.heartbeat_encode(MAV_TYPE_FIXED_WING, self.personality.autopilot,
+        self.send(self.mav.heartbeat_encode(self.personality.mav_type, self.personality.autopilot,
                                             f["base_mode"], f["custom_mode"], f["system_status"]))
 
     def _ack(self, gcs: tuple[int, int], code: int) -> None:
@@ -396,16 +461,17 @@ class MockAutopilot:
 
     def _request(self, up: _Upload, seq: int, now: float) -> None:
         up.last_request = now
+        up.requests = up.requests + 1 if seq == up.next_seq else 1
         if self.personality.request_msg == "MISSION_REQUEST":
             self.send(self.mav.mission_request_encode(up.gcs[0], up.gcs[1], seq, mission_type=0))
         else:
             self.send(self.mav.mission_request_int_encode(up.gcs[0], up.gcs[1], seq, mission_type=0))
 
     def _send_item(self, gcs: tuple[int, int], it: MissionItem) -> None:
+        f = wire_of(it).fields()
         self.send(self.mav.mission_item_int_encode(
-            gcs[0], gcs[1], it.seq, it.frame, it.command, it.current, it.autocontinue,
-            it.param1, it.param2, it.param3, it.param4, int(round(it.lat_deg * 1e7)),
-            int(round(it.lon_deg * 1e7)), it.alt_m, mission_type=0))
+            gcs[0], gcs[1], f["seq"], f["frame"], f["command"], f["current"], f["autocontinue"],
+            f["param1"], f["param2"], f["param3"], f["param4"], f["x"], f["y"], f["z"], mission_type=0))
 
     # ------------------------------------------------------------------ protocol
     def _fault_on(self, counter: int) -> bool:
@@ -419,7 +485,7 @@ class MockAutopilot:
             return False
         tcomp = getattr(msg, "target_component", 0)
         if self.personality.strict_component:
-            return tcomp in (0, self.component_id, MAV_COMP_ID_MISSIONPLANNER)
+            return tcomp in (0, self.component_id, mavlink.MAV_COMP_ID_MISSIONPLANNER)
         return True
 
     def _handle(self, msg: Any) -> None:
@@ -453,12 +519,66 @@ class MockAutopilot:
             self._on_request(gcs, int(msg.seq), now)
         elif name == "MISSION_ACK":
             self._dl_active_until = -1.0
+            up = self._upload
+            if (up is not None and up.gcs == gcs and int(msg.type) == OPERATION_CANCELLED
+                    and self.personality.honours_gcs_cancel):
+                self._end_upload(up, "cancelled")
         elif name == "MISSION_CLEAR_ALL":
+            if self._upload is not None and self.personality.busy_download_denied:
+                self._ack(gcs, ERROR)  # ArduPilot: no clearing while receiving
+                return
             self._upload = None
             self._mission = []
             self._ack(gcs, ACCEPTED)
+        elif name == "PARAM_REQUEST_READ":
+            self._on_param_read(gcs, msg)
+        elif name == "PARAM_REQUEST_LIST":
+            for i, key in enumerate(sorted(self.params)):
+                self._param_value(key, i)
+        elif name == "PARAM_SET":
+            self._on_param_set(gcs, msg)
         else:
             self._call_handlers(msg)
+
+    # ------------------------------------------------------------------ parameter protocol
+    def _param_name(self, raw: Any) -> str:
+        text = raw if isinstance(raw, str) else bytes(raw).decode(errors="replace")
+        return text.rstrip("\x00")
+
+    def _param_value(self, name: str, index: int | None = None) -> None:
+        keys = sorted(self.params)
+        idx = keys.index(name) if index is None else index
+        self.send(self.mav.param_value_encode(name.encode()[:16], float(self.params[name]),
+                                              mavlink.MAV_PARAM_TYPE_REAL32, len(keys), idx))
+
+    def _on_param_read(self, gcs: tuple[int, int], msg: Any) -> None:
+        keys = sorted(self.params)
+        idx = int(msg.param_index)
+        if idx >= 0:
+            if idx < len(keys):
+                self._param_value(keys[idx], idx)
+            return
+        name = self._param_name(msg.param_id)
+        if name in self.params:
+            self._param_value(name)
+
+    def _on_param_set(self, gcs: tuple[int, int], msg: Any) -> None:
+        name = self._param_name(msg.param_id)
+        if name not in self.params:
+            return  # ArduPilot ignores unknown parameters (no PARAM_VALUE)
+        value = float(msg.param_value)
+        self.params[name] = value
+        self.param_sets.append((name, value))
+        self._param_value(name)
+
+    def _end_upload(self, up: _Upload, why: str) -> None:
+        """An upload stops before it is complete (timeout, cancel): keep what the profile keeps."""
+        self._upload = None
+        if not self.personality.write_in_place:
+            return  # commits complete missions only: the old one stays
+        if self.personality.max_requests is not None:
+            # MAVSDK's server: the items received so far become the mission
+            self._mission = self._mission[: up.next_seq]
 
     def _call_handlers(self, msg: Any) -> None:
         for h in list(self._handlers):
@@ -490,6 +610,13 @@ class MockAutopilot:
             return
         self._count_ignored_at = None
         self._last_complete = None
+        busy = self._upload
+        if busy is not None and not self.personality.profile.restarts_on_count and busy.gcs == gcs \
+                and self.personality.max_requests is not None:
+            return  # MAVSDK's server: busy receiving, a new count is ignored
+        if busy is not None and busy.gcs != gcs:
+            self._ack(gcs, DENIED)  # someone else is uploading
+            return
         if fault and f.nack is not None and f.nack_at == "count":
             self._ack(gcs, f.nack)
             return
@@ -560,22 +687,11 @@ class MockAutopilot:
             if p.ack_invalid_sequence:
                 self._ack(gcs, INVALID_SEQUENCE)
             return
-        if msg.get_type() == "MISSION_ITEM_INT":
-            lat, lon = msg.x / 1e7, msg.y / 1e7
-        else:
-            lat, lon = float(msg.x), float(msg.y)
-        item = MissionItem(seq=seq, command=int(msg.command), frame=int(msg.frame),
-                           param1=float(msg.param1), param2=float(msg.param2),
-                           param3=float(msg.param3), param4=float(msg.param4), lat_deg=lat,
-                           lon_deg=lon, alt_m=float(msg.z), current=int(msg.current),
-                           autocontinue=int(msg.autocontinue))
-        if item.frame not in ARDUPILOT_FRAMES:
-            self._upload = None
-            self._ack(gcs, UNSUPPORTED_FRAME)
-            return
-        if item.command not in self._known_cmds:
-            self._upload = None
-            self._ack(gcs, UNSUPPORTED)
+        item = decode_item(msg).item()
+        refused = self._refuse(item)
+        if refused is not None:
+            self._end_upload(up, "refused")
+            self._ack(gcs, refused)
             return
         target = self._mission if p.write_in_place else up.staged
         if seq < len(target):
@@ -604,30 +720,45 @@ class MockAutopilot:
         self._ack(gcs, ACCEPTED)
         self._statustext("Flight plan received")
 
+    def _refuse(self, item: MissionItem) -> int | None:
+        """The MAV_MISSION_RESULT this vehicle refuses ``item`` with, or None."""
+        name = self.personality.name
+        if item.command not in self._known_cmds:
+            return UNSUPPORTED
+        if name == "ardupilot" and item.command in ARDUPILOT_LOCATION_COMMANDS and item.frame not in ARDUPILOT_FRAMES:
+            return UNSUPPORTED_FRAME
+        if name == "px4" and item.frame not in PX4_FRAMES:
+            return UNSUPPORTED_FRAME
+        return None
+
+    def _download_window_s(self) -> float:
+        return 8.0 * self.personality.rerequest_s
+
     def _on_request_list(self, gcs: tuple[int, int], now: float) -> None:
+        if self._upload is not None and self.personality.busy_download_denied:
+            self._ack(gcs, DENIED)  # ArduPilot: someone is uploading
+            return
         if now > self._dl_active_until:
             self._read_transfers += 1
             self._dl_fault = self._fault_on(self._read_transfers)
-        self._dl_active_until = now + self.personality.upload_timeout_s
+        self._dl_active_until = now + self._download_window_s()
         if self._dl_fault and self.faults.mode == "read_request_list_no_response":
             return
         self.send(self.mav.mission_count_encode(gcs[0], gcs[1], len(self._mission), mission_type=0))
 
     def _readback(self, seq: int, src: Sequence[MissionItem] | None = None) -> MissionItem:
+        """Item ``seq`` as this vehicle returns it: through its profile's storage model."""
         it = (self._mission if src is None else src)[seq]
-        p = self.personality
-        if p.home_at_zero and seq == 0:
-            lat, lon, alt = self.home
-            return replace(it, lat_deg=lat, lon_deg=lon, alt_m=alt, current=0)
-        if p.rtl_frame_zero and it.command == MAV_CMD_NAV_RETURN_TO_LAUNCH:
-            it = replace(it, frame=0)
-        return replace(it, current=0) if p.home_at_zero else it
+        return self.personality.profile.readback([it.with_seq(seq)], home=self.home,
+                                                 mav_type=self.personality.mav_type)[0]
 
     def _on_request(self, gcs: tuple[int, int], seq: int, now: float) -> None:
         if self._upload is not None:
+            if self.personality.busy_download_denied:
+                self._ack(gcs, DENIED)
             return
         mode = self.faults.mode if self._dl_fault and now <= self._dl_active_until else None
-        self._dl_active_until = max(self._dl_active_until, now + self.personality.upload_timeout_s)
+        self._dl_active_until = max(self._dl_active_until, now + self._download_window_s())
         if seq >= len(self._mission):
             self._ack(gcs, INVALID_SEQUENCE)
             return

@@ -261,7 +261,6 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
     """
     import math
     from dataclasses import replace
-    from pathlib import Path
 
     from lrta_mav.errors import InputError
     from lrta_mav.mission.flightmodel import mission_config
@@ -269,9 +268,10 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
     cfg = base or SimConfig()
     if mission_path is not None:
         p = str(mission_path)
-        if Path(p).suffix.lower() not in (".yaml", ".yml"):
-            raise InputError("flight settings come from a mission YAML (vehicle:, guidance:)", source=p,
-                             value=Path(p).suffix)
+        from lrta_mav.formats.reader import sniff
+
+        if sniff(p) != "mission":
+            raise InputError("flight settings come from a mission YAML (vehicle:, guidance:)", source=p)
         from lrta_mav.mission import load_mission
 
         cfg = mission_config(load_mission(p), cfg)

@@ -137,7 +137,7 @@ class Recording:
         for ev in self.events:
             if ev.from_gcs and ev.msg.get_type() == "MISSION_ITEM_INT":
                 by_seq[int(ev.msg.seq)] = ev.msg
-        from lrta_mav.uplink.convert import item_from_msg
+        from lrta_mav.wire import item_from_msg
 
         return tuple(item_from_msg(by_seq[s]) for s in sorted(by_seq))
 
@@ -147,7 +147,7 @@ class Recording:
         for ev in self.events:
             if not ev.from_gcs and ev.msg.get_type() == "MISSION_ITEM_INT":
                 by_seq[int(ev.msg.seq)] = ev.msg
-        from lrta_mav.uplink.convert import item_from_msg
+        from lrta_mav.wire import item_from_msg
 
         return tuple(item_from_msg(by_seq[s]) for s in sorted(by_seq))
 

@@ -3,7 +3,8 @@
 URLs (the vehicle's point of view):
 
 ``udpin:HOST:PORT``
-    Listen on UDP; answer the last ground station heard from (like ArduPilot's ``--out`` reversed).
+    Listen on UDP; answer every ground station heard from in the last :data:`PEER_TTL_S` seconds
+    (so a flood from one sender never makes the vehicle deaf to another).
 ``udpout:HOST:PORT``
     Send to a ground station listening on UDP (``lrta-mav upload --connect udpin:...``).
 ``tcpin:HOST:PORT`` or ``tcp:HOST:PORT``
@@ -15,6 +16,11 @@ anything else
     A serial device path, opened with pyserial at ``baud``.
 
 PORT 0 binds an ephemeral port; :attr:`Transport.address` tells which.
+
+:meth:`Transport.read_chunks` returns every chunk available, each with the peer it came from, so
+that the vehicle parses each UDP datagram on its own (a corrupted datagram can never swallow the
+next sender's messages) and reads a whole backlog at once (a flood cannot queue up seconds of work
+in front of a legitimate ground station).
 """
 
 from __future__ import annotations
@@ -25,15 +31,27 @@ import socket
 import time
 from typing import Any
 
+#: A UDP ground station counts as present this long after its last datagram [s].
+PEER_TTL_S = 10.0
+#: Most datagrams read in one call.
+MAX_BATCH = 4096
+
 
 class Transport:
     """Abstract byte pipe with a bounded-time read."""
 
     address: tuple[str, int] | None = None
+    #: True when each chunk is a whole datagram (parse each on its own).
+    datagrams = False
 
     def read(self, timeout: float) -> bytes:
         """Bytes available within ``timeout`` [s] (``b""`` if none)."""
         raise NotImplementedError
+
+    def read_chunks(self, timeout: float) -> list[tuple[Any, bytes]]:
+        """Every chunk available within ``timeout`` [s], as ``(peer, data)`` pairs."""
+        data = self.read(timeout)
+        return [(None, data)] if data else []
 
     def write(self, data: bytes) -> None:
         """Send ``data`` (dropped silently if there is no peer yet)."""
@@ -51,39 +69,65 @@ def _hostport(rest: str) -> tuple[str, int]:
 
 
 class UdpTransport(Transport):
-    """UDP socket; ``listen`` binds and replies to the last sender, otherwise sends to ``dest``."""
+    """UDP socket; ``listen`` binds and replies to every recent sender, otherwise sends to ``dest``."""
+
+    datagrams = True
 
     def __init__(self, host: str, port: int, listen: bool) -> None:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.peer: tuple[str, int] | None = None
+        self.peers: dict[tuple[str, int], float] = {}
+        self._fixed: tuple[str, int] | None = None
         if listen:
             self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
             self.sock.bind((host, port))
         else:
             self.sock.bind(("127.0.0.1" if host in ("127.0.0.1", "localhost") else "", 0))
-            self.peer = (host, port)
+            self._fixed = (host, port)
+        self.sock.setblocking(False)
         self.address = self.sock.getsockname()[:2]
         self.listen = listen
 
-    def read(self, timeout: float) -> bytes:
+    @property
+    def peer(self) -> tuple[str, int] | None:
+        """The fixed destination (``udpout``), or the most recent sender (``udpin``)."""
+        if self._fixed is not None:
+            return self._fixed
+        return max(self.peers, key=lambda a: self.peers[a]) if self.peers else None
+
+    def read_chunks(self, timeout: float) -> list[tuple[Any, bytes]]:
         r, _, _ = select.select([self.sock], [], [], max(timeout, 0.0))
         if not r:
-            return b""
-        try:
-            data, addr = self.sock.recvfrom(65536)
-        except OSError:
-            return b""
-        if self.listen:
-            self.peer = addr
-        return data
+            return []
+        out: list[tuple[Any, bytes]] = []
+        now = time.monotonic()
+        while len(out) < MAX_BATCH:
+            try:
+                data, addr = self.sock.recvfrom(65536)
+            except (BlockingIOError, InterruptedError):
+                break
+            except OSError:
+                break
+            if self.listen:
+                self.peers[addr] = now
+            out.append((addr, data))
+        return out
+
+    def read(self, timeout: float) -> bytes:
+        return b"".join(d for _a, d in self.read_chunks(timeout))
 
     def write(self, data: bytes) -> None:
-        if self.peer is None:
-            return
-        try:
-            self.sock.sendto(data, self.peer)
-        except OSError:
-            pass  # peer gone (ICMP unreachable): a radio link would lose it too
+        if self._fixed is not None:
+            dests = [self._fixed]
+        else:
+            now = time.monotonic()
+            for a in [a for a, t in self.peers.items() if now - t > PEER_TTL_S]:
+                del self.peers[a]
+            dests = list(self.peers)
+        for d in dests:
+            try:
+                self.sock.sendto(data, d)
+            except OSError:
+                pass  # peer gone (ICMP unreachable): a radio link would lose it too
 
     def close(self) -> None:
         self.sock.close()

@@ -237,15 +237,15 @@ def _summary_waypoints(wps: Any, raw: dict[str, Any], line: np.ndarray, cum: np.
 
 
 def _from_waypoints(path: str) -> ReplayPlan:
-    from lrta_mav.formats.wpl import read_wpl
-    from lrta_mav.items import has_home_item, mission_home
+    from lrta_mav.formats.reader import read_mission_file
+    from lrta_mav.items import mission_home
 
-    items = read_wpl(path)
-    home = mission_home(items, path)
+    mf = read_mission_file(path)  # .waypoints or .plan, by content; home split off
+    home = mission_home(mf.rows() if mf.home is not None else mf.items, path)
     frame = LocalFrame(home.lat_deg, home.lon_deg)
-    start = 1 if has_home_item(items) else 0
+    offset = 1 if mf.home is not None else 0  # seqs as the vehicle numbers them (home row at 0)
     wps: list[PlanWaypoint] = []
-    for it in items[start:]:
+    for it in (i.with_seq(i.seq + offset) for i in mf.items):
         if it.command == MAV_CMD_NAV_WAYPOINT and (it.lat_deg or it.lon_deg):
             e, n = frame.to_local(it.lat_deg, it.lon_deg)
             wps.append(PlanWaypoint(it.seq, "waypoint", float(e), float(n)))
@@ -261,29 +261,19 @@ def _from_waypoints(path: str) -> ReplayPlan:
 
 
 def load_plan(path: str | os.PathLike[str]) -> ReplayPlan:
-    """Load a plan by its file type (``.yaml``/``.yml``, ``.json``, ``.waypoints``/``.txt``).
+    """Load a plan by its content: a mission YAML, a plan summary JSON, a ``.waypoints`` or ``.plan``.
 
     Raises
     ------
     InputError
         Unknown file type, or a bad file (the loaders name the field).
     """
-    p = str(path)
-    if not Path(p).is_file():
-        raise InputError("no such file", source=p)
-    suffix = Path(p).suffix.lower()
-    if suffix in (".yaml", ".yml"):
-        return _from_mission(p)
-    if suffix == ".json":
-        return _from_summary(p)
-    if suffix in (".waypoints", ".txt", ".wpl"):
-        return _from_waypoints(p)
-    from lrta_mav.fsutil import check_input_file
+    from lrta_mav.formats.reader import sniff
 
-    check_input_file(p)
-    with open(p, "rb") as f:
-        head = f.read(16)
-    if head.startswith(b"QGC WPL"):
-        return _from_waypoints(p)
-    raise InputError("unknown plan type: expected a mission .yaml, a plan summary .json or a .waypoints file",
-                     source=p, value=suffix)
+    p = str(path)
+    kind = sniff(p)  # by content (lrta_mav/formats/reader.py); names the file and what it is
+    if kind == "mission":
+        return _from_mission(p)
+    if kind == "summary":
+        return _from_summary(p)
+    return _from_waypoints(p)

@@ -1,23 +1,29 @@
-"""The mission protocol, ground-station side: upload, download and clear over a session.
+"""The mission protocol, ground-station side: upload, download, clear and cancel over a session.
 
 These functions do one transfer each and nothing else (no backup, no read-back check; see
 :mod:`lrta_mav.uplink.api` for that). Rules (MAVLink mission-protocol page, QGroundControl,
-MAVSDK, ArduPilot):
+MAVSDK, ArduPilot, PX4):
 
-* ``mission_type`` = 0 on every message; target = the autopilot's system AND component id.
-* Upload: ``MISSION_COUNT`` is re-sent on each timeout until the first request arrives
-  (``retries`` times, then :class:`MissionTimeoutError`). Both ``MISSION_REQUEST`` (id 40, what
-  ArduPilot sends) and ``MISSION_REQUEST_INT`` are answered with ``MISSION_ITEM_INT``; a repeated
-  request is answered again (up to ``max_repeats`` times per item); a request outside
-  ``0..count-1`` is a :class:`MissionProtocolError`. Between items the vehicle drives the
-  retries (it re-requests); we give up after ``retries`` silent timeouts. While waiting for the
-  final ACK the last item is re-sent on each timeout. ``MISSION_ACK(ACCEPTED)`` before every
-  item was requested is a protocol error, not success. ``MISSION_ACK(INVALID_SEQUENCE)`` before
-  the end is tolerated (ArduPilot sends it on a noisy link and carries on). Any other error ACK
-  ends the upload with :class:`MissionResultError`.
+* ``mission_type`` = 0 on every message; target = the vehicle's system AND component id.
+* Every wait uses the session's adaptive timeout (:mod:`lrta_mav.uplink.timing`); a step gives up
+  only after ``retries`` timeouts in a row AND ``patience_s`` without progress.
+* Upload: the items arrive already encoded and range-checked (:func:`lrta_mav.wire.encode_items`),
+  so nothing can fail half-way through for a value that does not fit. ``MISSION_COUNT`` is re-sent
+  on each timeout until the first request arrives. Both ``MISSION_REQUEST`` (id 40, what ArduPilot
+  sends) and ``MISSION_REQUEST_INT`` are answered with ``MISSION_ITEM_INT``; a repeated request is
+  answered again (up to ``max_repeats`` times per item); a request outside ``0..count-1`` is a
+  :class:`MissionProtocolError`. Between items the vehicle drives the retries; to a vehicle that
+  checks the seq of every item (ArduPilot, PX4) the last item is also sent again after a timeout
+  (``item_resends`` times), never to one that does not (MAVSDK's server would store it twice).
+  A vehicle that stops requesting (it gave up) or cancels gets the upload again from
+  ``MISSION_COUNT`` (``upload_attempts`` in all). ``MISSION_ACK(ACCEPTED)`` before every item was
+  requested is a protocol error, not success. ``MISSION_ACK(INVALID_SEQUENCE)`` before the end is
+  tolerated (ArduPilot sends it on a duplicated item and carries on). Nothing is sent after the last
+  item: if its final ACK is lost, :class:`FinalAckMissing` says so and the read-back decides.
 * Download: ``MISSION_REQUEST_LIST`` (re-sent on timeout) -> ``MISSION_COUNT``; then one
   ``MISSION_REQUEST_INT`` per item, re-sent on timeout; items with another seq are ignored (no
   duplicates); finally our ``MISSION_ACK(ACCEPTED)``.
+* Cancel: ``MISSION_ACK(OPERATION_CANCELLED)`` to the vehicle, then wait until it is quiet.
 """
 
 from __future__ import annotations
@@ -27,8 +33,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from lrta_mav.items import MissionItem
-from lrta_mav.uplink.convert import MAV_MISSION_TYPE_MISSION, item_fields, item_from_msg
-from lrta_mav.uplink.errors import MissionProtocolError, MissionResultError, MissionTimeoutError
+from lrta_mav.uplink.errors import (
+    MissionError,
+    MissionProtocolError,
+    MissionResultError,
+    MissionTimeoutError,
+)
 from lrta_mav.uplink.link import VehicleSession
 from lrta_mav.uplink.results import (
     MAV_MISSION_ACCEPTED,
@@ -36,6 +46,7 @@ from lrta_mav.uplink.results import (
     MAV_MISSION_OPERATION_CANCELLED,
     result_name,
 )
+from lrta_mav.wire import MISSION_TYPE, WireItem, decode_item
 
 #: progress(phase, done, total)
 Progress = Callable[[str, int, int], None]
@@ -43,7 +54,7 @@ Progress = Callable[[str, int, int], None]
 
 @dataclass
 class TransferStats:
-    """What one transfer took.
+    """What one transfer took, and how far it got.
 
     Attributes
     ----------
@@ -55,126 +66,175 @@ class TransferStats:
         Requests the vehicle repeated (answered again).
     tolerated_acks : list of str
         Non-final ACKs that were tolerated (INVALID_SEQUENCE mid-transfer).
+    attempts : int
+        Upload attempts started (1 unless the vehicle gave up and the upload was restarted).
+    items_requested : int
+        Distinct items the vehicle requested in the last attempt.
+    items_sent : int
+        Items sent at least once in the last attempt (the vehicle may hold up to this many new items).
+    final_ack : bool
+        The vehicle's final ``MISSION_ACK(ACCEPTED)`` arrived.
     """
 
     messages_sent: int = 0
     retries: int = 0
     repeats: int = 0
     tolerated_acks: list[str] = field(default_factory=list)
+    attempts: int = 0
+    items_requested: int = 0
+    items_sent: int = 0
+    final_ack: bool = False
+
+
+class FinalAckMissing(MissionTimeoutError):
+    """Every item was requested and sent but the final ``MISSION_ACK`` never came (it may be lost)."""
+
+
+class _VehicleGaveUp(Exception):
+    """Internal: the vehicle stopped this upload attempt (silence or OPERATION_CANCELLED)."""
+
+    def __init__(self, error: MissionError) -> None:
+        self.error = error
 
 
 def _targets(s: VehicleSession) -> tuple[int, int]:
     return s.target_system, s.target_component
 
 
-def _send_item(s: VehicleSession, item: MissionItem, stats: TransferStats) -> None:
-    f = item_fields(item)
+def send_item(s: VehicleSession, w: WireItem, stats: TransferStats) -> None:
+    """Send one ``MISSION_ITEM_INT``."""
     ts, tc = _targets(s)
-    msg = s.conn.mav.mission_item_int_encode(
-        ts, tc, f["seq"], f["frame"], f["command"], f["current"], f["autocontinue"],
-        f["param1"], f["param2"], f["param3"], f["param4"], f["x"], f["y"], f["z"],
-        mission_type=MAV_MISSION_TYPE_MISSION)
-    s.send(msg)
+    f = w.fields()
+    s.send(s.conn.mav.mission_item_int_encode(
+        ts, tc, f["seq"], f["frame"], f["command"], f["current"], f["autocontinue"], f["param1"], f["param2"],
+        f["param3"], f["param4"], f["x"], f["y"], f["z"], mission_type=MISSION_TYPE))
     stats.messages_sent += 1
 
 
-def _send_ack(s: VehicleSession, code: int, stats: TransferStats) -> None:
+def send_ack(s: VehicleSession, code: int, stats: TransferStats | None = None) -> None:
+    """Send a ``MISSION_ACK`` with ``code`` to the vehicle."""
     ts, tc = _targets(s)
-    s.send(s.conn.mav.mission_ack_encode(ts, tc, code, mission_type=MAV_MISSION_TYPE_MISSION))
-    stats.messages_sent += 1
+    s.send(s.conn.mav.mission_ack_encode(ts, tc, code, mission_type=MISSION_TYPE))
+    if stats is not None:
+        stats.messages_sent += 1
 
 
-def upload_items(s: VehicleSession, items: Sequence[MissionItem], *,
-                 progress: Progress | None = None) -> TransferStats:
+def _give_up(s: VehicleSession, silent: int, since_progress_s: float) -> bool:
+    return silent > s.timing.retries and since_progress_s >= s.timing.patience_s
+
+
+def upload_items(s: VehicleSession, items: Sequence[WireItem], *, progress: Progress | None = None,
+                 stats: TransferStats | None = None) -> TransferStats:
     """Upload ``items`` exactly as given (an empty list sends ``MISSION_COUNT`` 0, which clears).
 
     Returns
     -------
     TransferStats
-        Counts of what the transfer took.
+        Counts of what the transfer took (``final_ack`` True).
 
     Raises
     ------
-    MissionResultError, MissionTimeoutError, MissionProtocolError
-        With ``step`` naming where it failed.
+    MissionResultError, MissionTimeoutError, MissionProtocolError, FinalAckMissing
+        With ``step`` naming where it failed; ``stats`` (when given) says how far it got.
     """
+    stats = stats if stats is not None else TransferStats()
+    attempts = max(1, s.timing.upload_attempts)
+    while True:
+        stats.attempts += 1
+        try:
+            _upload_once(s, items, progress, stats)
+            return stats
+        except _VehicleGaveUp as gave_up:
+            if stats.attempts >= attempts:
+                raise gave_up.error from None
+            s.note(f"upload: attempt {stats.attempts} of {attempts} stopped ({gave_up.error.message}); "
+                   f"the vehicle may hold items 0..{stats.items_sent - 1} of the new mission; starting again "
+                   "from MISSION_COUNT")
+
+
+def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progress | None,
+                 stats: TransferStats) -> None:
     t = s.timing
     n = len(items)
-    stats = TransferStats()
     ts, tc = _targets(s)
+    resend_ok = s.profile.checks_item_seq
 
-    def send_count() -> None:
-        s.send(s.conn.mav.mission_count_encode(ts, tc, n, mission_type=MAV_MISSION_TYPE_MISSION))
+    def send_count() -> float:
+        s.send(s.conn.mav.mission_count_encode(ts, tc, n, mission_type=MISSION_TYPE))
         stats.messages_sent += 1
+        return s.clock()
 
     s.drain()  # a late ACK of an earlier transfer must not pass for this one's
-    send_count()
+    sent_at: float | None = send_count()  # None after a re-send (Karn: no RTT sample then)
     count_sends = 1
     requested: set[int] = set()
     times_requested: dict[int, int] = {}
     last_sent: int | None = None
+    resends = 0
     silent = 0
+    last_progress = s.clock()
     invalid_seq_acks = 0
+    stats.items_requested = stats.items_sent = 0
     while True:
-        msg = s.recv(t.response_s)
+        msg = s.recv(s.rtt.timeout_s)
+        now = s.clock()
         if msg is None:
             silent += 1
-            if not requested and n > 0:
-                if count_sends > t.retries:
-                    raise MissionTimeoutError(
-                        f"no MISSION_REQUEST after sending MISSION_COUNT({n}) {count_sends} times",
-                        step="upload: MISSION_COUNT")
-                s.note(f"upload: no request yet, re-sending MISSION_COUNT({n})")
+            if not requested:
+                if _give_up(s, silent, now - last_progress):
+                    what = "MISSION_ACK" if n == 0 else "MISSION_REQUEST"
+                    raise MissionTimeoutError(f"no {what} after sending MISSION_COUNT({n}) {count_sends} times",
+                                              step="upload: MISSION_COUNT")
+                s.note(f"upload: no answer yet, re-sending MISSION_COUNT({n})")
+                sent_at = None
                 send_count()
                 count_sends += 1
                 stats.retries += 1
-            elif n == 0:
-                if count_sends > t.retries:
-                    raise MissionTimeoutError(
-                        f"no MISSION_ACK after sending MISSION_COUNT(0) {count_sends} times",
-                        step="upload: MISSION_COUNT")
-                send_count()
-                count_sends += 1
-                stats.retries += 1
+            elif len(requested) == n and last_sent == n - 1:
+                if silent >= t.final_ack_timeouts:
+                    raise FinalAckMissing(f"no final MISSION_ACK after all {n} items were sent "
+                                          f"({silent} timeouts of {s.rtt.timeout_s:.2f} s)",
+                                          step="upload: final MISSION_ACK")
             else:
-                waiting_final = len(requested) == n
-                if silent > t.retries:
-                    if waiting_final:
-                        raise MissionTimeoutError(
-                            f"no final MISSION_ACK after all {n} items were sent "
-                            f"({silent} timeouts)", step="upload: final MISSION_ACK")
-                    raise MissionTimeoutError(
-                        f"vehicle stopped requesting items after item {last_sent} "
-                        f"({len(requested)} of {n} requested, {silent} timeouts)",
-                        step=f"upload: item {len(requested)}")
-                stats.retries += 1
-                if waiting_final:
-                    s.note("upload: no final ACK yet, re-sending the last item")
-                    _send_item(s, items[n - 1], stats)
+                if _give_up(s, silent, now - last_progress):
+                    raise _VehicleGaveUp(MissionTimeoutError(
+                        f"the vehicle stopped requesting items after item {last_sent} ({len(requested)} of {n} "
+                        f"requested, {silent} timeouts)", step=f"upload: item {len(requested)}"))
+                if resend_ok and last_sent is not None and resends < t.item_resends:
+                    resends += 1
+                    sent_at = None
+                    send_item(s, items[last_sent], stats)
+                    stats.retries += 1
             continue
         mtype = msg.get_type()
         if mtype in ("MISSION_REQUEST", "MISSION_REQUEST_INT"):
             seq = int(msg.seq)
             if not 0 <= seq < n:
-                _send_ack(s, MAV_MISSION_OPERATION_CANCELLED, stats)
+                send_ack(s, MAV_MISSION_OPERATION_CANCELLED, stats)
                 raise MissionProtocolError(
-                    f"vehicle requested item {seq}, outside the {n} items of this upload "
-                    f"(0..{n - 1})", step=f"upload: item {seq}")
+                    f"vehicle requested item {seq}, outside the {n} items of this upload (0..{n - 1})",
+                    step=f"upload: item {seq}")
             silent = 0
             if seq in requested:
                 stats.repeats += 1
                 times_requested[seq] += 1
                 if times_requested[seq] > t.max_repeats:
-                    _send_ack(s, MAV_MISSION_OPERATION_CANCELLED, stats)
-                    raise MissionProtocolError(
-                        f"vehicle requested item {seq} {times_requested[seq]} times; giving up",
-                        step=f"upload: item {seq}")
+                    send_ack(s, MAV_MISSION_OPERATION_CANCELLED, stats)
+                    raise MissionProtocolError(f"vehicle requested item {seq} {times_requested[seq]} times; giving up",
+                                               step=f"upload: item {seq}")
             else:
+                if sent_at is not None:
+                    s.rtt.sample(now - sent_at)
                 requested.add(seq)
                 times_requested[seq] = 1
+                last_progress = now
                 invalid_seq_acks = 0  # progress: only unbroken runs of INVALID_SEQUENCE count
-            _send_item(s, items[seq], stats)
+                resends = 0
+            send_item(s, items[seq], stats)
+            sent_at = s.clock()
             last_sent = seq
+            stats.items_requested = len(requested)
+            stats.items_sent = max(stats.items_sent, seq + 1)
             if progress:
                 progress("upload", len(requested), n)
         elif mtype == "MISSION_ACK":
@@ -183,53 +243,61 @@ def upload_items(s: VehicleSession, items: Sequence[MissionItem], *,
                 if len(requested) < n:
                     missing = sorted(set(range(n)) - requested)
                     raise MissionProtocolError(
-                        f"vehicle sent MISSION_ACK ACCEPTED before requesting every item "
-                        f"({len(missing)} of {n} never requested, first {missing[0]}); "
-                        "the upload is NOT complete", step="upload: final MISSION_ACK")
-                return stats
+                        f"vehicle sent MISSION_ACK ACCEPTED before requesting every item ({len(missing)} of {n} "
+                        f"never requested, first {missing[0]}); the upload is NOT complete",
+                        step="upload: final MISSION_ACK")
+                if sent_at is not None:
+                    s.rtt.sample(now - sent_at)
+                stats.final_ack = True
+                return
             if code == MAV_MISSION_INVALID_SEQUENCE and n > 0:
                 invalid_seq_acks += 1
                 stats.tolerated_acks.append(f"INVALID_SEQUENCE after item {last_sent}")
                 s.note(f"upload: tolerated MISSION_ACK INVALID_SEQUENCE after item {last_sent}")
                 if invalid_seq_acks > t.max_repeats:
-                    raise MissionResultError(code, step=f"upload: item {last_sent}",
-                                             detail="repeated too often")
+                    raise MissionResultError(code, step=f"upload: item {last_sent}", detail="repeated too often")
                 continue
             step = ("upload: MISSION_COUNT" if not requested else
-                    "upload: final MISSION_ACK" if len(requested) == n else
-                    f"upload: item {last_sent}")
-            raise MissionResultError(code, step=step)
-        # MISSION_COUNT / MISSION_ITEM* from the vehicle: not part of an upload, ignore.
+                    "upload: final MISSION_ACK" if len(requested) == n else f"upload: item {last_sent}")
+            err = MissionResultError(code, step=step)
+            if code == MAV_MISSION_OPERATION_CANCELLED and requested:
+                raise _VehicleGaveUp(err)
+            raise err
+        # MISSION_COUNT / MISSION_ITEM* from the vehicle: the tail of an earlier download, ignore.
 
 
 def _wait_count(s: VehicleSession, stats: TransferStats) -> int:
     ts, tc = _targets(s)
     tries = 0
+    silent = 0
+    start = s.clock()
     while True:
-        s.send(s.conn.mav.mission_request_list_encode(ts, tc, mission_type=MAV_MISSION_TYPE_MISSION))
+        s.send(s.conn.mav.mission_request_list_encode(ts, tc, mission_type=MISSION_TYPE))
+        sent_at = s.clock()
         stats.messages_sent += 1
         tries += 1
-        deadline_hits = 0
         while True:
-            msg = s.recv(s.timing.response_s)
+            msg = s.recv(s.rtt.timeout_s)
             if msg is None:
-                deadline_hits += 1
+                silent += 1
                 break
             mtype = msg.get_type()
             if mtype == "MISSION_COUNT":
+                if tries == 1:
+                    s.rtt.sample(s.clock() - sent_at)
                 return int(msg.count)
             if mtype == "MISSION_ACK" and int(msg.type) != MAV_MISSION_ACCEPTED:
                 raise MissionResultError(int(msg.type), step="download: MISSION_REQUEST_LIST")
-        if tries > s.timing.retries:
+        if _give_up(s, silent, s.clock() - start):
             raise MissionTimeoutError(f"no MISSION_COUNT after {tries} MISSION_REQUEST_LIST",
                                       step="download: MISSION_REQUEST_LIST")
         stats.retries += 1
         s.note("download: no MISSION_COUNT yet, re-sending MISSION_REQUEST_LIST")
 
 
-def download_items(s: VehicleSession, *, progress: Progress | None = None,
-                   stats: TransferStats | None = None) -> tuple[MissionItem, ...]:
-    """Download the vehicle's mission (``mission_type`` 0) as stored.
+def download_wire(s: VehicleSession, *, progress: Progress | None = None,
+                  stats: TransferStats | None = None, phase: str = "download") -> tuple[WireItem, ...]:
+    """Download the vehicle's mission (``mission_type`` 0) as the wire carried it.
 
     Raises
     ------
@@ -240,64 +308,119 @@ def download_items(s: VehicleSession, *, progress: Progress | None = None,
     ts, tc = _targets(s)
     s.drain()
     n = _wait_count(s, stats)
-    got: list[MissionItem] = []
+    got: list[WireItem] = []
     for seq in range(n):
         tries = 0
+        silent = 0
         wrong: int | None = None
-        item: MissionItem | None = None
+        item: WireItem | None = None
+        started = s.clock()
         while item is None:
-            s.send(s.conn.mav.mission_request_int_encode(ts, tc, seq,
-                                                          mission_type=MAV_MISSION_TYPE_MISSION))
+            s.send(s.conn.mav.mission_request_int_encode(ts, tc, seq, mission_type=MISSION_TYPE))
+            sent_at = s.clock()
             stats.messages_sent += 1
             tries += 1
             while True:
-                msg = s.recv(s.timing.response_s)
+                msg = s.recv(s.rtt.timeout_s)
                 if msg is None:
+                    silent += 1
                     break
                 mtype = msg.get_type()
                 if mtype in ("MISSION_ITEM_INT", "MISSION_ITEM"):
                     if int(msg.seq) == seq:
-                        item = item_from_msg(msg)
+                        if tries == 1:
+                            s.rtt.sample(s.clock() - sent_at)
+                        item = decode_item(msg)
                         break
                     wrong = int(msg.seq)  # stale duplicate or a wrong answer: ignore
                 elif mtype == "MISSION_ACK" and int(msg.type) != MAV_MISSION_ACCEPTED:
-                    raise MissionResultError(int(msg.type), step=f"download: item {seq}")
+                    raise MissionResultError(int(msg.type), step=f"{phase}: item {seq}")
             if item is None:
-                if tries > s.timing.retries:
+                if _give_up(s, silent, s.clock() - started):
                     if wrong is not None:
                         raise MissionProtocolError(
-                            f"vehicle answered the request for item {seq} with item {wrong} "
-                            f"({tries} tries)", step=f"download: item {seq}")
-                    raise MissionTimeoutError(f"no item {seq} after {tries} requests",
-                                              step=f"download: item {seq}")
+                            f"vehicle answered the request for item {seq} with item {wrong} ({tries} tries)",
+                            step=f"{phase}: item {seq}")
+                    raise MissionTimeoutError(f"no item {seq} after {tries} requests", step=f"{phase}: item {seq}")
                 stats.retries += 1
         got.append(item)
         if progress:
-            progress("download", seq + 1, n)
-    _send_ack(s, MAV_MISSION_ACCEPTED, stats)
+            progress(phase, seq + 1, n)
+    send_ack(s, MAV_MISSION_ACCEPTED, stats)
     return tuple(got)
+
+
+def download_items(s: VehicleSession, *, progress: Progress | None = None,
+                   stats: TransferStats | None = None) -> tuple[MissionItem, ...]:
+    """Download the vehicle's mission as :class:`MissionItem` rows (ArduPilot's item 0 is its home)."""
+    return tuple(w.item() for w in download_wire(s, progress=progress, stats=stats))
 
 
 def clear_items(s: VehicleSession) -> TransferStats:
     """Clear the vehicle's mission with ``MISSION_CLEAR_ALL`` (re-sent on timeout)."""
     stats = TransferStats()
     ts, tc = _targets(s)
-    for attempt in range(s.timing.retries + 1):
-        s.send(s.conn.mav.mission_clear_all_encode(ts, tc, mission_type=MAV_MISSION_TYPE_MISSION))
+    silent = 0
+    start = s.clock()
+    while True:
+        s.send(s.conn.mav.mission_clear_all_encode(ts, tc, mission_type=MISSION_TYPE))
         stats.messages_sent += 1
         while True:
-            msg = s.recv(s.timing.response_s)
+            msg = s.recv(s.rtt.timeout_s)
             if msg is None:
+                silent += 1
                 break
             if msg.get_type() == "MISSION_ACK":
                 code = int(msg.type)
                 if code == MAV_MISSION_ACCEPTED:
                     return stats
                 raise MissionResultError(code, step="clear: MISSION_CLEAR_ALL")
-        if attempt < s.timing.retries:
-            stats.retries += 1
-    raise MissionTimeoutError(f"no MISSION_ACK after {s.timing.retries + 1} MISSION_CLEAR_ALL",
-                              step="clear: MISSION_CLEAR_ALL")
+        if _give_up(s, silent, s.clock() - start):
+            raise MissionTimeoutError(f"no MISSION_ACK after {stats.messages_sent} MISSION_CLEAR_ALL",
+                                      step="clear: MISSION_CLEAR_ALL")
+        stats.retries += 1
+
+
+def cancel_transfer(s: VehicleSession, what: str) -> str:
+    """Cancel an open transfer: ``MISSION_ACK(OPERATION_CANCELLED)``, then wait for the vehicle to settle.
+
+    The vehicle counts as settled when it has sent no mission message for ``settle_quiet_s`` (a
+    vehicle that restarts an upload on a new ``MISSION_COUNT``, ArduPilot, needs only a short quiet
+    spell), or when it acknowledges the cancel, at most ``settle_max_s``. Interruptions are not
+    checked while settling.
+
+    Returns
+    -------
+    str
+        One line saying what was done and seen (for the history).
+    """
+    t = s.timing
+    quiet_needed = (2.0 * s.rtt.timeout_s) if s.profile.restarts_on_count else t.settle_quiet_s
+    send_ack(s, MAV_MISSION_OPERATION_CANCELLED)
+    start = s.clock()
+    last_heard = start
+    heard = 0
+    acked = False
+    resent = False
+    while True:
+        now = s.clock()
+        if now - last_heard >= quiet_needed or now - start >= t.settle_max_s:
+            break
+        msg = s.recv(min(quiet_needed, 0.2), check_cancel=False)
+        if msg is None:
+            if not resent and s.clock() - start >= s.rtt.timeout_s:
+                send_ack(s, MAV_MISSION_OPERATION_CANCELLED)  # the first may be lost
+                resent = True
+            continue
+        heard += 1
+        last_heard = s.clock()
+        if msg.get_type() == "MISSION_ACK":
+            acked = True
+    waited = s.clock() - start
+    return (f"{what} cancelled (MISSION_ACK OPERATION_CANCELLED sent); the vehicle "
+            + ("answered and " if acked else "")
+            + (f"sent {heard} more mission messages, then was quiet" if heard else "was quiet")
+            + f" ({waited:.1f} s)")
 
 
 def describe_ack(msg: Any) -> str:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import threading
 import time
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
@@ -13,9 +12,8 @@ from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.mock import MOCKLINK_MODES, Faults, LinkFaults, MockAutopilot, parse_fault
 from lrta_mav.uplink import MissionError, Timing, open_session, upload_mission
 from lrta_mav.uplink.transfer import upload_items
-
-PROTOCOL = Path(__file__).resolve().parents[2] / "sitl_fixtures" / "protocol"
-FAST = Timing.fast(0.02)
+from lrta_mav.wire import encode_items
+from tests.helpers.uplink import FAST, PROTOCOL, as_file
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +65,7 @@ def test_broken_callback_does_not_kill_the_mock(mission_a, capsys):
         mock.add_tick(lambda m, now: 1 / 0, 0.01)
         time.sleep(0.05)
         assert mock.address is not None
-        rep = upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", mission_a, timing=FAST)
+        rep = upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", as_file(mission_a), timing=FAST)
         assert rep.verified
     assert mock.errors and isinstance(mock.errors[0], ZeroDivisionError)
     assert "ZeroDivisionError" in capsys.readouterr().err
@@ -82,7 +80,7 @@ def test_px4_commits_only_complete_missions(mission_a):
         new = tuple(replace(it, alt_m=150.0) for it in start)
         with open_session(f"udpout:127.0.0.1:{mock.address[1]}", timing=FAST) as s:
             with pytest.raises(MissionError):
-                upload_items(s, new)
+                upload_items(s, encode_items(new))
             assert s.autopilot_name == "PX4"
         assert mock.mission == start
         requests = {n for _t, d, n, _s in mock.log if d == "tx" and n.startswith("MISSION_REQ")}
@@ -92,9 +90,11 @@ def test_px4_commits_only_complete_missions(mission_a):
 def test_reorder_delay_duplicate_link_still_verifies(mission_a):
     faults = Faults(uplink=LinkFaults(duplicate=0.1, reorder=0.1, delay_s=0.005),
                     downlink=LinkFaults(duplicate=0.1, reorder=0.1, delay_s=0.005), seed=7)
-    with MockAutopilot("udpin:127.0.0.1:0", mission=(), faults=faults, time_scale=0.05) as mock:
+    # timers of 0.1 s and more on both sides: a loaded machine slows this down, never breaks it
+    timing = Timing(heartbeat_s=5.0, discovery_s=0.2, patience_s=3.0)
+    with MockAutopilot("udpin:127.0.0.1:0", mission=(), faults=faults, time_scale=0.1) as mock:
         assert mock.address is not None
-        rep = upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", mission_a, timing=FAST)
+        rep = upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", as_file(mission_a), timing=timing)
         assert rep.verified and mock.mission[1:] == mission_a[1:]
 
 

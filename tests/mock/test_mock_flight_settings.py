@@ -14,6 +14,7 @@ import pytest
 from lrta_mav.cli import main
 from lrta_mav.errors import InputError
 from lrta_mav.mission import load_mission, plan_mission_file
+from lrta_mav.mission.files import mission_of_planned
 from lrta_mav.mission.flightmodel import load_sim_mission
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import attach_flight, flight_settings
@@ -120,7 +121,7 @@ def test_cli_flies_the_upload_with_the_mission_settings(tmp_path: Path) -> None:
         assert f"NAVL1_PERIOD {m.guidance.navl1_period_s:g} s" in settings_line
         assert f"airspeed {m.vehicle.airspeed_m_s:g} m/s" in settings_line
         pm = plan_mission_file(CAMERA)
-        assert upload_mission(f"udpout:127.0.0.1:{port}", pm.items).verified
+        assert upload_mission(f"udpout:127.0.0.1:{port}", mission_of_planned(pm)).verified
         deadline = time.monotonic() + 60.0
         while not record.exists() and time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.2)

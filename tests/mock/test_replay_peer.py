@@ -9,9 +9,10 @@ from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.mock.replay_peer import Recording, ReplayPeer
 from lrta_mav.uplink import MissionError, Timing, open_session
 from lrta_mav.uplink.transfer import upload_items
+from lrta_mav.wire import encode_items
 
 PROTOCOL = Path(__file__).resolve().parents[2] / "sitl_fixtures" / "protocol"
-TIMING = Timing(heartbeat_s=2.0, gcs_heartbeat_s=0.2, response_s=0.3, retries=2)
+TIMING = Timing(heartbeat_s=2.0, discovery_s=0.1, gcs_heartbeat_s=0.2, response_s=0.3, retries=2, patience_s=1.0)
 
 
 def _run(items):  # type: ignore[no-untyped-def]
@@ -20,7 +21,7 @@ def _run(items):  # type: ignore[no-untyped-def]
         assert peer.address is not None
         with open_session(f"udpout:127.0.0.1:{peer.address[1]}", timing=TIMING) as s:
             try:
-                upload_items(s, items)
+                upload_items(s, encode_items(items))
             except MissionError:
                 pass
         return peer.wait(5.0)

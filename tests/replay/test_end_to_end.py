@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from lrta_mav.mission import plan_mission_file
+from lrta_mav.mission.files import mission_of_planned
 from lrta_mav.mission.flightmodel import load_sim_mission
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import MAV_CMD_MISSION_START, MockFlight
@@ -38,7 +39,7 @@ def test_plan_upload_fly_record_replay_sees_every_target(tmp_path: Path) -> None
     try:
         assert mock.address is not None
         conn = open_connection(f"udpout:127.0.0.1:{mock.address[1]}")
-        report = upload_mission(conn, pm.items)
+        report = upload_mission(conn, mission_of_planned(pm))
         assert report.verified
         assert len(mock.mission) == len(pm.items)
         conn.mav.command_long_send(1, 1, MAV_CMD_MISSION_START, 0, 0, 0, 0, 0, 0, 0, 0)
@@ -74,7 +75,7 @@ def test_autostart_flies_a_newly_uploaded_mission(tmp_path: Path) -> None:
     try:
         assert mock.address is not None
         assert not flight.flying  # nothing new stored yet
-        upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", pm.items)
+        upload_mission(f"udpout:127.0.0.1:{mock.address[1]}", mission_of_planned(pm))
         assert flight.finished.wait(timeout=120.0)
     finally:
         mock.stop()

@@ -3,27 +3,31 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-from dataclasses import replace
 
 import pytest
-from uplink_helpers import MOCK_SCALE, PROTOCOL
 
-from lrta_mav.formats.wpl import read_wpl
+from lrta_mav.formats.reader import MissionFile
 from lrta_mav.items import MissionItem
 from lrta_mav.mock import Faults, MockAutopilot
+from tests.helpers.uplink import MOCK_SCALE, as_file, rows_a, rows_b
 
 
 @pytest.fixture(scope="session")
 def mission_a() -> tuple[MissionItem, ...]:
-    """The recorded test mission "A" (25 items, home at 0, RTL last)."""
-    return read_wpl(PROTOCOL / "mission_25.waypoints")
+    """The recorded test mission "A" as rows (25 items, home at 0, RTL last)."""
+    return rows_a()
 
 
 @pytest.fixture(scope="session")
 def mission_b(mission_a: tuple[MissionItem, ...]) -> tuple[MissionItem, ...]:
-    """Mission "B": A with the waypoints at 150 m (as in the recordings' error cases)."""
-    return tuple(replace(it, alt_m=150.0) if it.command == 16 and it.seq > 0 else it
-                 for it in mission_a)
+    """Mission "B" rows: A with the waypoints at 150 m (as in the recordings' error cases)."""
+    return rows_b(mission_a)
+
+
+@pytest.fixture(scope="session")
+def file_b(mission_b: tuple[MissionItem, ...]) -> MissionFile:
+    """Mission "B" as the reader gives it (24 items + home)."""
+    return as_file(mission_b, "B.waypoints")
 
 
 MockFactory = Callable[..., tuple[MockAutopilot, str]]
@@ -49,4 +53,3 @@ def make_mock() -> Iterator[MockFactory]:
     yield factory
     for m in started:
         m.stop()
-

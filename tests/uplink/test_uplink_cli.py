@@ -10,13 +10,12 @@ import sys
 import time
 from pathlib import Path
 
-from uplink_helpers import PROTOCOL
-
 from lrta_mav.cli import main
 from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.mock import Faults
+from tests.helpers.uplink import PROTOCOL
 
-FAST_ARGS = ["--timeout", "0.03", "--heartbeat-timeout", "1", "-q"]
+FAST_ARGS = ["--timeout", "0.03", "--heartbeat-timeout", "1", "-q", "--target-system", "1", "--target-component", "1"]
 
 
 def test_upload_download_clear(make_mock, mission_a, tmp_path, capsys):
@@ -68,7 +67,7 @@ def test_upload_plan_file(make_mock, mission_a, tmp_path):
     mock, url = make_mock(mission=())
     assert main(["upload", str(plan), "--connect", url, "--backup", str(tmp_path / "b.waypoints"),
                  *FAST_ARGS]) == 0
-    assert mock.mission[1:] == mission_a[1:]
+    assert mock.readback()[1:] == mock.readback(mission_a)[1:]  # a .plan has no current flag
 
 
 def test_mock_autopilot_command_runs_and_stops(tmp_path):
@@ -100,7 +99,9 @@ def test_mock_autopilot_command_runs_and_stops(tmp_path):
 def test_upload_mission_yaml_is_planned_first(make_mock, tmp_path, capsys):
     yaml = Path(__file__).resolve().parents[2] / "missions" / "three_targets.yaml"
     mock, url = make_mock(mission=())
-    rc = main(["upload", str(yaml), "--connect", url, "--backup", str(tmp_path / "b.waypoints"),
+    rc = main(["upload", str(yaml), "--connect", url, "--backup", str(tmp_path / "b.waypoints"), "--set-params",
                *FAST_ARGS])
     assert rc == 0 and "verified by read-back" in capsys.readouterr().out
     assert len(mock.mission) > 3 and mock.mission[0].frame == 0  # ArduPilot: home first
+    assert {n for n, _v in mock.param_sets} == {"NAVL1_PERIOD", "NAVL1_DAMPING", "WP_RADIUS", "ROLL_LIMIT_DEG",
+                                               "AIRSPEED_CRUISE"}

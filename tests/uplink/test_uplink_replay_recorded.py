@@ -8,16 +8,17 @@ import json
 from dataclasses import replace
 
 import pytest
-from uplink_helpers import PROTOCOL
 
 from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.mock.replay_peer import Recording, ReplayPeer, Segment
 from lrta_mav.uplink import MissionResultError, Timing, open_session, upload_mission
 from lrta_mav.uplink.transfer import download_items, upload_items
 from lrta_mav.uplink.verify import compare_missions
+from lrta_mav.wire import encode_items
+from tests.helpers.uplink import PROTOCOL, as_file
 
 #: the peer plays at 20x; the uploader must wait longer than the largest scaled gap
-TIMING = Timing(heartbeat_s=2.0, gcs_heartbeat_s=0.2, response_s=0.3, retries=4)
+TIMING = Timing(heartbeat_s=2.0, discovery_s=0.1, gcs_heartbeat_s=0.2, response_s=0.3, retries=4)
 
 
 def rec(name: str) -> Recording:
@@ -39,13 +40,16 @@ def test_upload_ok_full_safe_upload():
     """Backup download (download_ok), upload (upload_ok), read-back (download_ok): verified."""
     items = read_wpl(PROTOCOL / "mission_25.waypoints")
     with ReplayPeer([rec("download_ok"), rec("upload_ok"), rec("download_ok")]) as peer:
-        rep = upload_mission(url_of(peer), items, timing=TIMING)
+        rep = upload_mission(url_of(peer), as_file(items), timing=TIMING)
         _clean(peer)
     assert rep.verified and rep.autopilot == "ArduPilot"
     assert (rep.target_system, rep.target_component) == (1, 1)
-    # exactly the recorded normalisations were tolerated, nothing else
+    # the recorded differences are exactly what ArduPilot's storage model explains: home replaced at
+    # seq 0 (its current flag is execution state) and RTL stored without a frame
     recorded = json.loads((PROTOCOL / "download_ok.json").read_text())["diffs_vs_uploaded"]
-    assert len(rep.tolerated) == len(recorded) == 4
+    assert len(recorded) == 4
+    assert len(rep.normalised) == 2
+    assert "home" in rep.normalised[0] and "NAV_RETURN_TO_LAUNCH: frame 3 -> 0" in rep.normalised[1]
 
 
 def test_upload_ok_items_encode_like_the_recording():
@@ -62,16 +66,17 @@ def test_download_ok():
         _clean(peer)
     sent = read_wpl(PROTOCOL / "mission_25.waypoints")
     diffs, tolerated = compare_missions(sent, got, ardupilot=True)
-    assert diffs == [] and len(tolerated) == 4
+    assert diffs == [] and len(tolerated) == 2  # home replaced; RTL without a frame
     strict, _ = compare_missions(sent, got, ardupilot=False)
-    assert len(strict) == 4  # without the ArduPilot rules the same 4 fields differ
+    assert len(strict) == 3  # without ArduPilot's model: item 0's lon and alt (its current is execution state) and
+    # RTL's frame differ
 
 
 def test_err_wrong_seq_invalid_sequence_mid_transfer_tolerated():
     r = rec("err_wrong_seq")
     b = r.gcs_items()
     with ReplayPeer([r]) as peer, open_session(url_of(peer), timing=TIMING) as s:
-        stats = upload_items(s, b)
+        stats = upload_items(s, encode_items(b))
         got = download_items(s)
         res = peer.wait(10.0)
     assert res.mismatches == [] and res.finished
@@ -100,7 +105,7 @@ def test_err_bad_item_rejected_and_mixed_mission_seen(name, code, field):
     assert getattr(bad, field) != getattr(a[5], field)
     with ReplayPeer([r]) as peer, open_session(url_of(peer), timing=TIMING) as s:
         with pytest.raises(MissionResultError) as ei:
-            upload_items(s, b)
+            upload_items(s, encode_items(b))
         got = download_items(s)
         _clean(peer)
     assert ei.value.result == code and ei.value.step == "upload: item 5"
@@ -120,11 +125,11 @@ def test_err_abandon_cancelled_after_silence_and_mixed():
     a = read_wpl(PROTOCOL / "mission_25.waypoints")
     b = tuple(replace(it, alt_m=150.0) if it.command == 16 and it.seq > 0 else it for it in a)
     assert r.gcs_items() == tuple(_as_read(it) for it in b[:10])
-    timing = replace(TIMING, retries=20)
+    timing = replace(TIMING, retries=20, upload_attempts=1)  # the recording holds one attempt
     with ReplayPeer([Segment(r, deaf_after=11)]) as peer, open_session(url_of(peer),
                                                                        timing=timing) as s:
         with pytest.raises(MissionResultError) as ei:
-            upload_items(s, b)
+            upload_items(s, encode_items(b))
         got = download_items(s)
         _clean(peer)
     assert ei.value.result == 15 and "cancelled" in str(ei.value)
