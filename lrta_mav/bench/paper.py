@@ -1,4 +1,4 @@
-"""The paper's published figures (Howlett, McLain & Goodrich, Section IV; PLANNER.md "headline figures").
+"""The paper's published figures (Howlett, McLain & Goodrich, Section IV; docs/BENCHMARKS.md).
 
 Only what the text states is here; the paper's plots themselves are not digitised. Node visits
 are means over 2000 scenarios on an Athlon XP 1.33 GHz, seconds in parentheses in the text.

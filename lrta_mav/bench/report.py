@@ -37,8 +37,10 @@ class Group:
         Mean path length and its standard error [R_t].
     mean_visits, mean_visits_to_best, median_visits : float
         Node visits (total, when the best path was found, median total).
-    mean_wall_s : float
-        Mean wall time of a run [s].
+    mean_search_s : float
+        Mean time of a run's search [s] (the one-off preparation excluded).
+    max_prepare_s : float
+        Longest one-off preparation of a run (kernel loading, a table build for a new step size) [s].
     converged : float
         Fraction of runs with optimality proven.
     stopped : float
@@ -54,7 +56,8 @@ class Group:
     mean_visits: float
     mean_visits_to_best: float
     median_visits: float
-    mean_wall_s: float
+    mean_search_s: float
+    max_prepare_s: float
     converged: float
     stopped: float
 
@@ -79,6 +82,11 @@ def _median(xs: Sequence[float]) -> float:
     return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
 
 
+def _search_s(r: Mapping[str, Any]) -> float:
+    v = r.get("search_time_s")
+    return float(r["wall_time_s"]) if v is None or v == "" else float(v)
+
+
 def aggregate(rows: Iterable[Mapping[str, Any]]) -> dict[tuple[str, int, float], Group]:
     """Group rows by ``(algorithm, n_targets, round(step, 4))``."""
     buckets: dict[tuple[str, int, float], list[Mapping[str, Any]]] = defaultdict(list)
@@ -92,7 +100,8 @@ def aggregate(rows: Iterable[Mapping[str, Any]]) -> dict[tuple[str, int, float],
             algorithm=key[0], n_targets=key[1], step=key[2], count=len(rs),
             mean_length=_mean(lengths), sem_length=_sem(lengths), mean_visits=_mean(visits),
             mean_visits_to_best=_mean([float(r["node_visits_to_best"]) for r in rs]),
-            median_visits=_median(visits), mean_wall_s=_mean([float(r["wall_time_s"]) for r in rs]),
+            median_visits=_median(visits), mean_search_s=_mean([_search_s(r) for r in rs]),
+            max_prepare_s=max(max(0.0, float(r["wall_time_s"]) - _search_s(r)) for r in rs),
             converged=_mean([1.0 if r["converged"] else 0.0 for r in rs]),
             stopped=_mean([1.0 if str(r["status"]).startswith("stopped") else 0.0 for r in rs]))
     return out
@@ -138,13 +147,13 @@ def _paper_visits(alg: str, n: int, step: float) -> P.PaperPoint | None:
 
 
 def headline(groups: Mapping[tuple[str, int, float], Group]) -> list[tuple[str, str, str]]:
-    """Rows ``(figure, paper, ours)`` for PLANNER.md's headline figures ("—": not measured)."""
+    """Rows ``(figure, paper, ours)`` for the paper's headline figures (docs/BENCHMARKS.md) ("—": not measured)."""
     def g(alg: str, n: int, s: float) -> Group | None:
         return groups.get((alg, n, round(s, 4)))
 
     def visits(alg: str, n: int, s: float) -> str:
         x = g(alg, n, s)
-        return "—" if x is None else f"{_fmt_int(x.mean_visits)} ({x.mean_wall_s:.3g} s, n={x.count})"
+        return "—" if x is None else f"{_fmt_int(x.mean_visits)} ({x.mean_search_s:.3g} s, n={x.count})"
 
     rows: list[tuple[str, str, str]] = []
     for p in P.PAPER_NODE_VISITS:
@@ -182,8 +191,8 @@ def headline(groups: Mapping[tuple[str, int, float], Group]) -> list[tuple[str, 
                      "(3 targets, all steps)",
                      f"about {_pct(P.PAPER_SHARE_AFTER_BEST[alg], 0)}", _pct(share)))
     lr = g("lrta", 3, 0.20)
-    rate = None if lr is None or not lr.mean_wall_s else lr.mean_visits / lr.mean_wall_s
-    rows.append(("LRTA* node visits per second of run time, 3 targets, dpsi 0.20 (machine and code speed)",
+    rate = None if lr is None or not lr.mean_search_s else lr.mean_visits / lr.mean_search_s
+    rows.append(("LRTA* node visits per second of search time, 3 targets, dpsi 0.20 (machine and code speed)",
                  "about 800,000 (8,000,000 in 10 s)", "—" if rate is None else f"{_fmt_int(rate)}"))
     return rows
 
@@ -229,7 +238,7 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], *, command: str | None =
 
     loose = [h for h in heur if h not in ADMISSIBLE]
     if loose:
-        out += [f"Heuristic {', '.join(loose)} is not admissible (PLANNER.md): for those runs 'converged' is the "
+        out += [f"Heuristic {', '.join(loose)} is not admissible (docs/PLANNER.md): for those runs 'converged' is the "
                 "paper's stopping condition, not a proof of optimality, and lengths may exceed the tree optimum.",
                 ""]
     out += ["## Headline figures: paper (Athlon XP 1.33 GHz, 2000 scenarios per setting) and ours", "",
@@ -243,18 +252,22 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], *, command: str | None =
             continue
         out += [f"## {title}", "",
                 "| algorithm | targets | dpsi | runs | mean length [R_t] | converged | stopped by limit "
-                "| mean node visits | paper | mean visits to best | median visits | mean wall [s] |",
-                "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                "| mean node visits | paper | mean visits to best | median visits | mean search [s] "
+                "| max preparation [s] |",
+                "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for (alg, n, s), x in sorted(sel.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2])):
             pp = _paper_visits(alg, n, s)
             out.append(f"| {ALGORITHM_NAMES.get(alg, alg)} | {n} | {s:.2f} | {x.count} | "
                        f"{_fmt(x.mean_length)} ± {_fmt(x.sem_length)} | {_pct(x.converged, 0)} | "
                        f"{_pct(x.stopped, 0)} | {_fmt_int(x.mean_visits)} | "
                        f"{_fmt_int(pp.node_visits) if pp else '—'} | {_fmt_int(x.mean_visits_to_best)} | "
-                       f"{_fmt_int(x.median_visits)} | {x.mean_wall_s:.4f} |")
+                       f"{_fmt_int(x.median_visits)} | {x.mean_search_s:.4f} | {x.max_prepare_s:.3g} |")
         out += [""]
     out += ["`±` is the standard error of the mean. The paper's node visits are the figures its text "
-            "states (Figure 12(a), 13(a)); it gives no absolute path lengths.", ""]
+            "states (Figure 12(a), 13(a)); it gives no absolute path lengths. Search times exclude the one-off "
+            "preparation (loading the kernels, building the first-sensing table of a new step size), done "
+            "before each run's search clock starts; \"max preparation\" is the longest of it (wall time less "
+            "search time).", ""]
     return "\n".join(out)
 
 
@@ -262,6 +275,10 @@ def _save(fig: Any, path: Path) -> None:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
     write_atomic(path, buf.getvalue())
+
+
+#: Each algorithm's marker in the figures (distinct, so equal values stay distinguishable).
+MARKERS = {"lrta": "o", "nilrta": "^", "astar": "s"}
 
 
 def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[str]) -> list[Path]:
@@ -289,11 +306,16 @@ def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[st
     if len({k[2] for k in groups if step_pick(k)}) >= 2:  # a curve needs two step sizes
         # Figure 11: mean path length vs step size.
         fig, ax = plt.subplots(figsize=(6, 4))
-        for alg in algs:
+        # where two algorithms give the same mean they would hide each other: shift each series a
+        # little along the x axis and give each its own marker
+        width = 0.004 * (len(algs) - 1)
+        for i, alg in enumerate(algs):
             xs, gs = series(alg, step_pick, 2)
             if xs:
-                ax.errorbar(xs, [g.mean_length for g in gs], yerr=[g.sem_length for g in gs], marker="o",
-                            color=colors[alg], capsize=3, label=f"{ALGORITHM_NAMES[alg]} (ours)")
+                dx = -width / 2 + i * 0.004 if len(algs) > 1 else 0.0
+                ax.errorbar([x + dx for x in xs], [g.mean_length for g in gs], yerr=[g.sem_length for g in gs],
+                            marker=MARKERS[alg], mfc="white" if alg == "lrta" else None, color=colors[alg],
+                            capsize=3, label=f"{ALGORITHM_NAMES[alg]} (ours)")
         base = groups.get(("lrta", 3, 0.2))
         if base is not None:
             m = base.mean_length
@@ -302,7 +324,8 @@ def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[st
                     "s", mfc="none", color="k", ms=9, label="paper LRTA* (stated rise, anchored at our 0.20)")
             ax.plot([0.2], [m * (1 + P.PAPER_NILRTA_EXCESS_020)], "D", mfc="none", color="tab:red", ms=9,
                     label="paper NILRTA* at 0.20 (+3.8 %)")
-        ax.set_xlabel("step size dpsi [rad]")
+        ax.set_xlabel("step size dpsi [rad] (series shifted by 0.004 rad apart to stay visible)"
+                      if len(algs) > 1 else "step size dpsi [rad]")
         ax.set_ylabel("mean path length [R_t]")
         ax.set_title("Fig. 11: mean path length vs step size (3 targets)")
         ax.grid(alpha=0.3)
@@ -320,8 +343,8 @@ def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[st
             for alg in algs:
                 xs, gs = series(alg, step_pick, 2)
                 if xs:
-                    ax.plot(xs, [max(getattr(g, attr), 1.0) for g in gs], "o-", color=colors[alg],
-                            label=f"{ALGORITHM_NAMES[alg]} (ours)")
+                    ax.plot(xs, [max(getattr(g, attr), 1.0) for g in gs], "-", marker=MARKERS[alg],
+                            color=colors[alg], label=f"{ALGORITHM_NAMES[alg]} (ours)")
                 pts = [pp for pp in P.PAPER_NODE_VISITS if pp.algorithm == alg and pp.n_targets == 3]
                 if pts:
                     scale = 1.0 if panel == 0 else 1.0 - P.PAPER_SHARE_AFTER_BEST[alg]
@@ -347,12 +370,14 @@ def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[st
         for alg in algs:
             xs, gs = series(alg, tgt_pick, 1)
             if xs:
-                axes[0].plot(xs, [max(g.mean_visits, 1.0) for g in gs], "o-", color=colors[alg],
+                axes[0].plot(xs, [max(g.mean_visits, 1.0) for g in gs], "-", marker=MARKERS[alg], color=colors[alg],
                              label=f"{ALGORITHM_NAMES[alg]} total (ours)")
-                axes[0].plot(xs, [max(g.mean_visits_to_best, 1.0) for g in gs], "o--", color=colors[alg],
-                             alpha=0.6, label=f"{ALGORITHM_NAMES[alg]} to best (ours)")
-                axes[1].errorbar(xs, [g.mean_length for g in gs], yerr=[g.sem_length for g in gs], marker="o",
-                                 color=colors[alg], capsize=3, label=f"{ALGORITHM_NAMES[alg]} (ours)")
+                axes[0].plot(xs, [max(g.mean_visits_to_best, 1.0) for g in gs], "--", marker=MARKERS[alg],
+                             color=colors[alg], alpha=0.6, label=f"{ALGORITHM_NAMES[alg]} to best (ours)")
+                dx = (algs.index(alg) - (len(algs) - 1) / 2) * 0.06
+                axes[1].errorbar([x + dx for x in xs], [g.mean_length for g in gs], yerr=[g.sem_length for g in gs],
+                                 marker=MARKERS[alg], mfc="white" if alg == "lrta" else None, color=colors[alg],
+                                 capsize=3, label=f"{ALGORITHM_NAMES[alg]} (ours)")
             pts = [pp for pp in P.PAPER_NODE_VISITS if pp.algorithm == alg and pp.n_targets != 3]
             if pts:
                 axes[0].plot([pp.n_targets for pp in pts], [pp.node_visits for pp in pts], "s", mfc="none",
@@ -360,7 +385,7 @@ def write_plots(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[st
         axes[0].set_yscale("log")
         axes[0].set_title("(a) node visits")
         axes[0].set_ylabel("mean node visits")
-        axes[1].set_title("(b) mean path length (the paper states no values)")
+        axes[1].set_title("(b) mean path length (the paper states no values; series shifted 0.06 apart)")
         axes[1].set_ylabel("mean path length [R_t]")
         for ax in axes:
             ax.set_xlabel("number of targets")

@@ -120,6 +120,11 @@ class SweepConfig:
         return d
 
 
+def setting_label(spec: RunSpec) -> str:
+    """How progress names a run's setting: ``N3 dpsi0.20 lrta``."""
+    return f"N{spec.n_targets} dpsi{spec.step:.2f} {spec.algorithm}"
+
+
 @dataclass
 class SweepOutcome:
     """What one invocation did.
@@ -301,7 +306,11 @@ def run_sweep(config: SweepConfig, out_dir: str | os.PathLike[str], *, workers: 
     stream = progress_stream if progress_stream is not None else sys.stderr
     if dropped:
         stream.write(f"dropped {dropped} incomplete line(s) from {csv_path}\n")
-    progress = Progress(len(todo), stream, tty=tty, interval_s=progress_interval_s)
+    groups: dict[str, int] = {}
+    for spec in todo:
+        groups[setting_label(spec)] = groups.get(setting_label(spec), 0) + 1
+    progress = Progress(len(todo), stream, tty=tty, interval_s=progress_interval_s, groups=groups,
+                        parallel=1 if scheduler is not None or workers == 0 else workers)
     with open_log(csv_path, existing, rewrite=dropped > 0) as log:
         if not todo:
             progress.finish()
@@ -338,6 +347,7 @@ def _drain(ex: cf.Executor, queue: list[RunSpec], window: int, log: Any, progres
                 spec = queue.pop()
                 try:
                     inflight[ex.submit(execute, spec)] = spec
+                    progress.start(setting_label(spec))
                 except BrokenProcessPool:
                     queue.append(spec)
                     broken = True
@@ -351,15 +361,16 @@ def _drain(ex: cf.Executor, queue: list[RunSpec], window: int, log: Any, progres
                     row = fut.result()
                 except BrokenProcessPool:
                     queue.append(spec)
+                    progress.abandon(setting_label(spec))
                     broken = True
                     continue
                 except Exception as exc:  # one bad run must not stop the sweep; it is reported
                     outcome.failed.append((spec.run_id, f"{type(exc).__name__}: {exc}"))
-                    progress.update(ok=False)
+                    progress.update(ok=False, group=setting_label(spec))
                     continue
                 log.append(row)
                 outcome.done += 1
-                progress.update()
+                progress.update(group=setting_label(spec), duration_s=float(row["wall_time_s"]))
     except BaseException:
         for fut in inflight:
             fut.cancel()

@@ -298,6 +298,7 @@ def write_plots(rows: Sequence[ValidationRow], out_dir: str | Path, *, example_s
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     from lrta_mav.dubins import shortest_path
     from lrta_mav.fsutil import write_atomic
@@ -366,6 +367,7 @@ def write_plots(rows: Sequence[ValidationRow], out_dir: str | Path, *, example_s
     axes[1].axvline(33, color="k", ls=":", label="paper (one example): 33 %")
     axes[1].set_xlabel("saving of the paper footprint over the fly-over path [%]")
     axes[1].set_ylabel("scenarios x steps")
+    axes[1].yaxis.set_major_locator(MaxNLocator(integer=True))  # counts: whole-number ticks
     axes[1].set_title("(b) footprint benefit")
     axes[1].legend(fontsize=8)
     axes[1].grid(alpha=0.3)

@@ -24,40 +24,32 @@ DESCRIPTION = (
 ALGORITHMS = ("lrta", "nilrta", "astar")
 
 
-def _list(kind: type, what: str):  # type: ignore[no-untyped-def]
-    def parse(text: str) -> list:  # type: ignore[type-arg]
-        try:
-            return [kind(x) for x in text.replace(",", " ").split()]
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{what} must be a comma-separated list (got {text!r})") from None
-    return parse
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--scenarios", type=int, default=2000, metavar="N",
+    parser.add_argument("--scenarios", default="2000", metavar="N",
                         help="scenarios per setting (default 2000, the paper's)")
-    parser.add_argument("--seed", type=int, default=1, help="base seed; scenario i uses seed+i (default 1)")
-    parser.add_argument("--targets", type=_list(int, "--targets"), default=None, metavar="LIST",
+    parser.add_argument("--seed", default="1", metavar="N", help="base seed; scenario i uses seed+i (default 1)")
+    parser.add_argument("--targets", default=None, metavar="LIST",
                         help="target counts, e.g. 1,2,3 (default: the paper's two series)")
-    parser.add_argument("--steps", type=_list(float, "--steps"), default=None, metavar="LIST",
+    parser.add_argument("--steps", default=None, metavar="LIST",
                         help="step sizes dpsi [rad], e.g. 0.2,0.3 (default: the paper's two series)")
-    parser.add_argument("--algorithms", type=_list(str, "--algorithms"), default=["lrta", "nilrta"],
+    parser.add_argument("--algorithms", default="lrta,nilrta",
                         metavar="LIST", help="any of lrta,nilrta,astar (default lrta,nilrta)")
-    parser.add_argument("--time-limit", type=float, default=60.0, metavar="S",
-                        help="wall-clock limit per run [s] (default 60, the paper's); 0 = none")
+    parser.add_argument("--time-limit", default="60", metavar="S",
+                        help="limit per run's search [s] (default 60, the paper's); 0 = none. The one-off "
+                             "preparation (kernels, tables) is done before each setting's first run and not "
+                             "counted")
     parser.add_argument("--heuristic", default=None,
                         help="initial heuristic (default: the planner's admissible default; 'paper' is the "
                              "paper's own, for reproducing its node counts)")
-    parser.add_argument("--lookback", type=int, default=None,
+    parser.add_argument("--lookback", default=None, metavar="N",
                         help="look-back n (default: 2 below 0.5 rad, 0 from 0.5 rad, as the paper)")
-    parser.add_argument("--engine", choices=("compiled", "python"), default="compiled")
-    parser.add_argument("--workers", type=int, default=None,
+    parser.add_argument("--engine", default="compiled", metavar="{compiled,python}")
+    parser.add_argument("--workers", default=None, metavar="N",
                         help="local worker processes (default: all cores; 0 = in this process)")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                         help="run on this Dask scheduler instead of local processes "
                              "(needs lrta-mav[cluster])")
-    parser.add_argument("-o", "--out", default="bench-out", metavar="FOLDER",
+    parser.add_argument("--out", "-o", default="bench-out", metavar="FOLDER",
                         help="output folder (default bench-out)")
     parser.add_argument("--resume", action="store_true",
                         help="continue the sweep in --out, skipping finished runs")
@@ -66,49 +58,38 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--complete-only", action="store_true",
                         help="with --report-only: report only scenarios finished for every setting and "
                              "algorithm (after an interrupted sweep)")
-    parser.add_argument("--progress-interval", type=float, default=10.0, metavar="S",
+    parser.add_argument("--progress-interval", default="10", metavar="S",
                         help="seconds between progress lines when not on a terminal (default 10)")
 
 
 def _validate(args: argparse.Namespace) -> None:
-    if args.scenarios < 1:
-        raise InputError("must be at least 1", field="--scenarios", value=args.scenarios)
-    if args.seed < 0:
-        raise InputError("must be >= 0", field="--seed", value=args.seed)
-    for n in args.targets or []:
-        if not 1 <= n <= 16:
-            raise InputError("target counts must be in 1..16", field="--targets", value=n)
-    for s in args.steps or []:
-        if not (math.isfinite(s) and 0.0 < s <= math.pi / 2):
-            raise InputError("step sizes must be in (0, pi/2] rad", field="--steps", value=s)
-    for a in args.algorithms:
-        if a not in ALGORITHMS:
-            raise InputError(f"unknown algorithm; choose from {', '.join(ALGORITHMS)}", field="--algorithms",
-                             value=a)
+    """Parse and check every option in place (one-line errors naming the option and value)."""
+    from lrta_mav.commands.optvalues import choice, count, number, numbers
+    from lrta_mav.fsutil import check_output_path
+
+    args.scenarios = count(args.scenarios, "--scenarios", 1, 10**7)
+    args.seed = count(args.seed, "--seed", 0, 2**62)
+    args.targets = None if args.targets is None else [int(v) for v in numbers(args.targets, "--targets", 1, 16,
+                                                                               whole=True)]
+    args.steps = None if args.steps is None else numbers(args.steps, "--steps", 0.01, math.pi / 2, unit="rad")
+    args.algorithms = [choice(a, "--algorithms", ALGORITHMS) for a in args.algorithms.replace(",", " ").split()]
     if not args.algorithms:
         raise InputError("give at least one algorithm", field="--algorithms", value="")
-    if not (math.isfinite(args.time_limit) and args.time_limit >= 0):
-        raise InputError("must be a non-negative number of seconds", field="--time-limit",
-                         value=args.time_limit)
-    if args.workers is not None and args.workers < 0:
-        raise InputError("must be >= 0", field="--workers", value=args.workers)
-    if args.lookback is not None and args.lookback < 0:
-        raise InputError("must be >= 0", field="--lookback", value=args.lookback)
+    args.time_limit = number(args.time_limit, "--time-limit", 0.0, 1e7, unit="s")
+    args.workers = count(args.workers, "--workers", 0, 1024)
+    args.lookback = count(args.lookback, "--lookback", 0, 100)
+    args.engine = choice(args.engine, "--engine", ("compiled", "python"))
+    args.progress_interval = number(args.progress_interval, "--progress-interval", 0.0, 1e6, unit="s")
     if args.scheduler is not None and not args.scheduler.strip():
         raise InputError("give a scheduler address such as tcp://10.0.0.5:8786", field="--scheduler",
                          value=args.scheduler)
     if args.heuristic is not None:
-        from lrta_mav.planner.heuristics import HEURISTICS
+        from lrta_mav.planner.heuristics import HEURISTICS, REGISTRY
 
-        if args.heuristic not in HEURISTICS:
-            raise InputError(f"unknown heuristic; choose from {', '.join(HEURISTICS)}", field="--heuristic",
-                             value=args.heuristic)
-        if "astar" in args.algorithms:
-            from lrta_mav.planner.heuristics import ADMISSIBLE
-
-            if args.heuristic not in ADMISSIBLE:
-                raise InputError("astar needs an admissible heuristic", field="--heuristic",
-                                 value=args.heuristic)
+        choice(args.heuristic, "--heuristic", HEURISTICS)
+        if "astar" in args.algorithms and not REGISTRY[args.heuristic].admissible:
+            raise InputError("astar needs an admissible heuristic", field="--heuristic", value=args.heuristic)
+    check_output_path(args.out, folder=True, field="--out")
 
 
 def _command(args: argparse.Namespace) -> str:
@@ -139,7 +120,6 @@ def run(args: argparse.Namespace) -> int:
     from lrta_mav.bench.report import write_report
     from lrta_mav.bench.sweep import RESULTS_CSV, SweepConfig, paper_settings, run_sweep, saved_command
 
-    command = _command(args)
     out = Path(args.out)
     if args.report_only:
         rows, dropped = read_rows(out / RESULTS_CSV)
@@ -158,6 +138,7 @@ def run(args: argparse.Namespace) -> int:
             print(p)
         return 0
     _validate(args)
+    command = _command(args)
     config = SweepConfig(
         scenarios=args.scenarios, seed=args.seed, settings=paper_settings(args.targets, args.steps),
         algorithms=tuple(args.algorithms), time_limit_s=args.time_limit or None, heuristic=args.heuristic,

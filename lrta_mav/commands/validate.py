@@ -6,8 +6,7 @@ import argparse
 import math
 import shlex
 import sys
-
-from lrta_mav.errors import InputError
+import time
 
 NAME = "validate"
 HELP = "pin-point tree optimum vs brute-force Dubins, and the footprint's benefit (paper Fig. 10)"
@@ -20,54 +19,45 @@ DESCRIPTION = (
     "fig10_example.png (one scenario at the smallest step) and fig10_distributions.png.")
 
 
-def _floats(text: str) -> list[float]:
-    try:
-        return [float(x) for x in text.replace(",", " ").split()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a comma-separated list of numbers (got {text!r})") from None
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--scenarios", type=int, default=20, metavar="N", help="scenarios per step (default 20)")
-    parser.add_argument("--seed", type=int, default=1, help="base seed; scenario i uses seed+i (default 1)")
-    parser.add_argument("--targets", type=int, default=3, help="targets per scenario (default 3)")
-    parser.add_argument("--steps", type=_floats, default=[0.35, 0.45, 0.55, 0.65], metavar="LIST",
+    parser.add_argument("--scenarios", default="20", metavar="N", help="scenarios per step (default 20)")
+    parser.add_argument("--seed", default="1", metavar="N", help="base seed; scenario i uses seed+i (default 1)")
+    parser.add_argument("--targets", default="3", metavar="N", help="targets per scenario, 1..6 (default 3)")
+    parser.add_argument("--steps", default="0.35,0.45,0.55,0.65", metavar="LIST",
                         help="step sizes dpsi [rad] (default 0.35,0.45,0.55,0.65)")
-    parser.add_argument("--pin-size", type=float, default=0.1, metavar="W",
+    parser.add_argument("--pin-size", default="0.1", metavar="W",
                         help="side of the square pin-point footprint [R_t] (default 0.1)")
-    parser.add_argument("--headings", type=int, default=36,
+    parser.add_argument("--headings", default="36", metavar="N",
                         help="pass-through headings sampled per target (default 36, every 10 deg)")
-    parser.add_argument("--offsets", type=int, default=3,
+    parser.add_argument("--offsets", default="3", metavar="N",
                         help="grid points per axis of the pin footprint for the Dubins reference (default 3)")
-    parser.add_argument("--algorithm", choices=("astar", "lrta"), default="astar",
+    parser.add_argument("--algorithm", default="astar", metavar="{astar,lrta}",
                         help="exact search for the tree optima (default astar)")
-    parser.add_argument("--time-limit", type=float, default=10.0, metavar="S",
+    parser.add_argument("--time-limit", default="10", metavar="S",
                         help="per search [s]; unproven optima are left out of the ratios and counted")
-    parser.add_argument("--example-seed", type=int, default=None,
+    parser.add_argument("--example-seed", default=None, metavar="N",
                         help="seed of the scenario drawn in fig10_example.png (default --seed)")
-    parser.add_argument("-o", "--out", default=None, metavar="FOLDER",
+    parser.add_argument("--out", "-o", default=None, metavar="FOLDER",
                         help="also write validation.md, validation.csv and the Figure 10 plots here")
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.scenarios < 1:
-        raise InputError("must be at least 1", field="--scenarios", value=args.scenarios)
-    if args.seed < 0:
-        raise InputError("must be >= 0", field="--seed", value=args.seed)
-    if not 1 <= args.targets <= 6:
-        raise InputError("must be in 1..6 (the brute force tries every order)", field="--targets",
-                         value=args.targets)
-    for s in args.steps:
-        if not (math.isfinite(s) and 0.0 < s <= math.pi / 2):
-            raise InputError("step sizes must be in (0, pi/2] rad", field="--steps", value=s)
-    if not (math.isfinite(args.pin_size) and 0 < args.pin_size <= 1.2):
-        raise InputError("must be a size in (0, 1.2] R_t", field="--pin-size", value=args.pin_size)
-    if args.offsets < 1:
-        raise InputError("must be at least 1", field="--offsets", value=args.offsets)
-    if args.headings < 4:
-        raise InputError("must be at least 4", field="--headings", value=args.headings)
-    if not (math.isfinite(args.time_limit) and args.time_limit > 0):
-        raise InputError("must be a positive number of seconds", field="--time-limit", value=args.time_limit)
+    from lrta_mav.commands.optvalues import choice, count, number, numbers
+    from lrta_mav.errors import InputError
+    from lrta_mav.fsutil import check_output_path
+
+    args.scenarios = count(args.scenarios, "--scenarios", 1, 10**6)
+    args.seed = count(args.seed, "--seed", 0, 2**62)
+    args.targets = count(args.targets, "--targets", 1, 6)  # the brute force tries every order
+    args.steps = numbers(args.steps, "--steps", 0.01, math.pi / 2, unit="rad")
+    args.pin_size = number(args.pin_size, "--pin-size", 0.0, 1.2, low_open=True, unit="R_t")
+    args.offsets = count(args.offsets, "--offsets", 1, 100)
+    args.headings = count(args.headings, "--headings", 4, 3600)
+    args.algorithm = choice(args.algorithm, "--algorithm", ("astar", "lrta"))
+    args.time_limit = number(args.time_limit, "--time-limit", 0.0, 1e6, low_open=True, unit="s")
+    args.example_seed = count(args.example_seed, "--example-seed", 0, 2**62)
+    if args.out is not None:
+        check_output_path(args.out, folder=True, field="--out")
 
     import csv
     import io
@@ -84,15 +74,18 @@ def run(args: argparse.Namespace) -> int:
             out_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise InputError(f"cannot create the output folder: {exc.strerror}", source=str(out_dir)) from None
-    progress = Progress(args.scenarios * len(args.steps), sys.stderr)
+    progress = Progress(args.scenarios * len(args.steps), sys.stderr,
+                        groups={f"dpsi {s:g}": args.scenarios for s in args.steps})
     rows: list[ValidationRow] = []
     for step in args.steps:
         for i in range(args.scenarios):
+            progress.start(f"dpsi {step:g}")
+            t_run = time.monotonic()
             rows.append(validate_scenario(scenario_seed(args.seed, i), args.targets, step,
                                           pin_size=args.pin_size, headings=args.headings,
                                           offsets=args.offsets,
                                           algorithm=args.algorithm, time_limit_s=args.time_limit))
-            progress.update()
+            progress.update(group=f"dpsi {step:g}", duration_s=time.monotonic() - t_run)
     progress.finish()
     command = " ".join(shlex.quote(p) for p in [
         "lrta-mav", "validate", "--scenarios", str(args.scenarios), "--seed", str(args.seed), "--targets",

@@ -1,7 +1,7 @@
 """Mission file -> planner scenario -> search -> waypoints -> mission items, verified.
 
 The planner sees a *normalised* scenario (``turn_radius = 1``: every length divided by the
-planning radius ``R`` in metres, PLANNER.md's ``R_t`` units); the result's poses are scaled back
+planning radius ``R`` in metres, docs/PLANNER.md's ``R_t`` units); the result's poses are scaled back
 by ``R``. The tangent-plane origin is the start position, so the start pose is ``(0, 0, psi0)``.
 """
 

@@ -219,7 +219,7 @@ class Target:
 class PlannerOptions:
     """Search options: ``step_rad`` (dpsi), ``algorithm``, ``time_limit_s`` [s], ``lookback``.
 
-    ``lookback`` ``None`` means PLANNER.md's default (2 for ``step_rad < 0.5``, else 0).
+    ``lookback`` ``None`` means docs/PLANNER.md's default (2 for ``step_rad < 0.5``, else 0).
     ``turn_radius``: ``guidance``, ``tight`` or a radius [m] (docs/MISSIONS.md, "Turn radius").
     """
 

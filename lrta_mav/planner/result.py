@@ -102,7 +102,7 @@ NO_PAIR_BOUNDS = PairBounds(depth=-1, exact_within=0)
 
 @dataclass(frozen=True)
 class SearchStats:
-    """Work counters (PLANNER.md "Counting work").
+    """Work counters (docs/PLANNER.md, "Counting work").
 
     Attributes
     ----------

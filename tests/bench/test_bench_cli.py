@@ -66,6 +66,41 @@ def test_out_that_is_a_file_is_one_clear_error(tmp_path: Path, capsys: pytest.Ca
     assert main(["bench", "--scenarios", "1", "--steps", "0.6", "--targets", "1", "--workers", "0",
                  "--out", str(f)]) == 2
     err = capsys.readouterr().err
-    assert "cannot create the output folder" in err and str(f) in err
+    assert "--out" in err and "not a folder" in err and str(f) in err and len(err.strip().splitlines()) == 1
     assert main(["validate", "--scenarios", "1", "--steps", "0.6", "--out", str(f / "sub")]) == 2
-    assert "cannot create the output folder" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--out" in err and str(f) in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("argv,option", [
+    (["--scenarios", "1e3"], "--scenarios"),
+    (["--steps", "0.2,x"], "--steps"),
+    (["--targets", "0"], "--targets"),
+    (["--algorithms", "lrta,bfs"], "--algorithms"),
+    (["--out", "/proc/x"], "--out"),
+])
+def test_bad_bench_options_are_one_line_exit_2(argv, option):
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "lrta_mav", "bench", *argv], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 2, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and option in lines[0] and "Traceback" not in out.stderr, out.stderr
+
+
+@pytest.mark.parametrize("argv,option", [
+    (["--scenarios", "1e3"], "--scenarios"),
+    (["--pin-size", "0"], "--pin-size"),
+    (["-o", "/proc/x"], "--out"),
+])
+def test_bad_validate_options_are_one_line_exit_2(argv, option):
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "lrta_mav", "validate", *argv], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 2, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and option in lines[0] and "Traceback" not in out.stderr, out.stderr

@@ -64,3 +64,22 @@ def test_complete_scenarios_drops_seeds_missing_a_setting() -> None:
     kept = complete_scenarios(cut)
     assert {r["seed"] for r in kept} == set(range(20)) - {7}
     assert len(kept) == len(rows) - 6  # seed 7's six runs (2 algorithms x 3 steps) go
+
+
+def test_fig11_keeps_equal_series_visible(tmp_path, monkeypatch) -> None:
+    """Issue 11: LRTA* was drawn exactly under NILRTA* where their means are equal."""
+    import lrta_mav.bench.report as report
+
+    figures = {}
+    monkeypatch.setattr(report, "_save", lambda fig, path: figures.setdefault(path.name, fig))
+    rows = _rows(5)
+    for r in rows:  # make both algorithms' means equal at every step
+        r["length"] = 5.0 + r["step"]
+    report.write_plots(rows, tmp_path)
+    ax = figures["fig11_path_length.png"].axes[0]
+    ours = [c.lines[0] for c in ax.containers if c.get_label() in ("LRTA* (ours)", "NILRTA* (ours)")]
+    assert len(ours) == 2
+    a, b = ours
+    assert a.get_marker() != b.get_marker()
+    assert all(xa != xb for xa, xb in zip(a.get_xdata(), b.get_xdata(), strict=True))
+    assert list(a.get_ydata()) == list(b.get_ydata())

@@ -118,3 +118,19 @@ def test_dubins_through_the_trees_own_sensing_poses_is_never_longer_than_the_tre
         dub = sum(float(shortest_lengths(*a, *b)) for a, b in itertools.pairwise(poses))
         assert dub <= depths[-1] * sc.ds + 1e-9
         assert dub >= math.dist(poses[0][:2], poses[1][:2])  # and Dubins is no shorter than straight lines
+
+
+def test_fig10_histogram_counts_have_whole_number_ticks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    import matplotlib.pyplot as plt
+
+    closed = []
+    real_close = plt.close
+    monkeypatch.setattr(plt, "close", lambda fig=None: (closed.append(fig), real_close(fig)))
+    assert main(["validate", "--scenarios", "2", "--steps", "0.65", "--headings", "12", "--pin-size", "0.2",
+                 "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    hist_axes = [f.axes[1] for f in closed if f is not None and len(f.axes) == 2]
+    assert hist_axes
+    ticks = hist_axes[-1].get_yticks()
+    assert len(ticks) >= 2 and all(float(t).is_integer() for t in ticks)

@@ -65,3 +65,32 @@ def test_plain_lrta_switch_and_bound_visits(scenario_file, capsys):
     res = json.loads(capsys.readouterr().out)
     assert res["bound_visits"] == 0 and res["converged"]
     assert res["bound_visits"] <= res["node_visits"]
+
+
+@pytest.mark.parametrize("argv,option", [
+    (["--node-limit", "1e5"], "--node-limit"),
+    (["--time-limit", "soon"], "--time-limit"),
+    (["--max-nodes", "2"], "--max-nodes"),
+    (["--algorithm", "dijkstra"], "--algorithm"),
+    (["--engine", "gpu"], "--engine"),
+    (["--plot", "/proc/x.png"], "--plot"),
+    (["--out", "/proc/nope/r.json"], "--out"),
+])
+def test_bad_options_are_one_line_exit_2_before_any_work(scenario_file, tmp_path, argv, option):
+    out = subprocess.run([sys.executable, "-m", "lrta_mav", "solve", str(scenario_file), *argv],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and option in lines[0] and "Traceback" not in out.stderr, out.stderr
+    assert out.stdout == ""
+
+
+@pytest.mark.parametrize("flag", ["-o", "--out"])
+def test_json_result_to_a_file(scenario_file, tmp_path, capsys, flag):
+    dest = tmp_path / "r.json"
+    assert main(["solve", str(scenario_file), flag, str(dest)]) == 0
+    printed = capsys.readouterr().out
+    assert "proven optimal" in printed and str(dest) in printed
+    res = json.loads(dest.read_text())
+    check_claims(scenario_from_dict(CASE["scenario"]), res, optimal_steps=CASE["exact"]["k"])
+    assert res["kernels"] in ("aot", "jit") and res["prepare_s"] >= 0.0

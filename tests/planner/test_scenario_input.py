@@ -48,6 +48,19 @@ BAD = [
     ("lookback", -1, "lookback", "[0, 100] moves"),
     ("lookback", 1.5, "lookback", "integer"),
     ("colour", "red", "colour", "unknown"),
+    # issue 10: every number within a documented range before any work starts
+    ("step", 10**400, "step", "out of range"),
+    ("turn_radius", 10**400, "turn_radius", "out of range"),
+    ("step", 1e-6, "step", "[0.01, 1.5708] rad"),
+    ("targets", [[1.4e6, 0.0]], "targets[0][0]", "[-1000, 1000] R_t"),
+    ("targets", [[0.5, -(10**400)]], "targets[0][1]", "out of range"),
+    ("start.x", 5e4, "start.x", "[-1000, 1000] R_t"),
+    ("start.heading", 1e300, "start.heading", "[-100, 100] rad"),
+    ("lookback", 10**30, "lookback", "[0, 100] moves"),
+    ("max_depth", 10**9, "max_depth", "[1, 20000] moves"),
+    ("footprint.length", 1e12, "footprint.length", "[0.001, 100] R_t"),
+    ("footprint.width", 1e-9, "footprint.width", "[0.001, 100] R_t"),
+    ("wind", [0.9, 0.0], "wind", "|w|"),
 ]
 
 
@@ -87,3 +100,38 @@ def test_cli_bad_field_one_line_exit_2_no_traceback(tmp_path):
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in out.stderr
     assert "s.json" in lines[0] and "'step'" in lines[0] and "-0.2" in lines[0]
+
+
+def test_lengths_are_ranged_in_turn_radii():
+    # a 50 m turn radius: a 1.2 x 0.5 R_t footprint in metres and targets 800 R_t away are fine
+    d = {**GOOD, "turn_radius": 50.0, "footprint": {"length": 60.0, "width": 25.0},
+         "targets": [[40_000.0, 0.0]], "step": 0.5}
+    assert scenario_from_dict(d).targets == ((40_000.0, 0.0),)
+    with pytest.raises(InputError, match="after dividing by turn_radius"):
+        scenario_from_dict({**d, "targets": [[60_000.0, 0.0]]})
+
+
+def test_a_tree_deeper_than_the_budget_is_refused_with_what_to_change():
+    d = {**GOOD, "step": 0.01, "targets": [[900.0, 0.0], [-900.0, 0.0]]}
+    with pytest.raises(InputError) as ei:
+        scenario_from_dict(d, source="far.yaml")
+    msg = str(ei.value)
+    assert "far.yaml" in msg and "moves" in msg and "budget of 20,000" in msg and "larger step" in msg
+
+
+def test_programmatic_scenarios_are_checked_by_solve():
+    from lrta_mav.planner import Pose, Scenario, solve
+
+    bad = Scenario(targets=((0.5, 0.5),), start=Pose(0.0, 0.0, 0.0), step=1e-6)
+    with pytest.raises(InputError, match="step"):
+        solve(bad, "lrta")
+
+
+def test_huge_integer_in_a_scenario_file_is_one_line_exit_2(tmp_path):
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(GOOD).replace('"step": 0.3', '"step": ' + "9" * 400))
+    out = subprocess.run([sys.executable, "-m", "lrta_mav", "solve", str(p)], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 2, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in out.stderr and "s.json" in lines[0]

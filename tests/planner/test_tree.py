@@ -1,4 +1,4 @@
-"""The tree formulas, the look-back rule and the sensing test (PLANNER.md) checked directly."""
+"""The tree formulas, the look-back rule and the sensing test (docs/PLANNER.md) checked directly."""
 
 from __future__ import annotations
 
@@ -66,7 +66,7 @@ def test_lookback_rule():
 
 
 def test_node_counts_for_30_levels_match_planner_md():
-    # PLANNER.md: root included, n=0 3.09e14, n=1 6.27e11, n=2 5.17e10
+    # docs/PLANNER.md: root included, n=0 3.09e14, n=1 6.27e11, n=2 5.17e10
     assert sum(_level_counts(0, 30)) == (3**31 - 1) // 2
     assert sum(_level_counts(0, 30)) == pytest.approx(3.09e14, rel=5e-3)
     assert sum(_level_counts(1, 30)) == pytest.approx(6.27e11, rel=5e-3)
