@@ -29,10 +29,12 @@ def _scenario(tmp_path: Path) -> Path:
 
 
 def test_bad_value_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    with pytest.raises(SystemExit) as exc:
-        cli.main(["solve", str(_scenario(tmp_path)), "--node-limit", "1e5"])
+    try:  # argparse's type error (SystemExit) or the command's own check (InputError, returned)
+        code = cli.main(["solve", str(_scenario(tmp_path)), "--node-limit", "1e5"])
+    except SystemExit as exc:
+        code = exc.code
     err = capsys.readouterr().err
-    assert exc.value.code == 2
+    assert code == 2
     assert err.count("\n") == 1 and "--node-limit" in err and "'1e5'" in err and "usage" not in err
 
 
