@@ -125,7 +125,7 @@ def _exact_leg(scenario: Scenario, prefix: list[int], target: int, max_moves: in
 
 
 def initial_path(scenario: Scenario, max_depth: int | None = None, kernels: Kernels | None = None,
-                 clock: SearchClock | None = None) -> str:
+                 clock: SearchClock | None = None, engine: str = "compiled") -> str:
     """A feasible branch (move string) that senses every target.
 
     Parameters
@@ -136,9 +136,12 @@ def initial_path(scenario: Scenario, max_depth: int | None = None, kernels: Kern
         Give up beyond this many moves (default: generous, from the scenario's extent, at most
         :data:`~lrta_mav.planner.scenario.MAX_TREE_DEPTH`).
     kernels : Kernels, optional
-        Compiled kernels for the exact fallback leg (default: the plain-Python IDA*).
+        Compiled kernels for the exact fallback leg (default: :func:`lrta_mav.planner.kernels.load`'s,
+        loaded only when a leg is needed).
     clock : SearchClock, optional
         Limits the exact fallback leg obeys.
+    engine : {"compiled", "python"}
+        ``python``: the exact leg by the plain-Python IDA* (the reference engine's; same result).
 
     Raises
     ------
@@ -189,6 +192,10 @@ def initial_path(scenario: Scenario, max_depth: int | None = None, kernels: Kern
         if not got:
             # pursuit failed (it can jump over a small footprint): search the leg exactly from here
             leg_depth = int(math.ceil((best_d + 2.0 * math.pi * r + 2 * t.ds) / (t.ds * slow))) + 8
+            if kernels is None and engine == "compiled":
+                from lrta_mav.planner.kernels import load
+
+                kernels = load()
             leg = _exact_leg(scenario, moves, best_i, leg_depth, kernels, clock)
             if leg is None:
                 raise PlanningError(

@@ -182,7 +182,7 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
         from lrta_mav.planner.initial import initial_path
 
         initial_moves = "" if root_sensed == tree.all_bits else initial_path(scenario, kernels=p.kernels,
-                                                                             clock=clock)
+                                                                             clock=clock, engine=p.engine)
     initial_steps = len(initial_moves)
     depth_limit = initial_steps if scenario.max_depth is None else scenario.max_depth
     if initial_steps > depth_limit:
