@@ -203,6 +203,9 @@ class _Builder:
         if cap is not None and n > cap:
             self.notes.append(f"{name} {v:g} -> {cap}: {self.who} keeps at most {cap}")
             n = cap
+        elif float(n) != src:
+            shown = -n if (absolute and v < 0) else n
+            self.notes.append(f"{name} {v:g} -> {shown}: {self.who} stores it as a whole number (uint{bits})")
         self.vals[name] = float(n)
         return n
 
@@ -212,6 +215,8 @@ class _Builder:
         if n is None:
             self.problems.append(f"{name} {v:g} does not fit the int{bits} {self.who} stores it in")
             n = 0
+        elif float(n) != v:
+            self.notes.append(f"{name} {v:g} -> {n}: {self.who} stores it as a whole number (int{bits})")
         self.vals[name] = float(n)
         return n
 
@@ -238,7 +243,7 @@ class _Builder:
             return f"{self.who} stores the altitude in whole centimetres"
         if name == "autocontinue":
             return f"{self.who} does not store autocontinue (always 1)"
-        return f"{self.who} does not store it in this form"
+        return f"{self.who} stores it only as a sign / flag, or not at all, for this command"
 
     positional = False
 

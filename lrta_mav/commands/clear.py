@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         check_link_args(args)
         link = parse_url(args.connect, baud=args.baud)
-        pp = ProgressPrinter(quiet=args.quiet or args.json)
+        pp = ProgressPrinter(quiet=args.quiet)  # with --json: the result on stdout, events still on stderr
         token = CancelToken()
         with cancel_on_signals(token):
             name = clear_mission(link, timing=timing_from_args(args), log=pp.log, cancel=token,

@@ -47,7 +47,7 @@ def _run(args: argparse.Namespace) -> int:
     check_link_args(args)
     link = parse_url(args.connect, baud=args.baud)
     check_output(args.output, option="--out")
-    pp = ProgressPrinter(quiet=args.quiet or args.json)
+    pp = ProgressPrinter(quiet=args.quiet)  # with --json: the result on stdout, events still on stderr
     token = CancelToken()
     with cancel_on_signals(token):
         d = download_mission(link, timing=timing_from_args(args), progress=pp, log=pp.log, cancel=token,

@@ -104,7 +104,7 @@ def _param_checker(args: argparse.Namespace, loaded: Any, pp: ProgressPrinter) -
     pg = PlannedGuidance(mission_guidance(m), planned.turn.radius_m, m.vehicle.wind_m_s,
                          sum(1 for it in planned.items if it.command == MAV_CMD_NAV_WAYPOINT and it.seq > 0
                              and it.param2 == 0 and not (planned.items and it is planned.items[0])))
-    return guidance_checker(pg, write=args.set_params, log=pp.log)
+    return guidance_checker(pg, write=args.set_params)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -138,7 +138,7 @@ def _run(args: argparse.Namespace) -> int:
     check_link_args(args)
     link = parse_url(args.connect, baud=args.baud)
     loaded = load_any_mission(args.file, home_row=False if args.no_home_item else None)
-    pp = ProgressPrinter(quiet=args.quiet or args.json)
+    pp = ProgressPrinter(quiet=args.quiet)  # with --json: the result on stdout, events still on stderr
     for note in loaded.mission.notes:
         pp.log(f"{args.file}: {note}")
     token = CancelToken()

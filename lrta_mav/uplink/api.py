@@ -140,8 +140,8 @@ class Backup:
 
 #: save_backup(backup) -> path written (or None)
 SaveBackup = Callable[[Backup], "str | None"]
-#: check_params(session) -> None; raises ParameterError to refuse the upload
-CheckParams = Callable[[VehicleSession], None]
+#: check_params(session) -> what was checked (a line for the history) or None; raises ParameterError to refuse
+CheckParams = Callable[[VehicleSession], "str | None"]
 
 
 class _Opened:
@@ -275,7 +275,14 @@ class _Upload:
                              + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""),
                              source=self.mission.source)
         if self.check_params is not None:
-            self.check_params(s)
+            try:
+                said = self.check_params(s)
+            except MissionError as exc:
+                exc.vehicle = UNCHANGED
+                exc.history = [*self.history, f"params: {exc.message}"]
+                raise
+            if said:
+                self.record(said)
         self._backup()
         try:
             self._upload(wires)
@@ -499,7 +506,8 @@ def upload_mission(conn_or_url: Any, mission: MissionFile | Sequence[MissionItem
     target_system, target_component : int, optional
         The vehicle to talk to (needed when several answer on the link).
     check_params : callable, optional
-        ``check_params(session)``, called before the backup; raises to refuse the upload.
+        ``check_params(session) -> str | None``, called before the backup (its text goes into the history);
+        raises to refuse the upload.
 
     Returns
     -------

@@ -191,29 +191,29 @@ def check_guidance(profile: Profile, planned: PlannedGuidance, vehicle: dict[str
     return True, vals
 
 
-def guidance_checker(planned: PlannedGuidance, *, write: bool = False,
-                     log: Callable[[str], None] | None = None) -> Callable[[VehicleSession], None]:
+def guidance_checker(planned: PlannedGuidance, *, write: bool = False) -> Callable[[VehicleSession], str | None]:
     """A ``check_params`` callback for :func:`lrta_mav.uplink.upload_mission` (see the module docstring).
 
-    With ``write`` the planned values are written first (PARAM_SET, read back, verified).
+    With ``write`` the planned values are written first (PARAM_SET, read back, verified). The
+    callback returns one line for the upload's history.
     """
-    say = log or (lambda _l: None)
 
-    def check(s: VehicleSession) -> None:
+    def check(s: VehicleSession) -> str | None:
         prof = s.profile
         names = prof.guidance_params
         if not names:
-            say(f"params: {prof.label} has no known guidance parameters: check skipped")
-            return
+            return f"params: {prof.label} has no known guidance parameters: check skipped"
         want = planned.values()
+        wrote = ""
         if write:
-            write_params(s, {names[f]: want[f] for f in GUIDANCE_FIELDS if f in names})
+            done = write_params(s, {names[f]: want[f] for f in GUIDANCE_FIELDS if f in names})
+            wrote = "set " + ", ".join(f"{k}={v:g}" for k, v in done.items()) + " (PARAM_SET, read back); "
         have = read_params(s, [names[f] for f in GUIDANCE_FIELDS if f in names])
         ok, text = check_guidance(prof, planned, have)
         if not ok:
-            raise ParameterError(f"the vehicle would fly wider than planned: {text}; nothing was uploaded",
+            raise ParameterError(f"{wrote}the vehicle would fly wider than planned: {text}; nothing was uploaded",
                                  step="params: check")
-        say(f"params: {text}: as planned")
+        return f"params: {wrote}{text}: no wider than planned"
 
     return check
 

@@ -38,6 +38,7 @@ def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
     from pymavlink import mavutil
 
     from lrta_mav.items import MissionItem
+    from lrta_mav.formats.reader import mission_from_wpl_rows
     from lrta_mav.uplink import upload_mission
 
     subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
@@ -93,7 +94,9 @@ def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
         rep = None
         for _try in range(5):
             try:
-                rep = upload_mission(conn, items, verify=True, restore=False)
+                # QGC WPL rows (home row at seq 0) as the reader gives them: home split off
+                rep = upload_mission(conn, mission_from_wpl_rows(tuple(items), "sitl flight"), verify=True,
+                                     restore=False)
                 break
             except Exception as exc:  # noqa: BLE001 - the SITL may refuse right after boot
                 out.setdefault("upload_errors", []).append(str(exc))
