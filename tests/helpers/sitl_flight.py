@@ -37,8 +37,8 @@ def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
     """Run one SITL flight (we are inside a private network namespace). Returns the result dict."""
     from pymavlink import mavutil
 
-    from lrta_mav.items import MissionItem
     from lrta_mav.formats.reader import mission_from_wpl_rows
+    from lrta_mav.items import MissionItem
     from lrta_mav.uplink import upload_mission
 
     subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
