@@ -89,11 +89,13 @@ def _unusable_cases(tmp_path: Path) -> list[tuple[str, list[str]]]:
 
 
 @pytest.mark.parametrize("index", range(18))
-def test_unusable_output_path_is_one_line_exit_2(tmp_path: Path, index: int) -> None:
+def test_unusable_output_path_is_one_line_exit_2(tmp_path: Path, index: int,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
     if not os.path.isdir("/proc/self"):
         pytest.skip("no /proc")
     label, argv = _unusable_cases(tmp_path)[index]
-    r = _run(*argv, timeout=240)
-    assert r.returncode == 2, f"{label} {argv[-1][:40]}: exit {r.returncode}: {r.stderr[-300:]}"
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in r.stderr, f"{label}: {r.stderr[-500:]}"
+    code = cli.main(argv)
+    err = capsys.readouterr().err
+    assert code == 2, f"{label} {argv[-1][:40]}: exit {code}: {err[-300:]}"
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, f"{label}: {err[-500:]}"
