@@ -96,15 +96,16 @@ def test_scenario_files(worker: CliWorker, fuzz_dir: Path) -> None:
         d = _case_dir(fuzz_dir)
         p = d / "s.yaml"
         if as_json:
-            import yaml
+            from lrta_mav.docload import parse_yaml
+            from lrta_mav.errors import InputError
 
-            try:
-                doc = json.dumps(yaml.safe_load(doc))
+            try:  # the bounded loader: an alias bomb must not blow up the test process itself
+                doc = json.dumps(parse_yaml(doc))
                 p = d / "s.json"
-            except Exception:  # noqa: BLE001 - not YAML: keep the text
+            except (InputError, ValueError):
                 pass
         p.write_text(doc, encoding="utf-8", errors="surrogatepass")
-        r = worker.run(["solve", str(p), "--time-limit", "2", "--json"], TIME_LIMIT_S)
+        r = worker.run(["solve", str(p), "--algorithm", "nilrta", "--time-limit", "0.5", "--json"], TIME_LIMIT_S)
         _check(r, "solve", {0, 2, 3}, str(p))
         shutil.rmtree(d)
 
