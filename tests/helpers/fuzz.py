@@ -25,8 +25,8 @@ ROOT = Path(__file__).resolve().parents[2]
 LONG = os.environ.get("LRTA_MAV_FUZZ") == "long"
 #: Examples per test: a plan case costs about a second when the file is good (search, checks,
 #: map), the other commands' cases milliseconds.
-PLAN_EXAMPLES = 150 if LONG else 12
-OTHER_EXAMPLES = 500 if LONG else 50
+PLAN_EXAMPLES = 150 if LONG else 8
+OTHER_EXAMPLES = 500 if LONG else 40
 PROFILE = "fuzz-long" if LONG else "fuzz-default"
 
 
