@@ -38,10 +38,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "stops early enough that loading, searching, waypoints, checks and outputs fit "
                              "in it (one-off compilation on a first run is paid from it too)")
     parser.add_argument("--turn-radius", metavar="MODE|M",
-                        help="guidance (default: the calibrated L1 rule, waypoints on the arcs), tight "
-                             "(the smallest radius the airframe tracks, >= 1.5 x the bank-limited radius, "
-                             "waypoints placed so the flight model's track follows the arcs) or a radius "
-                             "in metres flown the tight way")
+                        help="tight (the default: the smallest radius the airframe tracks, >= 1.5 x the "
+                             "bank-limited radius, waypoints placed so the flight model's track follows the "
+                             "arcs), guidance (the conservative calibrated L1 rule, waypoints on the arcs) or "
+                             "a radius in metres flown the tight way; overrides planner.turn_radius")
     parser.add_argument("--json", action="store_true", help="print the summary JSON instead of the report")
 
 

@@ -36,7 +36,9 @@ class SimMission:
 
 def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig:
     """The model configuration for a mission file: its autopilot settings
-    (:func:`lrta_mav.mission.turnradius.mission_guidance`) and its ``wind`` on top of ``base``."""
+    (:func:`lrta_mav.mission.turnradius.mission_guidance`) and its ``wind`` on top of ``base``;
+    a mission planned with track-following waypoints (``planner.turn_radius`` not ``guidance``)
+    is launched along its start heading, as its approach assumes."""
     from dataclasses import replace
 
     from lrta_mav.sim.config import Wind
@@ -45,6 +47,8 @@ def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig
     cfg = base.with_guidance(mission_guidance(mission, base.guidance))
     if mission.wind.speed_m_s > 0:
         cfg = replace(cfg, wind=Wind(mission.wind.speed_m_s, mission.wind.from_deg))
+    if mission.planner.turn_radius != "guidance":
+        cfg = replace(cfg, start_heading_deg=mission.start.heading_deg)
     return cfg
 
 
@@ -68,12 +72,7 @@ def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None
     loaded = load_any_mission(p)  # the format is read from the content (lrta_mav/formats/reader.py)
     if loaded.planned is not None:
         pm = loaded.planned
-        cfg = mission_config(pm.mission, base)
-        if pm.turn.track_following:  # its approach was placed for a launch along the start heading
-            from dataclasses import replace
-
-            cfg = replace(cfg, start_heading_deg=pm.mission.start.heading_deg)
-        return SimMission(tuple(pm.items), cfg, "mission")
+        return SimMission(tuple(pm.items), mission_config(pm.mission, base), "mission")
     mf = loaded.mission
     # the flight model takes the QGC WPL layout: a home row first when the file gives a home
     items = mf.rows() if mf.home is not None else mf.items

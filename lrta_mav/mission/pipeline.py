@@ -536,7 +536,7 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
     return place_waypoints(wps, stations, geom, items_of, cfg, start_heading_rad=float(poses_m[0, 2]),
                            l1_m=turn.l1_m, acceptance_cap_m=acc_cap, tolerance_m=0.5 * TRACK_TOLERANCE_R * radius,
                            measure_from_m=pre_m + lead_in_m, start_index=start_index,
-                           max_offset_m=0.75 * radius, gain=PLACEMENT_GAIN, home_shift_m=(hx, hy),
+                           max_offset_m=0.75 * radius, gain=PLACEMENT_GAIN, frame=frame,
                            window_shift_m=PLACEMENT_LEAD_L1 * turn.l1_m)
 
 

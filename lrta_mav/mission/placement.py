@@ -199,7 +199,7 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
                     offset_window_m: float | None = None, measure_from_m: float = 0.0,
                     start_index: int | None = None, max_offset_m: float = math.inf,
                     initial_offsets_m: np.ndarray | None = None,
-                    home_shift_m: tuple[float, float] = (0.0, 0.0), window_shift_m: float = 0.0,
+                    frame: Any = None, window_shift_m: float = 0.0,
                     max_slope: float = 0.6) -> Placement:
     """Move the path's waypoints until the flight model's track follows ``geom`` (module docstring).
 
@@ -239,8 +239,9 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
         No waypoint is moved further than this from the path [m].
     initial_offsets_m : numpy.ndarray, optional
         Offsets of the movable waypoints to start from [m] (positive: right of the path).
-    home_shift_m : (float, float)
-        Home (the flight model's origin) in the path's frame [m].
+    frame : LocalFrame, optional
+        The path's tangent plane (the flight model flies about the mission's home, or its first
+        positioned item when it has no home item); ``None`` = the model's own frame.
     window_shift_m : float
         The offsets averaged for a waypoint are those this far before its station [m] (the
         track approaching a waypoint is steered by the leg that ends there).
@@ -284,6 +285,10 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
         cur = build(offs)
         items, seqs = items_of(cur)
         log = simulate(items, config, source="track placement")
+        home_shift_m = (0.0, 0.0)
+        if frame is not None:
+            hx, hy = frame.to_local(log.home.lat_deg, log.home.lon_deg)
+            home_shift_m = (float(hx), float(hy))
         chk, st, off = check_track(log, geom, seqs[movable[0]], seqs[movable[-1]], start_heading_rad, it,
                                    measure_from_m, home_shift_m)
         history.append(chk.max_offset_m)

@@ -227,7 +227,7 @@ class PlannerOptions:
     algorithm: str = "nilrta"
     time_limit_s: float = 20.0
     lookback: int | None = None
-    turn_radius: str | float = "guidance"
+    turn_radius: str | float = "tight"
 
 
 @dataclass(frozen=True)

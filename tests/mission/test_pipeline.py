@@ -56,6 +56,20 @@ def test_written_waypoints_bring_every_target_into_the_footprint(
     path = tmp_path / "m.waypoints"
     write_wpl(path, pm.items)
     items = read_wpl(path)
+    if pm.turn.track_following:
+        # track-following waypoints are off the path by design: the flight model flies the file
+        from dataclasses import replace
+
+        from lrta_mav.mission.flightmodel import mission_config
+        from lrta_mav.replay.analysis import replay
+        from lrta_mav.replay.plan import plan_from_planned
+        from lrta_mav.sim.run import simulate
+        from lrta_mav.sim.track import track_from_flight
+
+        cfg = replace(mission_config(pm.mission), start_heading_deg=pm.mission.start.heading_deg)
+        rep = replay(track_from_flight(simulate(items, cfg)), plan_from_planned(pm))
+        assert rep.targets_seen == len(pm.targets_m)
+        return
     nav = [it for it in items if it.command == MAV_CMD_NAV_WAYPOINT and it.frame != 0]
     start_index = 1 if pm.waypoints[0].role == "lead_in" else 0
     frame = LocalFrame(pm.frame.origin_lat_deg, pm.frame.origin_lon_deg)
@@ -114,7 +128,8 @@ def test_mission_items(planned_examples: dict[str, PlannedMission], name: str) -
 
 def test_plan_cli_writes_everything(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "out"
-    code = main(["plan", str(MISSIONS / "camera_survey.yaml"), "-o", str(out), "--time-limit", "10"])
+    code = main(["plan", str(MISSIONS / "camera_survey.yaml"), "-o", str(out), "--time-limit", "10",
+                 "--turn-radius", "guidance"])
     text = capsys.readouterr().out
     assert code == 0
     names = {p.name for p in out.iterdir()}
@@ -185,7 +200,7 @@ def _corner_mission() -> dict:
 
 
 def test_straight_legs_missing_a_target_are_densified() -> None:
-    pm = plan_mission(mission_from_dict(_corner_mission()), moves="RRRR")
+    pm = plan_mission(mission_from_dict(_corner_mission()), moves="RRRR", turn_radius="guidance")
     assert pm.first_sensed_depth == (2,)
     assert any("halved" in n for n in pm.notes)
     assert pm.spacing.spacing_deg < 45.0 / 2 and pm.flown_coverage[0].margin_m > 0
@@ -195,4 +210,4 @@ def test_straight_legs_missing_a_target_fail_loudly(monkeypatch: pytest.MonkeyPa
     from lrta_mav.mission import pipeline
     monkeypatch.setattr(pipeline, "MAX_DENSIFY", 0)
     with pytest.raises(PlanningError, match="miss corner"):
-        plan_mission(mission_from_dict(_corner_mission()), moves="RRRR")
+        plan_mission(mission_from_dict(_corner_mission()), moves="RRRR", turn_radius="guidance")

@@ -205,8 +205,14 @@ def test_window_is_stated_in_text_and_json(bowtie: tuple[Path, Path, np.ndarray]
 
 
 def test_summary_waypoints_placed_along_the_path_with_or_without_depth(tmp_path: Path) -> None:
-    """The summary's ``depth`` and the in-order projection agree; the mission YAML agrees too."""
-    mission = ROOT / "missions" / "three_targets.yaml"
+    """The summary's ``depth`` and the in-order projection agree; the mission YAML agrees too
+    (waypoints on the arcs: the guidance radius; track-following waypoints are off the path)."""
+    import yaml
+
+    d = yaml.safe_load((ROOT / "missions" / "three_targets.yaml").read_text())
+    d["planner"]["turn_radius"] = "guidance"
+    mission = tmp_path / "three_targets.yaml"
+    mission.write_text(yaml.safe_dump(d))
     assert main(["plan", str(mission), "-o", str(tmp_path / "p")]) == 0
     summary = tmp_path / "p" / "three_targets.summary.json"
     with_depth = load_plan(summary)
