@@ -4,7 +4,7 @@
     python benchmarks/planner_bench.py [--scenarios 50] [--seed 20000] [--time-limit 60]
                                        [--exact-limit 10] [--out benchmarks/results/planner]
 
-Series (PLANNER.md "The paper's experiment"; scenarios from lrta_mav.bench.scenarios):
+Series (docs/PLANNER.md "The paper's experiment"; scenarios from lrta_mav.bench.scenarios):
   A. 3 targets, dpsi 0.20: LRTA* to proven convergence, NILRTA* (10,000 non-improving trials), exact IDA*.
   B. 8 targets, dpsi 0.25: the same, IDA* and LRTA* with a --exact-limit per scenario.
   C. node visits per second of the compiled LRTA* loop (one core).

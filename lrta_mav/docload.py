@@ -20,7 +20,7 @@ Every file a user gives that holds YAML or JSON goes through :func:`parse_yaml` 
 - a UTF-8 byte-order mark is accepted; JSON's non-standard ``NaN``/``Infinity`` are refused.
 
 Every problem is one :class:`~lrta_mav.errors.InputError` naming the file and the line:
-``missions/x.yaml: line 12: duplicate key 'altitude_m' (first at line 9)``.
+``missions/three_targets.yaml: line 12: duplicate key 'altitude_m' (first at line 9)``.
 """
 
 from __future__ import annotations
