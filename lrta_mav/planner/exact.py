@@ -27,6 +27,7 @@ from lrta_mav.planner.kernels.records import (
     N_ICOUNTERS,
     NodeState,
     ida_stack,
+    trig_memo,
 )
 from lrta_mav.planner.result import STATUS_CONVERGED, STATUS_NODE_VISITS
 from lrta_mav.planner.tree import TreeParams, child_pose, next_since, sense, turn_allowed
@@ -80,6 +81,7 @@ def ida_compiled(kernels: Kernels, tree: TreeParams, heur: HeuristicParams, root
 
     goal = tree.all_bits if goal is None else goal
     st = ida_stack(upper + 2)
+    memo = trig_memo(tree.dpsi)
     ctr = np.zeros(N_ICOUNTERS, dtype=np.int64)
     bound = max(1, _root_h(tree, heur, root, goal))
     found: list[int] | None = None
@@ -95,7 +97,7 @@ def ida_compiled(kernels: Kernels, tree: TreeParams, heur: HeuristicParams, root
             budget = CHUNK_VISITS if clock is None else clock.chunk(int(ctr[I_VISITS]))
             if max_visits is not None:
                 budget = min(budget, max(1, max_visits - int(ctr[I_VISITS])))
-            code = kernels.ida_run(st, ctr, tree, heur, goal, budget)
+            code = kernels.ida_run(st, ctr, tree, heur, goal, budget, memo)
             if code == IDA_BUDGET:
                 why = clock.exceeded(int(ctr[I_VISITS]), int(ctr[I_ITER])) if clock else None
                 if max_visits is not None and ctr[I_VISITS] >= max_visits:

@@ -37,6 +37,7 @@ from lrta_mav.planner.kernels.records import (
     grown,
     ida_scratch,
     lrta_store,
+    trig_memo,
 )
 from lrta_mav.planner.result import (
     STATUS_CONVERGED,
@@ -110,6 +111,7 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
     for k, m in enumerate(encode_moves(initial_moves)):
         path.best_moves[k] = m
     scratch = ida_scratch(best + 2)
+    memo = trig_memo(tree.dpsi)
     bounds = bound_params(pairs)
     s0 = scenario.start
     ctr = store.ctr
@@ -125,7 +127,7 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
         control = LrtaControl(visit_budget=clock.chunk(int(ctr[C_VISITS])), ni_limit=int(ni_limit),
                               trial_limit=int(limits.trials or 0),
                               can_grow=bool(store.px.shape[0] < cap_slots))
-        code = kernels.lrta_run(store, path, tree, heur, bounds, control, scratch)
+        code = kernels.lrta_run(store, path, tree, heur, bounds, control, scratch, memo)
         if ctr[C_IMPROVED]:
             ctr[C_IMPROVED] = 0
             t_best = clock.elapsed()

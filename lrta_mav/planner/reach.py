@@ -148,7 +148,8 @@ def frontier_clusters(depth: int, dpsi: float, lookback: int, grid: float, kerne
 
     count = _level_counts(lookback, depth)[depth]
     poses = np.zeros((count, 3))
-    n = (kernels or load()).reach_frontier(depth, unit_tree(dpsi, 0.0, 0.0, lookback), poses)
+    n = (kernels or load()).reach_frontier(depth, unit_tree(dpsi, 0.0, 0.0, lookback), poses,
+                                           np.zeros((3, depth + 1)), np.zeros((3, depth + 1), dtype=np.int64))
     poses = poses[:n]
     k = np.rint(poses[:, 2] / dpsi).astype(np.int64)
     gx = np.floor(poses[:, 0] / grid).astype(np.int64)
@@ -208,15 +209,18 @@ def build_table(dpsi: float, length: float, width: float, lookback: int,
     origin = -n * cell / 2
     cap = depth + 1
     table = np.full((n, n), cap, dtype=np.int32)
-    k.reach_fill(table, origin, cell, depth, unit_tree(dpsi, length, width, lookback))
+    k.reach_fill(table, origin, cell, depth, unit_tree(dpsi, length, width, lookback), np.zeros((3, depth + 1)),
+                 np.zeros((4, depth + 1), dtype=np.int64))
     table = np.ascontiguousarray(np.minimum(table, table[:, ::-1]))  # add the skipped mirror images
     kf = min(depth, _depth_for_level(lookback, frontier_budget))
     if passes > 0 and kf > 0:
         clusters = frontier_clusters(kf, dpsi, lookback, cell, k)
         todo = table >= cap
+        scratch = np.zeros(table.shape, dtype=np.int64)
         for _ in range(passes):
             nxt = table.copy()
-            if k.reach_extend(table, nxt, todo, origin, cell, kf, clusters, ds, rho, cap, EXTEND_RADIUS) == 0:
+            if k.reach_extend(table, nxt, todo, origin, cell, kf, clusters, ds, rho, cap, EXTEND_RADIUS,
+                              scratch) == 0:
                 break
             table = nxt
     return ReachTable(table=table, origin=origin, cell=cell, cap=cap, depth=depth)

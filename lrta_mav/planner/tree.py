@@ -89,6 +89,25 @@ def chord_length(turn_radius: float, dpsi: float) -> float:
     return turn_radius * math.sqrt(2.0 * (1.0 - math.cos(dpsi)))
 
 
+def move_angle(psi: float, move: int, tree: TreeParams) -> float:
+    """Direction of a move's air displacement: ``psi - dpsi/2`` (L), ``psi`` (S), ``psi + dpsi/2`` (R) [rad]."""
+    if move == 0:
+        return psi - 0.5 * tree.dpsi
+    if move == 2:
+        return psi + 0.5 * tree.dpsi
+    return psi
+
+
+def child_pose_sc(x: float, y: float, psi: float, move: int, tree: TreeParams, sa: float,
+                  ca: float) -> tuple[float, float, float]:
+    """:func:`child_pose` given ``sa, ca``, the sine and cosine of :func:`move_angle` (the kernels cache them)."""
+    if move == 0:
+        return x + tree.chord * sa + tree.drift_x, y + tree.chord * ca + tree.drift_y, psi - tree.dpsi
+    if move == 2:
+        return x + tree.chord * sa + tree.drift_x, y + tree.chord * ca + tree.drift_y, psi + tree.dpsi
+    return x + tree.ds * sa + tree.drift_x, y + tree.ds * ca + tree.drift_y, psi
+
+
 def child_pose(x: float, y: float, psi: float, move: int, tree: TreeParams) -> tuple[float, float, float]:
     """Pose of the child reached by ``move`` (0 L, 1 S, 2 R) from ``(x, y, psi)``.
 
@@ -96,29 +115,25 @@ def child_pose(x: float, y: float, psi: float, move: int, tree: TreeParams) -> t
     ``psi -= dpsi``; S: ``x += dS sin psi + drift_x``, ``y += dS cos psi + drift_y``; R as L with
     ``+dpsi``. Double precision, ``psi`` kept unwrapped. Adding a zero drift changes no value.
     """
-    if move == 0:
-        a = psi - 0.5 * tree.dpsi
-        return (x + tree.chord * math.sin(a) + tree.drift_x, y + tree.chord * math.cos(a) + tree.drift_y,
-                psi - tree.dpsi)
-    if move == 2:
-        a = psi + 0.5 * tree.dpsi
-        return (x + tree.chord * math.sin(a) + tree.drift_x, y + tree.chord * math.cos(a) + tree.drift_y,
-                psi + tree.dpsi)
-    return x + tree.ds * math.sin(psi) + tree.drift_x, y + tree.ds * math.cos(psi) + tree.drift_y, psi
+    a = move_angle(psi, move, tree)
+    return child_pose_sc(x, y, psi, move, tree, math.sin(a), math.cos(a))
 
 
-def sensed_bits_sc(x: float, y: float, s: float, c: float, tx: np.ndarray, ty: np.ndarray,
-                   half_length: float, half_width: float, eps: float) -> int:
-    """Bit mask of the targets inside the footprint at ``(x, y)``, heading given by ``s = sin psi``, ``c = cos psi``.
+def sensed_mask(x: float, y: float, s: float, c: float, tx: np.ndarray, ty: np.ndarray, half_length: float,
+                half_width: float, eps: float, known: int) -> int:
+    """Bit mask of the targets not in ``known`` inside the footprint at ``(x, y)``, heading ``s = sin psi``, ``c = cos psi``.
 
-    A target is sensed when ``|along| <= length/2 + eps`` and ``|cross| <= width/2 + eps`` with
-    ``dx = tx - x``, ``dy = ty - y``, ``along = dx sin psi + dy cos psi`` and
-    ``cross = dx cos psi - dy sin psi``.
+    The sensing test (its one home): a target is sensed when ``|along| <= length/2 + eps`` and
+    ``|cross| <= width/2 + eps`` with ``dx = tx - x``, ``dy = ty - y``,
+    ``along = dx sin psi + dy cos psi`` and ``cross = dx cos psi - dy sin psi``. Targets in ``known``
+    (already sensed) are skipped, so ``known | sensed_mask(..., known)`` is the cumulative set.
     """
     bits = 0
     hl = half_length + eps
     hw = half_width + eps
     for i in range(tx.shape[0]):
+        if (known >> i) & 1:
+            continue
         dx = tx[i] - x
         dy = ty[i] - y
         along = dx * s + dy * c
@@ -128,15 +143,29 @@ def sensed_bits_sc(x: float, y: float, s: float, c: float, tx: np.ndarray, ty: n
     return bits
 
 
+def sensed_bits_sc(x: float, y: float, s: float, c: float, tx: np.ndarray, ty: np.ndarray,
+                   half_length: float, half_width: float, eps: float) -> int:
+    """Bit mask of the targets inside the footprint at ``(x, y)``, heading given by ``s = sin psi``, ``c = cos psi``.
+
+    See :func:`sensed_mask` for the test.
+    """
+    return sensed_mask(x, y, s, c, tx, ty, half_length, half_width, eps, 0)
+
+
 def sensed_bits(x: float, y: float, psi: float, tx: np.ndarray, ty: np.ndarray,
                 half_length: float, half_width: float, eps: float) -> int:
-    """Bit mask of the targets inside the footprint at pose ``(x, y, psi)`` (see :func:`sensed_bits_sc`)."""
-    return sensed_bits_sc(x, y, math.sin(psi), math.cos(psi), tx, ty, half_length, half_width, eps)
+    """Bit mask of the targets inside the footprint at pose ``(x, y, psi)`` (see :func:`sensed_mask`)."""
+    return sensed_mask(x, y, math.sin(psi), math.cos(psi), tx, ty, half_length, half_width, eps, 0)
 
 
 def sense(tree: TreeParams, x: float, y: float, s: float, c: float) -> int:
-    """:func:`sensed_bits_sc` for the targets and footprint of ``tree``."""
-    return sensed_bits_sc(x, y, s, c, tree.tx, tree.ty, tree.half_length, tree.half_width, tree.eps)
+    """The targets of ``tree`` inside its footprint at ``(x, y)`` (see :func:`sensed_mask`)."""
+    return sensed_mask(x, y, s, c, tree.tx, tree.ty, tree.half_length, tree.half_width, tree.eps, 0)
+
+
+def sense_new(tree: TreeParams, x: float, y: float, s: float, c: float, known: int) -> int:
+    """:func:`sense` for the targets not in ``known`` only (``known | sense_new(...)`` equals ``known | sense(...)``)."""
+    return sensed_mask(x, y, s, c, tree.tx, tree.ty, tree.half_length, tree.half_width, tree.eps, known)
 
 
 def turn_allowed(move: int, since_left: int, since_right: int, lookback: int) -> bool:

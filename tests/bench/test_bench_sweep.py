@@ -130,7 +130,10 @@ def test_ctrl_c_keeps_finished_runs_and_resume_completes(tmp_path: Path) -> None
     cmd = [sys.executable, "-m", "lrta_mav", "bench", "--scenarios", "30", "--seed", "3", "--targets", "3",
            "--steps", "0.3", "--algorithms", "lrta", "--heuristic", "paper", "--time-limit", "20",
            "--workers", "1", "--out", str(out), "--progress-interval", "0.2"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # default SIGINT handling in the child even when this test runs from a background job (which
+    # ignores SIGINT, and children inherit that)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     csv = out / "results.csv"
     deadline = time.monotonic() + 40
     while time.monotonic() < deadline:

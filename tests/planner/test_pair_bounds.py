@@ -16,7 +16,7 @@ from lrta_mav.planner import Limits, PairBounds, solve
 from lrta_mav.planner.check import check_result
 from lrta_mav.planner.heuristics import prepare
 from lrta_mav.planner.kernels import load
-from lrta_mav.planner.kernels.records import ida_scratch
+from lrta_mav.planner.kernels.records import ida_scratch, trig_memo
 from lrta_mav.planner.reference import pair_bound_reference
 from lrta_mav.planner.tree import tree_params
 from tests.helpers.planner import exact_remaining, random_node
@@ -45,7 +45,7 @@ def test_pair_bound_never_exceeds_exact_remaining_depth(seed):
         if exact is None:
             continue
         left = g.all_bits & ~node.sensed
-        pb, _ = load().pair_bound(node, left, 0, upper, 10**9, ida_scratch(upper + 2), g, hd)
+        pb, _ = load().pair_bound(node, left, 0, upper, 10**9, ida_scratch(upper + 2), g, hd, trig_memo(g.dpsi))
         assert pb <= exact
         pr, _ = pair_bound_reference(node, left, 0, upper, 10**9, g, hd)
         assert pr == pb

@@ -37,6 +37,7 @@ def build(folder: Path, name: str) -> Path:
     cc = CC(name)
     cc.output_dir = str(folder)
     cc.target_cpu = "host"
+    cc.use_nrt = False  # the kernels allocate nothing (see jit.py)
     cc.verbose = False
     for entry, args in example_args().items():
         sig = returns[entry](*(numba.typeof(a) for a in args))

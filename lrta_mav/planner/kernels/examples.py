@@ -25,6 +25,7 @@ from lrta_mav.planner.kernels.records import (
     ida_scratch,
     ida_stack,
     lrta_store,
+    trig_memo,
 )
 from lrta_mav.planner.tree import TreeParams, chord_length, sense, unit_tree
 
@@ -71,14 +72,16 @@ def example_args() -> dict[str, tuple[Any, ...]]:
     clusters = np.zeros((1, 5))
     clusters[0, 3:] = 0.01
     return {
-        "lrta_run": (store, path, tree, heur, bounds, control, ida_scratch(best + 2)),
-        "ida_run": (stack, ictr, tree, heur, 7, 100),
-        "subset_bound": (node, 3, 0, 8, 100, ida_scratch(best + 2), tree, heur),
-        "pair_bound": (node, 7, 0, 8, 100, ida_scratch(best + 2), tree, heur),
-        "reach_fill": (np.full((8, 8), 3, dtype=np.int32), -0.1, 0.025, 1, unit),
-        "reach_frontier": (1, unit, np.zeros((3, 3))),
+        "lrta_run": (store, path, tree, heur, bounds, control, ida_scratch(best + 2), trig_memo(0.3)),
+        "ida_run": (stack, ictr, tree, heur, 7, 100, trig_memo(0.3)),
+        "subset_bound": (node, 3, 0, 8, 100, ida_scratch(best + 2), tree, heur, trig_memo(0.3)),
+        "pair_bound": (node, 7, 0, 8, 100, ida_scratch(best + 2), tree, heur, trig_memo(0.3)),
+        "reach_fill": (np.full((8, 8), 3, dtype=np.int32), -0.1, 0.025, 1, unit, np.zeros((3, 2)),
+                       np.zeros((4, 2), dtype=np.int64)),
+        "reach_frontier": (1, unit, np.zeros((3, 3)), np.zeros((3, 2)), np.zeros((3, 2), dtype=np.int64)),
         "reach_extend": (np.full((8, 8), 3, dtype=np.int32), np.zeros((8, 8), dtype=np.int32),
-                         np.ones((8, 8), dtype=np.bool_), -0.1, 0.025, 1, clusters, 0.3, 0.65, 3, 4.0),
+                         np.ones((8, 8), dtype=np.bool_), -0.1, 0.025, 1, clusters, 0.3, 0.65, 3, 4.0,
+                         np.zeros((8, 8), dtype=np.int64)),
     }
 
 

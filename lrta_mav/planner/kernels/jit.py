@@ -33,6 +33,8 @@ def compile_entry_points(cache_dir: Path | None) -> dict[str, Callable[..., obje
     if cache_dir is not None:
         config.CACHE_DIR = str(cache_dir)
     try:
-        return {name: numba.njit(cache=True)(getattr(source, name)) for name in source.ENTRY_POINTS}
+        # no reference counting (the kernels allocate nothing; counting the arrays of every record passed
+        # to a helper cost two thirds of the run time)
+        return {name: numba.njit(cache=True, _nrt=False)(getattr(source, name)) for name in source.ENTRY_POINTS}
     finally:
         config.CACHE_DIR = old

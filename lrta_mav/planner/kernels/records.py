@@ -133,13 +133,46 @@ class IdaStack(NamedTuple):
     smove: np.ndarray
 
 
+#: Most pairs of targets a pair bound considers (16 targets: 120 pairs).
+MAX_PAIRS = 120
+
+
 class IdaScratch(NamedTuple):
     """Scratch space of the exact bounds: ``work`` (3 float rows) and ``iwork`` (5 int rows) hold an
-    :class:`IdaStack` of at least ``depth + 2`` levels, ``ictr`` its ``I_*`` counters."""
+    :class:`IdaStack` of at least ``depth + 2`` levels, ``ictr`` its ``I_*`` counters; ``pairs`` (3
+    int rows of :data:`MAX_PAIRS`) the pair bound's masks, heuristic values and done flags. (The
+    kernels allocate nothing: they run without numba's reference counting.)"""
 
     work: np.ndarray
     iwork: np.ndarray
     ictr: np.ndarray
+    pairs: np.ndarray
+
+
+#: Slots of a :class:`TrigMemo` (a power of two).
+MEMO_SLOTS = 1024
+
+
+class TrigMemo(NamedTuple):
+    """Sines and cosines of the angles a search meets, keyed by the exact angle.
+
+    A tree's headings are the root's plus whole numbers of ``dpsi`` (up to rounding: a few distinct
+    doubles per heading), so a search meets only some hundreds of distinct angles; the kernels look
+    ``sin`` and ``cos`` up here instead of computing them for every child. The value stored is the
+    very ``math.sin`` / ``math.cos`` of the exact key, so results are unchanged. ``key`` is NaN in
+    an empty slot; ``scale`` maps an angle to its home slot (``2 / dpsi`` slots a radian).
+    """
+
+    key: np.ndarray
+    sin: np.ndarray
+    cos: np.ndarray
+    scale: float
+
+
+def trig_memo(dpsi: float) -> TrigMemo:
+    """An empty :class:`TrigMemo` for a tree of step ``dpsi``."""
+    return TrigMemo(key=np.full(MEMO_SLOTS, np.nan), sin=np.zeros(MEMO_SLOTS), cos=np.zeros(MEMO_SLOTS),
+                    scale=float(2.0 / dpsi))
 
 
 def ida_stack(levels: int) -> IdaStack:
@@ -152,7 +185,7 @@ def ida_stack(levels: int) -> IdaStack:
 def ida_scratch(levels: int) -> IdaScratch:
     """A zeroed :class:`IdaScratch` for stacks of ``levels`` levels."""
     return IdaScratch(work=np.zeros((3, levels)), iwork=np.zeros((5, levels), dtype=np.int64),
-                      ictr=np.zeros(N_ICOUNTERS, dtype=np.int64))
+                      ictr=np.zeros(N_ICOUNTERS, dtype=np.int64), pairs=np.zeros((3, MAX_PAIRS), dtype=np.int64))
 
 
 def lrta_store(slots: int) -> LrtaStore:

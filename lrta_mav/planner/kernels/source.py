@@ -54,8 +54,17 @@ from lrta_mav.planner.kernels.records import (
     LrtaPath,
     LrtaStore,
     NodeState,
+    TrigMemo,
 )
-from lrta_mav.planner.tree import TreeParams, child_pose, next_since, sense, turn_allowed
+from lrta_mav.planner.tree import (
+    TreeParams,
+    child_pose,
+    child_pose_sc,
+    move_angle,
+    next_since,
+    sense_new,
+    turn_allowed,
+)
 
 #: Kernels callable from Python (compiled as entry points); the rest are helpers they call.
 ENTRY_POINTS = ("lrta_run", "ida_run", "subset_bound", "pair_bound", "reach_fill", "reach_frontier",
@@ -99,6 +108,25 @@ def _free_subtree(node: int, store: LrtaStore) -> None:
         ctr[C_NFREE] += 1
 
 
+def sincos(memo: TrigMemo, a: float) -> tuple[float, float]:
+    """``(sin a, cos a)``, from ``memo`` when ``a`` was met before (linear probing over 8 slots)."""
+    mask = memo.key.shape[0] - 1
+    k = int(math.floor(a * memo.scale + 0.5)) & mask
+    for probe in range(8):
+        j = (k + probe) & mask
+        key = memo.key[j]
+        if key == a:
+            return memo.sin[j], memo.cos[j]
+        if key != key:  # an empty slot (NaN): remember this angle here
+            s = math.sin(a)
+            c = math.cos(a)
+            memo.key[j] = a
+            memo.sin[j] = s
+            memo.cos[j] = c
+            return s, c
+    return math.sin(a), math.cos(a)
+
+
 def popcount(v: int) -> int:
     """Number of set bits of ``v``."""
     n = 0
@@ -109,7 +137,7 @@ def popcount(v: int) -> int:
 
 
 def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: HeuristicParams, bounds: BoundParams,
-             control: LrtaControl, scratch: IdaScratch) -> int:
+             control: LrtaControl, scratch: IdaScratch, memo: TrigMemo) -> int:
     """Run LRTA* trials until convergence, a limit, or ``control.visit_budget`` more node visits.
 
     Slot 0 is the root (block 0). ``control.ni_limit > 0`` makes it NILRTA* (stop after that many
@@ -181,10 +209,10 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                 here = NodeState(px[node], py[node], ppsi[node], sensed[node], sl, sr)
                 if depth <= bounds.pair_depth:  # pair_depth < 0: no pair bounds
                     pb, pv = pair_bound(here, all_bits & ~sensed[node], h[node], best - depth,
-                                        bounds.pair_budget, scratch, tree, heur)
+                                        bounds.pair_budget, scratch, tree, heur, memo)
                 else:
                     pb, pv = subset_bound(here, all_bits & ~sensed[node], h[node], best - depth,
-                                          bounds.exact_budget, scratch, tree, heur)
+                                          bounds.exact_budget, scratch, tree, heur, memo)
                 ctr[C_VISITS] += pv
                 ctr[C_PAIR_VISITS] += pv
                 if pb > h[node]:
@@ -196,6 +224,8 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                 if b < 0:
                     grow = True
                     break
+                psi = ppsi[node]
+                known = sensed[node]
                 for m in range(3):
                     c = 3 * b + m
                     child[c] = -1
@@ -204,13 +234,16 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                         h[c] = INF
                         sensed[c] = 0
                         continue
-                    x2, y2, p2 = child_pose(px[node], py[node], ppsi[node], m, tree)
+                    sa, ca = sincos(memo, move_angle(psi, m, tree))
+                    x2, y2, p2 = child_pose_sc(px[node], py[node], psi, m, tree, sa, ca)
                     px[c] = x2
                     py[c] = y2
                     ppsi[c] = p2
-                    s2 = math.sin(p2)
-                    c2 = math.cos(p2)
-                    sb = sensed[node] | sense(tree, x2, y2, s2, c2)
+                    if m == 1:
+                        s2, c2 = sa, ca  # a straight keeps the heading: the same angle
+                    else:
+                        s2, c2 = sincos(memo, p2)
+                    sb = known | sense_new(tree, x2, y2, s2, c2, known)
                     sensed[c] = sb
                     if sb == all_bits:
                         h[c] = 0
@@ -276,7 +309,7 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
 
 
 def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicParams, goal: int,
-            visit_budget: int) -> int:
+            visit_budget: int, memo: TrigMemo) -> int:
     """One IDA* iteration (depth-first with ``g + h <= bound``), resumable.
 
     The goal is a node that has sensed every target of ``goal`` (a subset of the targets when
@@ -309,10 +342,14 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
         snext[d] = m + 1
         if not turn_allowed(m, ssl[d], ssr[d], lookback):
             continue
-        x2, y2, p2 = child_pose(sx[d], sy[d], spsi[d], m, tree)
-        s2 = math.sin(p2)
-        c2 = math.cos(p2)
-        sb = ssensed[d] | (sense(tree, x2, y2, s2, c2) & goal)
+        psi = spsi[d]
+        sa, ca = sincos(memo, move_angle(psi, m, tree))
+        x2, y2, p2 = child_pose_sc(sx[d], sy[d], psi, m, tree, sa, ca)
+        if m == 1:
+            s2, c2 = sa, ca
+        else:
+            s2, c2 = sincos(memo, p2)
+        sb = ssensed[d] | sense_new(tree, x2, y2, s2, c2, ssensed[d] | ~goal)
         ctr[I_CREATED] += 1
         g = d + 1
         if sb == goal:
@@ -352,7 +389,7 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
 
 
 def subset_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, scratch: IdaScratch,
-                 tree: TreeParams, heur: HeuristicParams) -> tuple[int, int]:
+                 tree: TreeParams, heur: HeuristicParams, memo: TrigMemo) -> tuple[int, int]:
     """Lower bound on the moves, from ``node``, to sense every target of ``mask``.
 
     IDA* (:func:`ida_run` with the goal "every target of ``mask`` sensed") starting at the bound
@@ -385,14 +422,14 @@ def subset_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, s
         stack.ssl[0] = node.since_left
         stack.ssr[0] = node.since_right
         stack.snext[0] = 0
-        code = ida_run(stack, ictr, tree, heur, mask, budget - ictr[I_VISITS])
+        code = ida_run(stack, ictr, tree, heur, mask, budget - ictr[I_VISITS], memo)
         if code != IDA_EXHAUSTED:  # a goal at this bound (no shallower one), or the budget ran out
             return b, int(ictr[I_VISITS])
         b = max(b + 1, int(ictr[I_NEXT]))
 
 
 def pair_bound(node: NodeState, unsensed: int, lo: int, upper: int, budget: int, scratch: IdaScratch,
-               tree: TreeParams, heur: HeuristicParams) -> tuple[int, int]:
+               tree: TreeParams, heur: HeuristicParams, memo: TrigMemo) -> tuple[int, int]:
     """Exact-pair lower bound [moves] at ``node``: the most moves any pair of unsensed targets needs.
 
     Returns ``max(lo, that)``, where ``lo`` is any lower bound on the node's remaining depth (its
@@ -408,10 +445,11 @@ def pair_bound(node: NodeState, unsensed: int, lo: int, upper: int, budget: int,
     if cnt == 0:
         return 0, 0
     if cnt <= 2:
-        return subset_bound(node, unsensed, lo, upper, budget, scratch, tree, heur)
+        return subset_bound(node, unsensed, lo, upper, budget, scratch, tree, heur, memo)
     npairs = cnt * (cnt - 1) // 2
-    masks = np.zeros(npairs, dtype=np.int64)
-    hs = np.zeros(npairs, dtype=np.int64)
+    masks = scratch.pairs[0]
+    hs = scratch.pairs[1]
+    done = scratch.pairs[2]
     s = math.sin(node.psi)
     c = math.cos(node.psi)
     k = 0
@@ -424,16 +462,17 @@ def pair_bound(node: NodeState, unsensed: int, lo: int, upper: int, budget: int,
                     k += 1
     low = lo
     visits = 0
-    done = np.zeros(npairs, dtype=np.bool_)
+    for q in range(npairs):
+        done[q] = 0
     for _ in range(npairs):
         arg = -1
         for q in range(npairs):
-            if not done[q] and (arg < 0 or hs[q] > hs[arg]):
+            if done[q] == 0 and (arg < 0 or hs[q] > hs[arg]):
                 arg = q
-        done[arg] = True
+        done[arg] = 1
         if visits >= budget:
             break
-        r, v = subset_bound(node, masks[arg], low, upper, budget - visits, scratch, tree, heur)
+        r, v = subset_bound(node, masks[arg], low, upper, budget - visits, scratch, tree, heur, memo)
         visits += v
         if r > low:
             low = r
@@ -443,26 +482,28 @@ def pair_bound(node: NodeState, unsensed: int, lo: int, upper: int, budget: int,
 
 
 # ------------------------------------------------------------------ first-sensing table builders
-def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: TreeParams) -> None:
+def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: TreeParams, work: np.ndarray,
+               iwork: np.ndarray) -> None:
     """Mark, in ``table``, the fewest moves after which a branch's grown footprint touches each cell.
 
     Enumerates the still-air tree ``tree`` (no targets) from the origin, heading 0 (+along = North,
     the table's first axis; cross = East), to ``depth``, skipping branches whose first turn is R
     (the mirror images of first-turn-L branches; the caller adds them). A cell is marked when its
-    centre lies in the footprint grown by half the cell's diagonal. Lengths in R_t.
+    centre lies in the footprint grown by half the cell's diagonal. Lengths in R_t. ``work`` (3 rows)
+    and ``iwork`` (4 rows) of zeros, at least ``depth + 1`` wide, are the DFS stack.
     """
     n = table.shape[0]
     grow = cell * 0.7072  # half the cell diagonal, rounded up
     hl = tree.half_length + 1e-9 + grow
     hw = tree.half_width + 1e-9 + grow
     lookback = tree.lookback
-    sx = np.zeros(depth + 1)
-    sy = np.zeros(depth + 1)
-    spsi = np.zeros(depth + 1)
-    ssl = np.zeros(depth + 1, dtype=np.int64)
-    ssr = np.zeros(depth + 1, dtype=np.int64)
-    snext = np.zeros(depth + 1, dtype=np.int64)
-    sturned = np.zeros(depth + 1, dtype=np.bool_)
+    sx = work[0]
+    sy = work[1]
+    spsi = work[2]
+    ssl = iwork[0]
+    ssr = iwork[1]
+    snext = iwork[2]
+    sturned = iwork[3]
     ssl[0] = lookback
     ssr[0] = lookback
     d = 0
@@ -499,7 +540,7 @@ def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: 
             continue
         m = snext[d]
         snext[d] += 1
-        if m == 2 and not sturned[d]:
+        if m == 2 and sturned[d] == 0:
             continue  # first turn R: the mirror image of a first-turn-L branch
         if not turn_allowed(m, ssl[d], ssr[d], lookback):
             continue
@@ -512,19 +553,22 @@ def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: 
         ssl[d] = sl2
         ssr[d] = sr2
         snext[d] = 0
-        sturned[d] = sturned[d - 1] or m != 1
+        sturned[d] = 1 if (sturned[d - 1] == 1 or m != 1) else 0
         mark = True
 
 
-def reach_frontier(depth: int, tree: TreeParams, out: np.ndarray) -> int:
-    """Write the pose ``(x, y, psi)`` of every depth-``depth`` node of the history-free tree into ``out``."""
+def reach_frontier(depth: int, tree: TreeParams, out: np.ndarray, work: np.ndarray, iwork: np.ndarray) -> int:
+    """Write the pose ``(x, y, psi)`` of every depth-``depth`` node of the history-free tree into ``out``.
+
+    ``work`` (3 rows) and ``iwork`` (3 rows) of zeros, at least ``depth + 1`` wide: the DFS stack.
+    """
     lookback = tree.lookback
-    sx = np.zeros(depth + 1)
-    sy = np.zeros(depth + 1)
-    spsi = np.zeros(depth + 1)
-    ssl = np.zeros(depth + 1, dtype=np.int64)
-    ssr = np.zeros(depth + 1, dtype=np.int64)
-    snext = np.zeros(depth + 1, dtype=np.int64)
+    sx = work[0]
+    sy = work[1]
+    spsi = work[2]
+    ssl = iwork[0]
+    ssr = iwork[1]
+    snext = iwork[2]
     ssl[0] = lookback
     ssr[0] = lookback
     d = 0
@@ -558,7 +602,7 @@ def reach_frontier(depth: int, tree: TreeParams, out: np.ndarray) -> int:
 
 def reach_extend(src: np.ndarray, dst: np.ndarray, todo: np.ndarray, origin: float, cell: float,
                  kf: int, clusters: np.ndarray, ds: float, rho: float, out_value: int,
-                 radius: float) -> int:
+                 radius: float, best: np.ndarray) -> int:
     """One frontier-extension pass: ``dst[p] = max(src[p], kf + min over groups of a bound)``.
 
     For every cell ``p`` with ``todo[p]`` (no branch senses it within the table's depth), the
@@ -570,12 +614,14 @@ def reach_extend(src: np.ndarray, dst: np.ndarray, todo: np.ndarray, origin: flo
 
     ``todo`` is cleared for cells whose minimum came from a value below ``out_value``: source
     cells below it are never raised (only cells at ``out_value`` or above are), so a later pass
-    would give the same value.
+    would give the same value. ``best`` is an int64 scratch array of ``src``'s shape.
     """
     n = src.shape[0]
     half = 0.5 * cell
     big = 1 << 29
-    best = np.full((n, n), big, dtype=np.int64)
+    for ia in range(n):
+        for jc in range(n):
+            best[ia, jc] = big
     r2 = radius * radius
     for ia in range(n):
         py = origin + (ia + 0.5) * cell
@@ -651,6 +697,7 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
     """Every plain function the kernels call (compiled into them): the tree's, the heuristic's and the helpers."""
     from lrta_mav.planner import heuristics, tree
 
-    return (tree.child_pose, tree.sense, tree.sensed_bits_sc, tree.turn_allowed, tree.next_since,
-            heuristics.h_value, heuristics.first_leg, heuristics.table_value, heuristics.drift_moves,
-            _alloc_block, _free_subtree, popcount, ida_run, subset_bound, pair_bound)
+    return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
+            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, heuristics.h_value, heuristics.first_leg,
+            heuristics.table_value, heuristics.drift_moves, sincos, _alloc_block, _free_subtree, popcount,
+            ida_run, subset_bound, pair_bound)
