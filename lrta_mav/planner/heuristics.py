@@ -231,6 +231,20 @@ def h_value(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: floa
     ``unsensed`` is the bit mask of the targets left. Plain Python; the compiled kernels compile
     this very function.
     """
+    return h_bounded(tree, heur, x, y, s, c, unsensed, NO_CUT)
+
+
+#: A cut no heuristic value reaches: :func:`h_bounded` then computes the exact value.
+NO_CUT = 1 << 30
+
+
+def h_bounded(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: float, c: float,
+              unsensed: int, cut: int) -> int:
+    """:func:`h_value` where only values up to ``cut`` need to be exact.
+
+    Returns ``h`` when ``h <= cut``, else some value in ``(cut, h]`` (the first part found to exceed
+    ``cut``): still a lower bound, and enough for a search that only compares ``h`` with ``cut``.
+    """
     if unsensed == 0 or heur.family == _F_ZERO:
         return 0
     tx = tree.tx
@@ -266,6 +280,8 @@ def h_value(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: floa
     for i in range(n):
         if (unsensed >> i) & 1:
             f = first_leg(tree, heur, tx[i] - x, ty[i] - y, s, c)
+            if f > cut:
+                return f
             if f > best_max:
                 best_max = f
             if heur.ordering:

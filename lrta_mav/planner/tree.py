@@ -121,7 +121,7 @@ def child_pose(x: float, y: float, psi: float, move: int, tree: TreeParams) -> t
 
 def sensed_mask(x: float, y: float, s: float, c: float, tx: np.ndarray, ty: np.ndarray, half_length: float,
                 half_width: float, eps: float, known: int) -> int:
-    """Bit mask of the targets not in ``known`` inside the footprint at ``(x, y)``, heading ``s = sin psi``, ``c = cos psi``.
+    """Bit mask of the targets not in ``known`` in the footprint at ``(x, y)``, heading ``psi`` (sin ``s``, cos ``c``).
 
     The sensing test (its one home): a target is sensed when ``|along| <= length/2 + eps`` and
     ``|cross| <= width/2 + eps`` with ``dx = tx - x``, ``dy = ty - y``,
@@ -164,7 +164,7 @@ def sense(tree: TreeParams, x: float, y: float, s: float, c: float) -> int:
 
 
 def sense_new(tree: TreeParams, x: float, y: float, s: float, c: float, known: int) -> int:
-    """:func:`sense` for the targets not in ``known`` only (``known | sense_new(...)`` equals ``known | sense(...)``)."""
+    """:func:`sense` for the targets not in ``known`` only (``known | sense_new(...) == known | sense(...)``)."""
     return sensed_mask(x, y, s, c, tree.tx, tree.ty, tree.half_length, tree.half_width, tree.eps, known)
 
 

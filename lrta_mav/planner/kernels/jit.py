@@ -20,7 +20,8 @@ from numba.extending import register_jitable
 from lrta_mav.planner.kernels import source
 
 for _fn in source.jitable_functions():
-    register_jitable(_fn)
+    # inlined by LLVM: a call passing the records flattened costs dozens of arguments
+    register_jitable(forceinline=True)(_fn)
 
 
 def compile_entry_points(cache_dir: Path | None) -> dict[str, Callable[..., object]]:
@@ -35,6 +36,7 @@ def compile_entry_points(cache_dir: Path | None) -> dict[str, Callable[..., obje
     try:
         # no reference counting (the kernels allocate nothing; counting the arrays of every record passed
         # to a helper cost two thirds of the run time)
-        return {name: numba.njit(cache=True, _nrt=False)(getattr(source, name)) for name in source.ENTRY_POINTS}
+        options: dict[str, Any] = {"cache": True, "_nrt": False}
+        return {name: numba.njit(**options)(getattr(source, name)) for name in source.ENTRY_POINTS}
     finally:
         config.CACHE_DIR = old

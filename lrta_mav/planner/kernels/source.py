@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from lrta_mav.planner.heuristics import HeuristicParams, h_value
+from lrta_mav.planner.heuristics import HeuristicParams, h_bounded, h_value
 from lrta_mav.planner.kernels.records import (
     C_BACKUPS,
     C_BEST,
@@ -153,6 +153,11 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
     IDA* visits are counted in ``C_VISITS`` and in ``C_PAIR_VISITS``. From then on every expanded
     node also passes ``h - 1`` down to its children (pathmax), so a raised bound reaches the whole
     subtree. ``scratch`` holds stacks of at least ``best + 2`` levels.
+
+    A new child's ``h`` is exact only up to ``best - depth - 2``: above it the child is culled at
+    once, and stays culled (``best`` only falls), and a parent's minimum over children comes from an
+    exactly valued child unless all are culled; so decisions, and every counter, are those of exact
+    values (the plain-Python twin computes exact ones, and the tests compare the two).
     """
     px = store.px
     py = store.py
@@ -248,7 +253,9 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                     if sb == all_bits:
                         h[c] = 0
                     else:
-                        h[c] = h_value(tree, heur, x2, y2, s2, c2, all_bits & ~sb)
+                        # exact only where it matters: a child needing more than best - depth - 2
+                        # moves is culled whatever its value (see docs in lrta_run)
+                        h[c] = h_bounded(tree, heur, x2, y2, s2, c2, all_bits & ~sb, best - depth - 2)
                     ctr[C_CREATED] += 1
                 child[node] = 3 * b
                 held = 3 * (ctr[C_BLOCKS] - ctr[C_NFREE])
@@ -368,7 +375,9 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
             if f < ctr[I_NEXT]:
                 ctr[I_NEXT] = f
             continue
-        hv = h_value(tree, heur, x2, y2, s2, c2, goal & ~sb)
+        # exact only below the smallest pruned f so far: a larger value changes neither the pruning
+        # nor the next iteration's bound
+        hv = h_bounded(tree, heur, x2, y2, s2, c2, goal & ~sb, ctr[I_NEXT] - g - 1)
         if g + hv > bound:
             if g + hv < ctr[I_NEXT]:
                 ctr[I_NEXT] = g + hv
@@ -698,6 +707,6 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
     from lrta_mav.planner import heuristics, tree
 
     return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
-            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, heuristics.h_value, heuristics.first_leg,
-            heuristics.table_value, heuristics.drift_moves, sincos, _alloc_block, _free_subtree, popcount,
-            ida_run, subset_bound, pair_bound)
+            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, heuristics.h_value, heuristics.h_bounded,
+            heuristics.first_leg, heuristics.table_value, heuristics.drift_moves, sincos, _alloc_block,
+            _free_subtree, popcount, ida_run, subset_bound, pair_bound)
