@@ -30,14 +30,11 @@ import importlib.util
 import logging
 import os
 import platform
-import shutil
-import subprocess
 import sys
-import sysconfig
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -84,19 +81,18 @@ def cache_root() -> Path:
     return Path(base) / "lrta-mav"
 
 
+@lru_cache(maxsize=1)
 def source_digest() -> str:
-    """SHA-1 of the compiled sources, the Python version and the machine (names the cache folders)."""
+    """SHA-1 of the compiled sources, the Python version and the machine (names the cache folders).
+
+    numba's version is not part of it: an ahead-of-time module built by another numba runs the
+    same sources, and numba's own cache index checks its version.
+    """
     here = Path(__file__).resolve().parent.parent
     h = hashlib.sha1()
     for rel in SOURCES:
         h.update(rel.encode())
         h.update((here / rel).read_bytes())
-    try:
-        from importlib.metadata import version
-
-        h.update(version("numba").encode())
-    except Exception:  # noqa: BLE001 - no numba metadata: the digest still names the sources
-        pass
     h.update(f"{sys.version_info[:2]}|{platform.machine()}|{sys.implementation.cache_tag}".encode())
     return h.hexdigest()
 
@@ -116,6 +112,9 @@ def _aot_path(digest: str) -> Path:
 
 def aot_buildable() -> str | None:
     """Why an ahead-of-time build cannot run here (``None`` when it can)."""
+    import shutil
+    import sysconfig
+
     if importlib.util.find_spec("numba") is None:
         return "numba is not installed"
     cc = os.environ.get("CC", "cc").split()[0]
@@ -129,6 +128,9 @@ def aot_buildable() -> str | None:
 
 def _build_aot(digest: str) -> Path | None:
     """Build the extension for ``digest`` (under a lock, in a child process); ``None`` on failure."""
+    import subprocess
+    import tempfile
+
     folder = _aot_folder(digest)
     target = _aot_path(digest)
     failed = folder / "FAILED"
@@ -184,13 +186,15 @@ def _load_aot_module(path: Path, name: str) -> Any:
     return mod
 
 
-def _entry(ns: Any, mode: str, t0: float) -> Kernels:
-    from lrta_mav.planner.kernels.examples import warm_up
-    from lrta_mav.planner.kernels.source import ENTRY_POINTS
+def _entry(ns: Any, mode: str, t0: float, warm: bool) -> Kernels:
+    from lrta_mav.planner.kernels.records import ENTRY_POINTS
 
     fns = {name: getattr(ns, name) for name in ENTRY_POINTS}
     k = Kernels(mode=mode, load_s=0.0, **fns)
-    warm_up(k)
+    if warm:  # compile (or load numba's cache) now, not inside a search
+        from lrta_mav.planner.kernels.examples import warm_up
+
+        warm_up(k)
     return Kernels(mode=mode, load_s=time.perf_counter() - t0, **fns)
 
 
@@ -203,7 +207,7 @@ def _load_jit(digest: str, t0: float) -> Kernels:
         cache = None  # the user chose numba's cache folder; numba stamps by source file there
     else:
         cache = cache_root() / f"jit-{digest[:16]}"
-    return _entry(SimpleNamespace(**compile_entry_points(cache)), "jit", t0)
+    return _entry(SimpleNamespace(**compile_entry_points(cache)), "jit", t0, warm=True)
 
 
 def load(mode: str | None = None) -> Kernels:
@@ -235,7 +239,9 @@ def load(mode: str | None = None) -> Kernels:
                 raise RuntimeError(f"cannot build the ahead-of-time kernels: {why}")
         if path.exists():
             try:
-                k = _entry(_load_aot_module(path, _module_name(digest)), "aot", t0)
+                # machine code loaded with the module: nothing to warm up (a type mismatch would show
+                # at once in the tests that run every entry point on both builds)
+                k = _entry(_load_aot_module(path, _module_name(digest)), "aot", t0, warm=False)
             except (ImportError, OSError, TypeError) as exc:
                 if mode == "aot":
                     raise RuntimeError(f"cannot load the ahead-of-time kernels {path}: {exc}") from None

@@ -39,7 +39,7 @@ def build(folder: Path, name: str) -> Path:
     cc.target_cpu = "host"
     cc.use_nrt = False  # the kernels allocate nothing (see jit.py)
     cc.verbose = False
-    for entry, args in example_args().items():
+    for entry, args in example_args().items():  # every entry point of records.ENTRY_POINTS
         sig = returns[entry](*(numba.typeof(a) for a in args))
         cc.export(entry, sig)(getattr(source, entry))
     folder.mkdir(parents=True, exist_ok=True)

@@ -18,6 +18,7 @@ import numba
 from numba.extending import register_jitable
 
 from lrta_mav.planner.kernels import source
+from lrta_mav.planner.kernels.records import ENTRY_POINTS
 
 for _fn in source.jitable_functions():
     # inlined by LLVM: a call passing the records flattened costs dozens of arguments
@@ -25,7 +26,7 @@ for _fn in source.jitable_functions():
 
 
 def compile_entry_points(cache_dir: Path | None) -> dict[str, Callable[..., object]]:
-    """numba dispatchers of :data:`~lrta_mav.planner.kernels.source.ENTRY_POINTS`, cached in ``cache_dir``.
+    """numba dispatchers of :data:`~lrta_mav.planner.kernels.records.ENTRY_POINTS`, cached in ``cache_dir``.
 
     ``None`` keeps numba's own cache choice. Compilation itself happens at each one's first call.
     """
@@ -37,6 +38,6 @@ def compile_entry_points(cache_dir: Path | None) -> dict[str, Callable[..., obje
         # no reference counting (the kernels allocate nothing; counting the arrays of every record passed
         # to a helper cost two thirds of the run time)
         options: dict[str, Any] = {"cache": True, "_nrt": False}
-        return {name: numba.njit(**options)(getattr(source, name)) for name in source.ENTRY_POINTS}
+        return {name: numba.njit(**options)(getattr(source, name)) for name in ENTRY_POINTS}
     finally:
         config.CACHE_DIR = old

@@ -15,6 +15,10 @@ import numpy as np
 #: ``h`` of a node from which no branch can beat the best path known (terminated, dead end, culled).
 INF = 1 << 30
 
+#: The kernels callable from Python (:mod:`.source` defines them; the rest there are helpers they call).
+ENTRY_POINTS = ("lrta_run", "ida_run", "subset_bound", "pair_bound", "reach_fill", "reach_frontier",
+                "reach_extend")
+
 # LRTA* counters (the int64 array LrtaStore.ctr)
 C_BLOCKS = 0        # blocks of 3 slots ever allocated (high-water mark)
 C_NFREE = 1         # blocks on the free list

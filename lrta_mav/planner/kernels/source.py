@@ -66,10 +66,6 @@ from lrta_mav.planner.tree import (
     turn_allowed,
 )
 
-#: Kernels callable from Python (compiled as entry points); the rest are helpers they call.
-ENTRY_POINTS = ("lrta_run", "ida_run", "subset_bound", "pair_bound", "reach_fill", "reach_frontier",
-                "reach_extend")
-
 
 def _alloc_block(store: LrtaStore, cap_blocks: int) -> int:
     ctr = store.ctr
