@@ -34,6 +34,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--trial-limit", default=None, metavar="N", help="stop after N trials")
     p.add_argument("--max-nodes", default="20000000", metavar="N",
                    help="cap on tree nodes held in memory (default 20000000, about 0.8 GB)")
+    p.add_argument("--on-max-nodes", default="prune", metavar="{prune,stop}",
+                   help="LRTA*/NILRTA* at the cap: prune (default: drop the deep part of the learned tree and "
+                        "go on) or stop (status stopped:memory)")
     p.add_argument("--ni-trials", default="10000", metavar="N",
                    help="NILRTA*: trials without improvement before stopping (default 10000)")
     p.add_argument("--no-pair-bounds", action="store_true",
@@ -58,6 +61,7 @@ def run(args: argparse.Namespace) -> int:
     node_limit = count(args.node_limit, "--node-limit")
     trial_limit = count(args.trial_limit, "--trial-limit")
     max_nodes = count(args.max_nodes, "--max-nodes", 3, 2_000_000_000)
+    on_max_nodes = choice(args.on_max_nodes, "--on-max-nodes", ("prune", "stop"))
     ni_trials = count(args.ni_trials, "--ni-trials")
     if algorithm == "astar" and heuristic is not None and not REGISTRY[heuristic].admissible:
         raise InputError("the exact search needs an admissible heuristic", field="--heuristic", value=heuristic)
@@ -71,7 +75,9 @@ def run(args: argparse.Namespace) -> int:
     assert algorithm is not None and engine is not None and max_nodes is not None and ni_trials is not None
     search = prepare(scenario, algorithm, heuristic=heuristic, engine=engine, ni_trials=ni_trials,
                      pair_bounds=not args.no_pair_bounds)
-    result = search.run(Limits(time_s=time_limit, node_visits=node_limit, trials=trial_limit, max_nodes=max_nodes))
+    assert on_max_nodes is not None
+    result = search.run(Limits(time_s=time_limit, node_visits=node_limit, trials=trial_limit, max_nodes=max_nodes,
+                               on_max_nodes=on_max_nodes))
     if args.plot:
         from lrta_mav.planner.plot import plot_result
 
@@ -100,8 +106,9 @@ def run(args: argparse.Namespace) -> int:
     if scenario.wind != (0.0, 0.0):
         print(f"  wind           {scenario.wind[0]:.3g} East, {scenario.wind[1]:.3g} North (x airspeed)")
     bound = f", {s.bound_visits:,} of them in exact bounds" if s.bound_visits else ""
+    pruned = f", pruned {s.prunes:,} times at the cap" if s.prunes else ""
     print(f"  work           {s.node_visits:,} node visits{bound} ({s.node_visits_to_best:,} to best), "
-          f"{s.trials:,} trials, {s.nodes_created:,} nodes created, peak {s.peak_nodes:,} held")
+          f"{s.trials:,} trials, {s.nodes_created:,} nodes created, peak {s.peak_nodes:,} held{pruned}")
     print(f"  time           search {s.time_s:.3f} s ({s.time_to_best_s:.3f} s to best); preparation "
           f"{s.prepare_s:.3f} s apart (kernels: {s.kernels}, tables); heuristic {result.heuristic}")
     for path, what in ((args.plot, "plot"), (args.out, "result")):

@@ -24,6 +24,7 @@ from lrta_mav.planner.kernels.records import (
     C_PAIR_NODES,
     C_PAIR_VISITS,
     C_PEAK,
+    C_PRUNES,
     C_TRIALS,
     C_V2B,
     C_VISITS,
@@ -66,8 +67,9 @@ class LrtaOutcome:
         The root's learned value at the end (a lower bound on ``k*`` with an admissible heuristic).
     status : str
         ``converged`` (the root's value reached the best depth), ``no_improvement``, or a stop.
-    node_visits, node_visits_to_best, trials, nodes_created, peak_nodes, bound_visits, bound_nodes : int
-        Counters (``bound_*``: the exact IDA* bounds' visits, included in ``node_visits``, and nodes).
+    node_visits, node_visits_to_best, trials, nodes_created, peak_nodes, bound_visits, bound_nodes, prunes : int
+        Counters (``bound_*``: the exact IDA* bounds' visits, included in ``node_visits``, and nodes;
+        ``prunes``: times the full store was cut back).
     time_to_best_s : float
         Seconds from the search's start to the best branch.
     """
@@ -83,6 +85,7 @@ class LrtaOutcome:
     bound_visits: int
     bound_nodes: int
     time_to_best_s: float
+    prunes: int = 0
 
 
 def bound_params(pairs: PairBounds) -> BoundParams:
@@ -106,8 +109,8 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
     best = len(initial_moves)
     cap_slots = 3 * (limits.max_nodes // 3)
     store = lrta_store(min(FIRST_SLOTS, cap_slots))
-    path = LrtaPath(best_moves=np.zeros(best + 1, dtype=np.int8), path_nodes=np.zeros(best + 2, dtype=np.int32),
-                    path_moves=np.zeros(best + 1, dtype=np.int8))
+    path = LrtaPath(best_moves=np.zeros(best + 2, dtype=np.int8), path_nodes=np.zeros(best + 2, dtype=np.int32),
+                    path_moves=np.zeros(best + 2, dtype=np.int8), levels=np.zeros(best + 2, dtype=np.int64))
     for k, m in enumerate(encode_moves(initial_moves)):
         path.best_moves[k] = m
     scratch = ida_scratch(best + 2)
@@ -126,7 +129,8 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
     while True:
         control = LrtaControl(visit_budget=clock.chunk(int(ctr[C_VISITS])), ni_limit=int(ni_limit),
                               trial_limit=int(limits.trials or 0),
-                              can_grow=bool(store.px.shape[0] < cap_slots))
+                              can_grow=bool(store.px.shape[0] < cap_slots),
+                              prune=limits.on_max_nodes == "prune")
         code = kernels.lrta_run(store, path, tree, heur, bounds, control, scratch, memo)
         if ctr[C_IMPROVED]:
             ctr[C_IMPROVED] = 0
@@ -156,4 +160,4 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
                        node_visits=int(ctr[C_VISITS]), node_visits_to_best=int(ctr[C_V2B]),
                        trials=int(ctr[C_TRIALS]), nodes_created=int(ctr[C_CREATED]), peak_nodes=int(ctr[C_PEAK]),
                        bound_visits=int(ctr[C_PAIR_VISITS]), bound_nodes=int(ctr[C_PAIR_NODES]),
-                       time_to_best_s=t_best)
+                       time_to_best_s=t_best, prunes=int(ctr[C_PRUNES]))

@@ -54,6 +54,37 @@ def _count(node: Node) -> int:
     return 3 + sum(_count(c) for c in node.children if c is not None)
 
 
+def _prune(root: Node, keep_blocks: int, levels: int) -> int:
+    """Mirror of the ``prune_deep`` kernel: free below the deepest level keeping at most ``keep_blocks``
+    expanded nodes; returns the slots freed."""
+    counts = [0] * levels
+    stack = [(root, 0)]
+    while stack:
+        n, d = stack.pop()
+        if n.children is None or d >= levels:
+            continue
+        counts[d] += 1
+        stack.extend((c, d + 1) for c in n.children if c is not None)
+    keep, total = 0, 0
+    for d in range(levels):
+        if total + counts[d] > keep_blocks:
+            break
+        total += counts[d]
+        keep = d
+    freed = 0
+    stack = [(root, 0)]
+    while stack:
+        n, d = stack.pop()
+        if n.children is None:
+            continue
+        if d == keep + 1:
+            freed += _count(n)
+            n.children = None
+            continue
+        stack.extend((c, d + 1) for c in n.children if c is not None)
+    return freed
+
+
 class _Budget(Exception):
     """The IDA* visit budget of a bound ran out."""
 
@@ -149,7 +180,7 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
     best = len(initial_moves)
     best_moves = initial_moves
     visits = trials = created = noimp = 0
-    v2b = pair_visits = pair_nodes = 0
+    v2b = pair_visits = pair_nodes = prunes = 0
     held = peak = 3  # the root's block, as the compiled store counts slots
     t_best = 0.0
     status = ""
@@ -167,6 +198,9 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
         if why:
             status = why
             break
+        if limits.on_max_nodes == "prune" and limits.max_nodes // 3 - held // 3 <= best:
+            held -= _prune(root, limits.max_nodes // 3 // 2, len(initial_moves) + 2)
+            prunes += 1
         trials += 1
         improved = False
         node, depth, sl, sr = root, 0, lookback, lookback
@@ -247,4 +281,4 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
             break
     return LrtaOutcome(moves=best_moves, root_h=root.h, status=status, node_visits=visits, node_visits_to_best=v2b,
                        trials=trials, nodes_created=created, peak_nodes=peak, bound_visits=pair_visits,
-                       bound_nodes=pair_nodes, time_to_best_s=t_best)
+                       bound_nodes=pair_nodes, time_to_best_s=t_best, prunes=prunes)

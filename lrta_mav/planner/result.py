@@ -46,6 +46,10 @@ class Limits:
         Budget of trials (LRTA*) or iterations (IDA*).
     max_nodes : int
         Cap on tree nodes held in memory at once (LRTA*: 41 bytes a node).
+    on_max_nodes : {"prune", "stop"}
+        LRTA* / NILRTA* at the cap: ``prune`` (the default) drops the deep part of the learned tree
+        and goes on (the kept values stay lower bounds, the dropped ones are relearned); ``stop``
+        ends the search with ``stopped:memory``.
     stop : callable or None
         Called between chunks of work (at least every few hundredths of a second); the search
         stops when it returns True.
@@ -58,6 +62,7 @@ class Limits:
     node_visits: int | None = None
     trials: int | None = None
     max_nodes: int = 20_000_000
+    on_max_nodes: str = "prune"
     stop: Callable[[], bool] | None = None
     clock: Callable[[], float] = time.monotonic
 
@@ -125,6 +130,8 @@ class SearchStats:
     bound_visits : int
         Of ``node_visits``, those made by the exact IDA* runs that raise LRTA*'s bounds
         (``pair_bounds``); 0 for the plain LRTA*.
+    prunes : int
+        Times the learned tree was cut back at the memory cap (``Limits.on_max_nodes="prune"``).
     prepare_s : float
         One-off preparation before the search clock started [s]: loading (or compiling) the
         kernels and building or loading the heuristic's tables.
@@ -141,6 +148,7 @@ class SearchStats:
     time_to_best_s: float = 0.0
     initial_steps: int = 0
     bound_visits: int = 0
+    prunes: int = 0
     prepare_s: float = 0.0
     kernels: str = ""
 
@@ -232,6 +240,7 @@ class SearchResult:
             "peak_nodes": s.peak_nodes,
             "initial_steps": s.initial_steps,
             "bound_visits": s.bound_visits,
+            "prunes": s.prunes,
             "time_s": s.time_s,
             "time_to_best_s": s.time_to_best_s,
             "prepare_s": s.prepare_s,

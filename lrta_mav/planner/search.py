@@ -115,6 +115,8 @@ class PreparedSearch:
 def _check_limits(limits: Limits) -> None:
     if limits.max_nodes < 3:
         raise ValueError(f"max_nodes must be at least 3 (the root's block of slots), not {limits.max_nodes}")
+    if limits.on_max_nodes not in ("prune", "stop"):
+        raise ValueError(f"on_max_nodes must be 'prune' or 'stop', not {limits.on_max_nodes!r}")
 
 
 def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None = None,
@@ -223,7 +225,7 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
         moves, status = res.moves, res.status
         counters = dict(node_visits=res.node_visits, node_visits_to_best=res.node_visits_to_best, trials=res.trials,
                         nodes_created=res.nodes_created, peak_nodes=res.peak_nodes,
-                        time_to_best_s=res.time_to_best_s, bound_visits=res.bound_visits)
+                        time_to_best_s=res.time_to_best_s, bound_visits=res.bound_visits, prunes=res.prunes)
         if p.admissible:
             # learned values of an admissible heuristic stay lower bounds: the root's is proven
             lb = len(moves) if status == STATUS_CONVERGED else min(len(moves), res.root_h)
@@ -243,7 +245,8 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
                         trials=int(counters.get("trials", 0)), nodes_created=int(counters.get("nodes_created", 0)),
                         peak_nodes=int(counters.get("peak_nodes", 0)), time_s=elapsed,
                         time_to_best_s=float(counters.get("time_to_best_s", 0.0)), initial_steps=initial_steps,
-                        bound_visits=int(counters.get("bound_visits", 0)), prepare_s=p.prepare_s,
+                        bound_visits=int(counters.get("bound_visits", 0)), prunes=int(counters.get("prunes", 0)),
+                        prepare_s=p.prepare_s,
                         kernels=p.kernels.mode if p.kernels is not None else "python")
     first = tuple(int(d) for d in rp.first_sensed_depth if d is not None)
     return SearchResult(scenario=scenario, algorithm=p.algorithm, heuristic=p.heuristic, engine=p.engine,

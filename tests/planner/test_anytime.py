@@ -84,7 +84,7 @@ def test_trial_limit_and_callback():
 
 def test_memory_cap_stops_with_a_feasible_path():
     scn, k = _hard()
-    res = solve(scn, "lrta", limits=Limits(max_nodes=3 * 2000))
+    res = solve(scn, "lrta", limits=Limits(max_nodes=3 * 2000, on_max_nodes="stop"))
     check_result(res, optimal_steps=k)
     assert res.status == "stopped:memory"
     assert res.stats.peak_nodes <= 3 * 2000
@@ -96,7 +96,7 @@ def test_memory_cap_not_a_multiple_of_the_growth_step_stops_as_memory(cap):
     # trial per copy of the whole store) when cap was not a multiple of 3; a cap below the first
     # allocation was exceeded
     scn, k = _hard()
-    res = solve(scn, "lrta", limits=Limits(max_nodes=cap, node_visits=3_000_000))
+    res = solve(scn, "lrta", limits=Limits(max_nodes=cap, node_visits=3_000_000, on_max_nodes="stop"))
     check_result(res, optimal_steps=k)
     assert res.status == "stopped:memory"
     assert res.stats.peak_nodes <= cap
@@ -104,7 +104,7 @@ def test_memory_cap_not_a_multiple_of_the_growth_step_stops_as_memory(cap):
 
 def test_filling_memory_is_reported_as_memory_not_time():
     scn, k = _hard()
-    res = solve(scn, "lrta", limits=Limits(max_nodes=6001, time_s=5.0))
+    res = solve(scn, "lrta", limits=Limits(max_nodes=6001, time_s=5.0, on_max_nodes="stop"))
     check_result(res, optimal_steps=k)
     assert res.status == "stopped:memory"
 
@@ -112,10 +112,35 @@ def test_filling_memory_is_reported_as_memory_not_time():
 @pytest.mark.parametrize("cap", [1000, 6001])
 def test_memory_stop_is_the_same_in_both_engines(cap):
     scn, _ = _hard()
-    a = solve(scn, "lrta", limits=Limits(max_nodes=cap))
-    b = solve(scn, "lrta", limits=Limits(max_nodes=cap), engine="python")
+    lim = Limits(max_nodes=cap, on_max_nodes="stop")
+    a = solve(scn, "lrta", limits=lim)
+    b = solve(scn, "lrta", limits=lim, engine="python")
     assert (a.status, a.moves, a.stats.node_visits, a.stats.trials, a.stats.peak_nodes) == (
         b.status, b.moves, b.stats.node_visits, b.stats.trials, b.stats.peak_nodes)
+
+
+@pytest.mark.parametrize("cap", [60_001])
+def test_memory_bounded_lrta_prunes_and_still_proves_the_optimum(cap):
+    # the default at the cap: drop the deep part of the learned tree and go on
+    scn, k = _hard()
+    res = solve(scn, "lrta", limits=Limits(max_nodes=cap, node_visits=50_000_000))
+    check_result(res, optimal_steps=k)
+    assert res.converged and res.steps == k
+    assert res.stats.peak_nodes <= cap and res.stats.prunes > 0
+
+
+@pytest.mark.parametrize("seed", [502, 505])
+@pytest.mark.parametrize("algorithm", ["lrta", "nilrta"])
+def test_pruning_is_the_same_in_both_engines(seed, algorithm):
+    scn = paper_scenario(seed, 3, 0.45)
+    lim = Limits(max_nodes=300, node_visits=100_000)
+    a = solve(scn, algorithm, limits=lim, ni_trials=300)
+    b = solve(scn, algorithm, limits=lim, ni_trials=300, engine="python")
+    assert a.stats.prunes > 0
+    assert (a.status, a.moves, a.lower_bound_steps) == (b.status, b.moves, b.lower_bound_steps)
+    sa, sb = a.stats, b.stats
+    assert (sa.node_visits, sa.trials, sa.nodes_created, sa.peak_nodes, sa.prunes) == (
+        sb.node_visits, sb.trials, sb.nodes_created, sb.peak_nodes, sb.prunes)
 
 
 def test_lrta_lower_bound_never_exceeds_k_star_while_running():

@@ -57,11 +57,11 @@ def example_args() -> dict[str, tuple[Any, ...]]:
     store.ctr[C_PEAK] = 3
     store.ctr[C_BEST] = best
     store.sensed[0] = sense(tree, 0.0, 0.0, 0.0, 1.0)
-    path = LrtaPath(best_moves=np.zeros(best + 1, dtype=np.int8), path_nodes=np.zeros(best + 2, dtype=np.int32),
-                    path_moves=np.zeros(best + 1, dtype=np.int8))
+    path = LrtaPath(best_moves=np.zeros(best + 2, dtype=np.int8), path_nodes=np.zeros(best + 2, dtype=np.int32),
+                    path_moves=np.zeros(best + 2, dtype=np.int8), levels=np.zeros(best + 2, dtype=np.int64))
     bounds = BoundParams(pair_depth=1, pair_after=0, pair_budget=50, exact_within=3, exact_budget=50,
                          exact_left=2)
-    control = LrtaControl(visit_budget=200, ni_limit=0, trial_limit=0, can_grow=False)
+    control = LrtaControl(visit_budget=200, ni_limit=0, trial_limit=0, can_grow=False, prune=True)
     node = NodeState(0.0, 0.0, 0.0, 0, 2, 2)
     stack = ida_stack(best + 2)
     stack.snext[0] = 0

@@ -33,6 +33,7 @@ C_IMPROVED = 9      # set to 1 when a call improved the best path
 C_BACKUPS = 10      # h updates made while backing values up a trial's path
 C_PAIR_VISITS = 11  # node visits spent by the exact-bound IDA* runs (included in C_VISITS)
 C_PAIR_NODES = 12   # tree nodes whose h was given an exact bound
+C_PRUNES = 13       # times the full store was pruned (memory-bounded LRTA*)
 N_COUNTERS = 16
 
 # lrta_run return codes
@@ -91,11 +92,13 @@ class LrtaStore(NamedTuple):
 
 
 class LrtaPath(NamedTuple):
-    """The best branch found (``best_moves``, move codes) and the current trial's path (nodes and moves)."""
+    """The best branch found (``best_moves``, move codes), the current trial's path (nodes and moves), and
+    ``levels``, a count per depth (pruning's scratch; all three at least the initial best depth + 2 long)."""
 
     best_moves: np.ndarray
     path_nodes: np.ndarray
     path_moves: np.ndarray
+    levels: np.ndarray
 
 
 class BoundParams(NamedTuple):
@@ -114,14 +117,17 @@ class LrtaControl(NamedTuple):
 
     ``visit_budget`` node visits to spend, ``ni_limit`` NILRTA*'s non-improving trials (0: LRTA*),
     ``trial_limit`` trials in all (0: none); ``can_grow``: the store may be enlarged, so a trial
-    is not started unless the store has room for a whole trial (``R_GROW`` instead). Without room
-    to grow, a trial that finds the store full stops there (``R_GROW`` too: memory is full).
+    is not started unless the store has room for a whole trial (``R_GROW`` instead). At the cap,
+    ``prune``: free the deep part of the learned tree (memory-bounded LRTA*, see ``lrta_run``) and
+    go on; else (or if that does not make room) a trial that finds the store full stops there
+    (``R_GROW`` too: memory is full).
     """
 
     visit_budget: int
     ni_limit: int
     trial_limit: int
     can_grow: bool
+    prune: bool
 
 
 class IdaStack(NamedTuple):

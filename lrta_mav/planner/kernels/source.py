@@ -29,6 +29,7 @@ from lrta_mav.planner.kernels.records import (
     C_PAIR_NODES,
     C_PAIR_VISITS,
     C_PEAK,
+    C_PRUNES,
     C_TRIALS,
     C_V2B,
     C_VISITS,
@@ -123,6 +124,67 @@ def sincos(memo: TrigMemo, a: float) -> tuple[float, float]:
     return math.sin(a), math.cos(a)
 
 
+def prune_deep(store: LrtaStore, path: LrtaPath, keep_blocks: int) -> int:
+    """Free the learned tree below the deepest level that keeps at most ``keep_blocks`` expanded nodes.
+
+    Counts the expanded nodes per depth, finds the largest ``k`` with at most ``keep_blocks`` of them
+    at depths ``0..k``, and frees the subtrees of the expanded nodes at depth ``k + 1``: those nodes
+    (and everything above) keep their learned values, the ones below are dropped and relearned if
+    trials come back. Returns ``k``. Uses ``path``'s arrays as its depth-first stack.
+    """
+    child = store.child
+    counts = path.levels
+    nodes = path.path_nodes
+    nxt = path.path_moves
+    nd = counts.shape[0]
+    for d in range(nd):
+        counts[d] = 0
+    if child[0] < 0:
+        return 0
+    # pass 1: expanded nodes per depth
+    d = 0
+    nodes[0] = 0
+    nxt[0] = 0
+    counts[0] = 1
+    while d >= 0:
+        if nxt[d] > 2:
+            d -= 1
+            continue
+        c = child[nodes[d]] + nxt[d]
+        nxt[d] += 1
+        if child[c] >= 0 and d + 1 < nd:
+            d += 1
+            nodes[d] = c
+            nxt[d] = 0
+            counts[d] += 1
+    keep = 0
+    total = 0
+    for d in range(nd):
+        if total + counts[d] > keep_blocks:
+            break
+        total += counts[d]
+        keep = d
+    # pass 2: free below the expanded nodes at depth keep + 1
+    d = 0
+    nodes[0] = 0
+    nxt[0] = 0
+    while d >= 0:
+        if nxt[d] > 2:
+            d -= 1
+            continue
+        c = child[nodes[d]] + nxt[d]
+        nxt[d] += 1
+        if child[c] < 0:
+            continue
+        if d + 1 == keep + 1:
+            _free_subtree(c, store)
+        else:
+            d += 1
+            nodes[d] = c
+            nxt[d] = 0
+    return keep
+
+
 def popcount(v: int) -> int:
     """Number of set bits of ``v``."""
     n = 0
@@ -149,6 +211,11 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
     IDA* visits are counted in ``C_VISITS`` and in ``C_PAIR_VISITS``. From then on every expanded
     node also passes ``h - 1`` down to its children (pathmax), so a raised bound reaches the whole
     subtree. ``scratch`` holds stacks of at least ``best + 2`` levels.
+
+    Memory-bounded (``control.prune``): when, at the cap, the store has no room for a whole trial, the
+    learned tree is cut below the deepest level that keeps at most half the store
+    (:func:`prune_deep`); values from there up are kept, so no bound is lost, and the ones below are
+    relearned as trials return. The cap then never ends the search.
 
     A new child's ``h`` is exact only up to ``best - depth - 2``: above it the child is culled at
     once, and stays culled (``best`` only falls), and a parent's minimum over children comes from an
@@ -181,8 +248,13 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
             return R_TRIALS
         if ctr[C_VISITS] >= stop_visits:
             return R_BUDGET
-        if control.can_grow and cap_blocks - ctr[C_BLOCKS] + ctr[C_NFREE] <= best:
-            return R_GROW  # a trial allocates at most one block a level: grow before, never inside one
+        if cap_blocks - ctr[C_BLOCKS] + ctr[C_NFREE] <= best:
+            # a trial allocates at most one block a level: make room before it, never inside one
+            if control.can_grow:
+                return R_GROW
+            if control.prune:
+                prune_deep(store, path, cap_blocks // 2)
+                ctr[C_PRUNES] += 1
         ctr[C_TRIALS] += 1
         improved = False
         node = 0
@@ -705,4 +777,4 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
     return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
             tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, heuristics.h_value, heuristics.h_bounded,
             heuristics.first_leg, heuristics.table_value, heuristics.drift_moves, sincos, _alloc_block,
-            _free_subtree, popcount, ida_run, subset_bound, pair_bound)
+            _free_subtree, prune_deep, popcount, ida_run, subset_bound, pair_bound)
