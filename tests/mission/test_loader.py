@@ -76,7 +76,8 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("path, value, field, words", BAD, ids=[f"{b[0]}=" + ("<deleted>" if b[1] is _DELETE else repr(b[1])) for b in BAD])
+@pytest.mark.parametrize("path, value, field, words", BAD,
+                         ids=[f"{b[0]}=" + ("<deleted>" if b[1] is _DELETE else repr(b[1])) for b in BAD])
 def test_bad_field(path: str, value: Any, field: str, words: str) -> None:
     data = _good()
     _set(data, path, value if value is _DELETE else copy.deepcopy(value))
