@@ -138,6 +138,11 @@ def _run(args: argparse.Namespace) -> int:
     check_link_args(args)
     link = parse_url(args.connect, baud=args.baud)
     loaded = load_any_mission(args.file, home_row=False if args.no_home_item else None)
+    from lrta_mav.wire import encode_items
+
+    mf = loaded.mission
+    # every value fits MAVLink, checked before any link; numbered as the file numbers its rows
+    encode_items(mf.rows() if (mf.kind == "waypoints" and mf.home_row is not None) else mf.items, source=args.file)
     pp = ProgressPrinter(quiet=args.quiet)  # with --json: the result on stdout, events still on stderr
     for note in loaded.mission.notes:
         pp.log(f"{args.file}: {note}")

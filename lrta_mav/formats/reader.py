@@ -24,7 +24,6 @@ field and value.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 from dataclasses import dataclass, field
@@ -121,7 +120,7 @@ def sniff_text(text: str, source: str) -> str:
                              field="line 1", value=first[:40])
         return "waypoints"
     if stripped.startswith("{"):
-        kind = _json_kind(stripped)
+        kind = _json_kind(stripped, source)
         if kind is None:
             raise InputError("a JSON file that is neither a QGroundControl .plan (\"fileType\": \"Plan\") nor a "
                              "lrta-mav summary", source=source)
@@ -133,17 +132,17 @@ def sniff_text(text: str, source: str) -> str:
                      "mission YAML", source=source, field="line 1", value=head)
 
 
-def _json_kind(text: str) -> str | None:
-    """``plan`` / ``summary`` from the top-level keys of a JSON object (without a full parse)."""
+def _json_kind(text: str, source: str) -> str | None:
+    """``plan`` / ``summary`` from the top-level keys of a JSON object (the strict loader names any
+    syntax error with its line and column)."""
+    from lrta_mav.docload import parse_json
+
     if re.search(r'"fileType"\s*:\s*"Plan"', text[:4096]):
         return "plan"
     m = re.search(r'"format"\s*:\s*"([^"]*)"', text[:4096])
     if m and m.group(1).startswith(SUMMARY_FORMAT_PREFIX):
         return "summary"
-    try:
-        data = json.loads(text)
-    except (ValueError, RecursionError):
-        return "plan" if '"mission"' in text[:4096] else None
+    data = parse_json(text, source)
     if isinstance(data, dict):
         if data.get("fileType") == "Plan" or "mission" in data and "fileType" in data:
             return "plan"

@@ -26,6 +26,8 @@ import struct
 import threading
 from typing import Any
 
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
 from lrta_mav.errors import LrtaMavError
 from lrta_mav.fsutil import write_atomic
 from lrta_mav.items import MissionItem
@@ -34,12 +36,12 @@ from lrta_mav.sim.autopilot import Simulator
 from lrta_mav.sim.config import SimConfig
 from lrta_mav.sim.telemetry import PLANE_MODE_AUTO, TelemetryEncoder
 
-MAV_CMD_MISSION_START = 300
-MAV_CMD_COMPONENT_ARM_DISARM = 400
-MAV_RESULT_ACCEPTED = 0
-MAV_RESULT_DENIED = 2
-MAV_STATE_ACTIVE = 4
-MAV_STATE_STANDBY = 3
+MAV_CMD_MISSION_START: int = mavlink.MAV_CMD_MISSION_START  # pymavlink's definitions
+MAV_CMD_COMPONENT_ARM_DISARM: int = mavlink.MAV_CMD_COMPONENT_ARM_DISARM
+MAV_RESULT_ACCEPTED: int = mavlink.MAV_RESULT_ACCEPTED
+MAV_RESULT_DENIED: int = mavlink.MAV_RESULT_DENIED
+MAV_STATE_ACTIVE: int = mavlink.MAV_STATE_ACTIVE
+MAV_STATE_STANDBY: int = mavlink.MAV_STATE_STANDBY
 #: base_mode while flying: custom mode, armed, auto, guided, stabilize.
 _BASE_MODE_FLYING = 1 | 128 | 4 | 8 | 16
 

@@ -34,11 +34,15 @@ from lrta_mav.errors import InputError
 from lrta_mav.geo import LocalFrame
 from lrta_mav.guidance import GRAVITY_M_S2
 from lrta_mav.items import (
+    MAV_CMD_NAV_LAND,
+    MAV_CMD_NAV_LOITER_TIME,
+    MAV_CMD_NAV_LOITER_TURNS,
     MAV_CMD_NAV_LOITER_UNLIM,
     MAV_CMD_NAV_RETURN_TO_LAUNCH,
     MAV_CMD_NAV_TAKEOFF,
     MAV_CMD_NAV_WAYPOINT,
     MAV_FRAME_GLOBAL,
+    MAV_FRAME_GLOBAL_INT,
     MissionItem,
     has_home_item,
     mission_home,
@@ -46,13 +50,10 @@ from lrta_mav.items import (
 from lrta_mav.sim.config import SimConfig
 from lrta_mav.sim.l1 import L1Controller, past_finish_line, turn_distance
 
-MAV_CMD_NAV_LOITER_TURNS = 18
-MAV_CMD_NAV_LOITER_TIME = 19
-MAV_CMD_NAV_LAND = 21
 _LOITERS = (MAV_CMD_NAV_LOITER_UNLIM, MAV_CMD_NAV_LOITER_TURNS, MAV_CMD_NAV_LOITER_TIME)
 _NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_CMD_NAV_LAND,
         *_LOITERS)
-_GLOBAL_FRAMES = (MAV_FRAME_GLOBAL, 5)  # GLOBAL and GLOBAL_INT: altitude above mean sea level
+_GLOBAL_FRAMES = (MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_INT)  # altitude above mean sea level
 
 
 @dataclass(frozen=True)

@@ -152,6 +152,20 @@ class VehicleSession:
         self.seen: dict[tuple[int, int], VehicleSeen] = {}
         #: (lat_deg, lon_deg, alt_amsl_m) from the vehicle's HOME_POSITION, if it sent one.
         self.home_position: tuple[float, float, float] | None = None
+        self._rerequests: list[float] = []
+
+    @property
+    def vehicle_rerequest_s(self) -> float | None:
+        """The vehicle's own re-request interval in uploads, as observed (median of the last 8) [s]."""
+        if not self._rerequests:
+            return None
+        xs = sorted(self._rerequests[-8:])
+        return xs[len(xs) // 2]
+
+    def observe_rerequest(self, interval_s: float) -> None:
+        """Record the time between two requests of the vehicle for the same upload item [s]."""
+        if interval_s > 0.02:  # a duplicate delivered at once is not the vehicle's timer
+            self._rerequests.append(interval_s)
 
     # -- identity -----------------------------------------------------------------------------
     @property

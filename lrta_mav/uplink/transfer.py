@@ -123,6 +123,17 @@ def _give_up(s: VehicleSession, silent: int, since_progress_s: float) -> bool:
     return silent > s.timing.retries and since_progress_s >= s.timing.patience_s
 
 
+def _vehicle_gave_up(s: VehicleSession, silent: int, since_heard_s: float) -> bool:
+    """The vehicle stopped an upload: ``retries`` timeouts in a row and a silence of ``patience_s``, or of
+    4 of its own re-request intervals once one was observed (MAVSDK 0.5 s, ArduPilot 1 s), if shorter."""
+    if silent <= s.timing.retries:
+        return False
+    limit = s.timing.patience_s
+    if s.vehicle_rerequest_s is not None:
+        limit = min(limit, max(4.0 * s.vehicle_rerequest_s, 4.0 * s.rtt.timeout_s))
+    return since_heard_s >= limit
+
+
 def upload_items(s: VehicleSession, items: Sequence[WireItem], *, progress: Progress | None = None,
                  stats: TransferStats | None = None) -> TransferStats:
     """Upload ``items`` exactly as given (an empty list sends ``MISSION_COUNT`` 0, which clears).
@@ -169,16 +180,20 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
     count_sends = 1
     requested: set[int] = set()
     times_requested: dict[int, int] = {}
+    requested_at: dict[int, float] = {}
+    last_heard = s.clock()
     last_sent: int | None = None
     resends = 0
     silent = 0
     last_progress = s.clock()
     invalid_seq_acks = 0
     stats.items_requested = stats.items_sent = 0
+    deadline = s.clock() + s.rtt.timeout_s
     while True:
-        msg = s.recv(s.rtt.timeout_s)
+        msg = _recv_until(s, deadline)
         now = s.clock()
         if msg is None:
+            deadline = now + s.rtt.timeout_s
             silent += 1
             if not requested:
                 if _give_up(s, silent, now - last_progress):
@@ -196,7 +211,7 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
                                           f"({silent} timeouts of {s.rtt.timeout_s:.2f} s)",
                                           step="upload: final MISSION_ACK")
             else:
-                if _give_up(s, silent, now - last_progress):
+                if _vehicle_gave_up(s, silent, now - last_heard):
                     raise _VehicleGaveUp(MissionTimeoutError(
                         f"the vehicle stopped requesting items after item {last_sent} ({len(requested)} of {n} "
                         f"requested, {silent} timeouts)", step=f"upload: item {len(requested)}"))
@@ -215,9 +230,12 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
                     f"vehicle requested item {seq}, outside the {n} items of this upload (0..{n - 1})",
                     step=f"upload: item {seq}")
             silent = 0
+            last_heard = now
             if seq in requested:
                 stats.repeats += 1
                 times_requested[seq] += 1
+                if seq == last_sent and seq in requested_at:
+                    s.observe_rerequest(now - requested_at[seq])
                 if times_requested[seq] > t.max_repeats:
                     send_ack(s, MAV_MISSION_OPERATION_CANCELLED, stats)
                     raise MissionProtocolError(f"vehicle requested item {seq} {times_requested[seq]} times; giving up",
@@ -232,6 +250,8 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
                 resends = 0
             send_item(s, items[seq], stats)
             sent_at = s.clock()
+            requested_at[seq] = now
+            deadline = sent_at + s.rtt.timeout_s
             last_sent = seq
             stats.items_requested = len(requested)
             stats.items_sent = max(stats.items_sent, seq + 1)
@@ -266,7 +286,13 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
         # MISSION_COUNT / MISSION_ITEM* from the vehicle: the tail of an earlier download, ignore.
 
 
-def _wait_count(s: VehicleSession, stats: TransferStats) -> int:
+def _recv_until(s: VehicleSession, deadline: float) -> Any | None:
+    """The next mission message before ``deadline`` (a monotonic time), or None once it passed."""
+    left = deadline - s.clock()
+    return s.recv(left) if left > 0 else None
+
+
+def _wait_count(s: VehicleSession, stats: TransferStats, phase: str) -> int:
     ts, tc = _targets(s)
     tries = 0
     silent = 0
@@ -276,8 +302,9 @@ def _wait_count(s: VehicleSession, stats: TransferStats) -> int:
         sent_at = s.clock()
         stats.messages_sent += 1
         tries += 1
+        deadline = sent_at + s.rtt.timeout_s
         while True:
-            msg = s.recv(s.rtt.timeout_s)
+            msg = _recv_until(s, deadline)
             if msg is None:
                 silent += 1
                 break
@@ -287,17 +314,22 @@ def _wait_count(s: VehicleSession, stats: TransferStats) -> int:
                     s.rtt.sample(s.clock() - sent_at)
                 return int(msg.count)
             if mtype == "MISSION_ACK" and int(msg.type) != MAV_MISSION_ACCEPTED:
-                raise MissionResultError(int(msg.type), step="download: MISSION_REQUEST_LIST")
+                raise MissionResultError(int(msg.type), step=f"{phase}: MISSION_REQUEST_LIST")
         if _give_up(s, silent, s.clock() - start):
             raise MissionTimeoutError(f"no MISSION_COUNT after {tries} MISSION_REQUEST_LIST",
-                                      step="download: MISSION_REQUEST_LIST")
+                                      step=f"{phase}: MISSION_REQUEST_LIST")
         stats.retries += 1
-        s.note("download: no MISSION_COUNT yet, re-sending MISSION_REQUEST_LIST")
+        s.note(f"{phase}: no MISSION_COUNT yet, re-sending MISSION_REQUEST_LIST")
 
 
 def download_wire(s: VehicleSession, *, progress: Progress | None = None,
                   stats: TransferStats | None = None, phase: str = "download") -> tuple[WireItem, ...]:
     """Download the vehicle's mission (``mission_type`` 0) as the wire carried it.
+
+    Each request is re-sent when its (adaptive) timeout passes, or at once when the vehicle repeats
+    its ``MISSION_COUNT`` (it did not get the request). A vehicle that stops answering (MAVSDK's
+    server gives up after 5 x 0.5 s) gets a new ``MISSION_REQUEST_LIST``: the download starts again,
+    ``upload_attempts`` times in all.
 
     Raises
     ------
@@ -305,9 +337,23 @@ def download_wire(s: VehicleSession, *, progress: Progress | None = None,
         With ``step`` naming where it failed.
     """
     stats = stats if stats is not None else TransferStats()
+    attempts = max(1, s.timing.upload_attempts)
+    for attempt in range(1, attempts + 1):
+        try:
+            return _download_once(s, progress, stats, phase)
+        except _VehicleGaveUp as gave_up:
+            if attempt >= attempts:
+                raise gave_up.error from None
+            s.note(f"{phase}: attempt {attempt} of {attempts} stopped ({gave_up.error.message}); starting again "
+                   "from MISSION_REQUEST_LIST")
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _download_once(s: VehicleSession, progress: Progress | None, stats: TransferStats,
+                   phase: str) -> tuple[WireItem, ...]:
     ts, tc = _targets(s)
     s.drain()
-    n = _wait_count(s, stats)
+    n = _wait_count(s, stats, phase)
     got: list[WireItem] = []
     for seq in range(n):
         tries = 0
@@ -320,8 +366,9 @@ def download_wire(s: VehicleSession, *, progress: Progress | None = None,
             sent_at = s.clock()
             stats.messages_sent += 1
             tries += 1
+            deadline = sent_at + s.rtt.timeout_s
             while True:
-                msg = s.recv(s.rtt.timeout_s)
+                msg = _recv_until(s, deadline)
                 if msg is None:
                     silent += 1
                     break
@@ -333,6 +380,8 @@ def download_wire(s: VehicleSession, *, progress: Progress | None = None,
                         item = decode_item(msg)
                         break
                     wrong = int(msg.seq)  # stale duplicate or a wrong answer: ignore
+                elif mtype == "MISSION_COUNT" and int(msg.count) == n and seq == 0:
+                    break  # the vehicle repeats its count: it never got our request; ask again now
                 elif mtype == "MISSION_ACK" and int(msg.type) != MAV_MISSION_ACCEPTED:
                     raise MissionResultError(int(msg.type), step=f"{phase}: item {seq}")
             if item is None:
@@ -341,7 +390,8 @@ def download_wire(s: VehicleSession, *, progress: Progress | None = None,
                         raise MissionProtocolError(
                             f"vehicle answered the request for item {seq} with item {wrong} ({tries} tries)",
                             step=f"{phase}: item {seq}")
-                    raise MissionTimeoutError(f"no item {seq} after {tries} requests", step=f"{phase}: item {seq}")
+                    raise _VehicleGaveUp(MissionTimeoutError(f"no item {seq} after {tries} requests",
+                                                             step=f"{phase}: item {seq}"))
                 stats.retries += 1
         got.append(item)
         if progress:
@@ -365,8 +415,9 @@ def clear_items(s: VehicleSession) -> TransferStats:
     while True:
         s.send(s.conn.mav.mission_clear_all_encode(ts, tc, mission_type=MISSION_TYPE))
         stats.messages_sent += 1
+        deadline = s.clock() + s.rtt.timeout_s
         while True:
-            msg = s.recv(s.rtt.timeout_s)
+            msg = _recv_until(s, deadline)
             if msg is None:
                 silent += 1
                 break

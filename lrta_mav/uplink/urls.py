@@ -70,7 +70,7 @@ _HOSTPORT = re.compile(r"^(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.\-]*):(?P<port
 
 
 def _bad(url: str, why: str) -> InputError:
-    return InputError(f"{why}; accepted forms: {ACCEPTED}", field="--connect", value=url)
+    return InputError(f"{why}; accepted forms: {ACCEPTED}", field="connection URL", value=url)
 
 
 def _hostport(url: str, rest: str, *, allow_empty_host: bool, default_host: str = "0.0.0.0") -> tuple[str, int]:
