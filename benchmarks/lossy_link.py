@@ -17,8 +17,10 @@ process); ``mock`` = lrta-mav's mock with its ArduPilot personality at real, uns
     nice -n 10 python benchmarks/lossy_link.py --vehicle mavsdk --runs 40
     nice -n 10 python benchmarks/lossy_link.py --vehicle mock --runs 40
 
-Results: ``benchmarks/results/lossy_link_<vehicle>.json`` (every run) and a line in
-``benchmarks/results/lossy_link.md``. Run from the repository root.
+Results: ``benchmarks/results/lossy_link_<vehicle>.json`` (every run and a summary) and the
+table line printed last, copied into ``benchmarks/results/lossy_link.md``. A long run may be split
+(``--first-seed 20 --runs 20 --out DIR``) and the halves combined with ``--merge A.json B.json``.
+Run from the repository root.
 """
 
 from __future__ import annotations
@@ -93,57 +95,78 @@ def one_run(vehicle: str, seed: int, n: int, loss: float) -> dict:  # type: igno
                     rec.update(outcome="FALSE CLAIM", step=exc.step, vehicle=exc.vehicle)
                 else:
                     rec.update(outcome="clean failure", step=exc.step, error=type(exc).__name__, result=exc.result,
-                               vehicle=exc.vehicle)
+                               vehicle=exc.vehicle, message=exc.message[:600])
             else:
                 ok = rep.verified and held() == [150.0] * n
                 rec.update(outcome="verified" if ok else "FALSE SUCCESS", retries=rep.retries, repeats=rep.repeats,
                            attempts=rep.attempts, rtt_ms=None if rep.rtt_s is None else rep.rtt_s * 1e3)
             rec["dropped"] = dict(relay.dropped)
     finally:
-        stop = getattr(ctx, "stop")
-        stop()
+        ctx.stop()  # type: ignore[attr-defined]
     rec["duration_s"] = round(time.monotonic() - t0, 2)
     rec["cpu_s"] = round(time.process_time() - c0, 3)
     return rec
+
+
+def summarise(vehicle: str, runs: list[dict], items: int, loss: float, command: str) -> dict:  # type: ignore[type-arg]
+    counts = Counter(r["outcome"] for r in runs)
+    verified = counts["verified"]
+    return {
+        "vehicle": vehicle, "runs": len(runs), "items": items, "loss_each_way": loss,
+        "verified": verified, "share_verified": round(verified / len(runs), 4), "outcomes": dict(counts),
+        "false_success": counts["FALSE SUCCESS"], "false_claim": counts["FALSE CLAIM"],
+        "cpu_s_total": round(sum(r["cpu_s"] for r in runs), 2),
+        "median_run_s_timer_bound": statistics.median(r["duration_s"] for r in runs),
+        "machine": f"{platform.machine()} {platform.python_version()}",
+        "command": command,
+    }
+
+
+def table_line(s: dict) -> str:  # type: ignore[type-arg]
+    o = s["outcomes"]
+    failed = s["runs"] - s["verified"] - s["false_success"] - s["false_claim"]
+    return (f"| {s['vehicle']} | {s['loss_each_way']:.0%} each way | {s['items']} | {s['runs']} | "
+            f"**{s['verified']} ({s['share_verified']:.1%})** | {failed} ({o.get('loud mixed', 0)} loud mixed) | "
+            f"{s['false_success']} | {s['false_claim']} | `{s['command']}` |")
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--vehicle", choices=("mavsdk", "mock"), required=True)
     ap.add_argument("--runs", type=int, default=40)
+    ap.add_argument("--first-seed", type=int, default=0, help="seeds FIRST..FIRST+RUNS-1 (split a long run)")
     ap.add_argument("--items", type=int, default=100)
     ap.add_argument("--loss", type=float, default=0.20)
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
+    ap.add_argument("--merge", nargs="+", metavar="JSON",
+                    help="no runs: combine the runs of these result files (same vehicle, items, loss) into one")
     args = ap.parse_args()
-    runs = []
-    for seed in range(args.runs):
-        r = one_run(args.vehicle, seed, args.items, args.loss)
-        runs.append(r)
-        print(f"run {seed + 1}/{args.runs}: {r['outcome']}"
-              + (f" at {r.get('step')}" if r["outcome"] != "verified" else "") + f" ({r['cpu_s']:.2f} s CPU)",
-              flush=True)
-    counts = Counter(r["outcome"] for r in runs)
-    verified = counts["verified"]
-    share = verified / len(runs)
-    summary = {
-        "vehicle": args.vehicle, "runs": len(runs), "items": args.items, "loss_each_way": args.loss,
-        "verified": verified, "share_verified": round(share, 4), "outcomes": dict(counts),
-        "false_success": counts["FALSE SUCCESS"], "false_claim": counts["FALSE CLAIM"],
-        "cpu_s_total": round(sum(r["cpu_s"] for r in runs), 2),
-        "median_run_s_timer_bound": statistics.median(r["duration_s"] for r in runs),
-        "machine": f"{platform.machine()} {platform.python_version()}",
-        "command": f"nice -n 10 python benchmarks/lossy_link.py --vehicle {args.vehicle} --runs {args.runs} "
-                   f"--items {args.items} --loss {args.loss}",
-    }
+    if args.merge:
+        parts = [json.loads(Path(f).read_text()) for f in args.merge]
+        runs = sorted((r for p in parts for r in p["runs"]), key=lambda r: r["seed"])
+        first = parts[0]["summary"]
+        command = " + ".join(p["summary"]["command"] for p in parts)
+        summary = summarise(first["vehicle"], runs, first["items"], first["loss_each_way"], command)
+        vehicle = first["vehicle"]
+    else:
+        runs = []
+        for seed in range(args.first_seed, args.first_seed + args.runs):
+            r = one_run(args.vehicle, seed, args.items, args.loss)
+            runs.append(r)
+            print(f"run {seed + 1}/{args.first_seed + args.runs}: {r['outcome']}"
+                  + (f" at {r.get('step')}" if r["outcome"] != "verified" else "") + f" ({r['cpu_s']:.2f} s CPU)",
+                  flush=True)
+        seeds = f" --first-seed {args.first_seed}" if args.first_seed else ""
+        command = (f"nice -n 10 python benchmarks/lossy_link.py --vehicle {args.vehicle} --runs {args.runs}{seeds} "
+                   f"--items {args.items} --loss {args.loss}")
+        summary = summarise(args.vehicle, runs, args.items, args.loss, command)
+        vehicle = args.vehicle
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / f"lossy_link_{args.vehicle}.json").write_text(json.dumps({"summary": summary, "runs": runs}, indent=1))
-    line = (f"| {args.vehicle} | {args.loss:.0%} each way | {args.items} | {len(runs)} | **{verified} "
-            f"({share:.1%})** | {len(runs) - verified - counts['FALSE SUCCESS'] - counts['FALSE CLAIM']} | "
-            f"{counts['FALSE SUCCESS']} | {counts['FALSE CLAIM']} | `{summary['command']}` |")
+    (out / f"lossy_link_{vehicle}.json").write_text(json.dumps({"summary": summary, "runs": runs}, indent=1))
     print(json.dumps(summary, indent=1))
-    print(line)
-    return 0 if not (counts["FALSE SUCCESS"] or counts["FALSE CLAIM"]) else 1
+    print(table_line(summary))
+    return 0 if not (summary["false_success"] or summary["false_claim"]) else 1
 
 
 if __name__ == "__main__":

@@ -37,7 +37,7 @@ EXIT_INTERRUPTED = 130
 
 #: code -> meaning, in the order ``--help`` lists them.
 EXIT_CODES: dict[int, str] = {
-    EXIT_OK: "success (upload: acknowledged and read back equal, unless --no-verify)",
+    EXIT_OK: "success (upload: acknowledged and read back equal, unless verification was switched off)",
     EXIT_INTERNAL: "internal error (a bug: please report it with the message)",
     EXIT_INPUT: "bad input (file, field and value named)",
     EXIT_PLANNING: "no feasible path within the planner's limits",

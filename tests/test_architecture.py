@@ -60,9 +60,6 @@ KNOWN_OPTION_NAMES: set[str] = {
     "lrta_mav/bench/sweep.py: --resume",
     "lrta_mav/bench/sweep.py: --out",
     "lrta_mav/bench/sweep.py: --scheduler",
-    "lrta_mav/errors.py: --no-verify",
-    "lrta_mav/uplink/urls.py: --baud",
-    "lrta_mav/uplink/urls.py: --connect",
 }
 KNOWN_OUTSIDE_CITATIONS: set[str] = {
     "lrta_mav/telemetry/arcs.py: sitl_recordings",

@@ -21,7 +21,7 @@ TOP = ("docs", "lrta_mav", "tests", "missions", "scenarios", "sitl_fixtures", "b
 _PATH = re.compile(r"(?<![\w./-])((?:{})/[\w./+-]*[\w/])".format("|".join(re.escape(t) for t in TOP)))
 _OUTPUT_OPTION = re.compile(r"(?:(?:--out|--output|-o|--markdown|--plot|--record|--json-out)[ =]|default=[\"'])$")
 #: Named before they were written, by work still under way; may only shrink.
-KNOWN_MISSING = {"README.md: benchmarks/lossy_link.py"}
+KNOWN_MISSING: set[str] = set()
 _LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 _SKIP_DIRS = {".git", ".venv", "venv", "node_modules", ".hypothesis", ".xdg-cache", "build", "dist"}
 

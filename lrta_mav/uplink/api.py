@@ -369,8 +369,11 @@ class _Upload:
     def _new_items_reached(self) -> str:
         st = self.stats
         n = len(self.mission.items)
-        if st.final_ack or self._final_ack_lost:
-            return f"the vehicle had received the whole new mission ({st.items_requested} items)"
+        if st.final_ack:
+            return f"the vehicle had received and accepted the whole new mission ({st.items_requested} items)"
+        if self._final_ack_lost:
+            return (f"the vehicle had been sent all {st.items_requested} new items but its final MISSION_ACK never "
+                    "came")
         if st.items_sent:
             return f"the vehicle had requested {st.items_requested} of the new items ({st.items_sent} sent)"
         return f"none of the {n} new items had been requested"

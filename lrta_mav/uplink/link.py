@@ -153,6 +153,9 @@ class VehicleSession:
         #: (lat_deg, lon_deg, alt_amsl_m) from the vehicle's HOME_POSITION, if it sent one.
         self.home_position: tuple[float, float, float] | None = None
         self._rerequests: list[float] = []
+        #: item count of an upload of this session that did not finish (cancelled, failed), if any:
+        #: the vehicle may still ask for its items while a new upload starts
+        self.unfinished_upload: int | None = None
 
     @property
     def vehicle_rerequest_s(self) -> float | None:

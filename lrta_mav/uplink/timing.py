@@ -12,8 +12,13 @@ is :attr:`Timing.initial_response_s`.
 
 A transfer step gives up only when BOTH ``retries`` timeouts in a row have passed AND
 ``patience_s`` seconds went by without progress, so a short adaptive timeout does not make it give
-up early. An upload whose vehicle stops requesting items (it gave up) is restarted from
-``MISSION_COUNT``, at most ``upload_attempts`` times in all.
+up early. A transfer the vehicle itself gave up (it stopped requesting upload items, or stopped
+answering download requests) is restarted from ``MISSION_COUNT`` / ``MISSION_REQUEST_LIST``, at
+most ``upload_attempts`` times in all. Why 10: MAVSDK's server drops a transfer after 5 failed
+exchanges of one item; at 20 % loss each way an exchange fails with p = 0.36, so one 100-item
+attempt fails with p = 1 - (1 - 0.36^5)^100 = 0.45, and 10 attempts all fail with p = 0.45^10 =
+0.03 % (5 attempts: 1.9 %, per transfer phase). A dead link is not retried that way: with no
+answer at all the step fails after ``patience_s``.
 """
 
 from __future__ import annotations
@@ -46,7 +51,8 @@ class Timing:
     max_repeats : int
         Give up when the vehicle requests the same upload item more than this many times.
     upload_attempts : int
-        Upload attempts in all (a vehicle that stopped requesting items is sent MISSION_COUNT again).
+        Attempts in all of one upload or download the vehicle gave up part-way (it is sent
+        MISSION_COUNT / MISSION_REQUEST_LIST again).
     final_ack_timeouts : int
         Timeouts to wait for the final MISSION_ACK after the last item; then the read-back decides.
     settle_quiet_s : float
@@ -70,7 +76,7 @@ class Timing:
     retries: int = 5
     patience_s: float = 5.0
     max_repeats: int = 50
-    upload_attempts: int = 5
+    upload_attempts: int = 10
     final_ack_timeouts: int = 3
     settle_quiet_s: float = 1.5
     settle_max_s: float = 10.0

@@ -42,6 +42,7 @@ from lrta_mav.uplink.errors import (
 from lrta_mav.uplink.link import VehicleSession
 from lrta_mav.uplink.results import (
     MAV_MISSION_ACCEPTED,
+    MAV_MISSION_DENIED,
     MAV_MISSION_INVALID_SEQUENCE,
     MAV_MISSION_OPERATION_CANCELLED,
     result_name,
@@ -123,6 +124,16 @@ def _give_up(s: VehicleSession, silent: int, since_progress_s: float) -> bool:
     return silent > s.timing.retries and since_progress_s >= s.timing.patience_s
 
 
+def _final_ack_wait_s(s: VehicleSession) -> float:
+    """How long to wait for the final ACK after the last item [s]: if the item was lost, the vehicle
+    asks for it again after its own re-request interval (ArduPilot 1 s, MAVSDK 0.5 s), so wait for two
+    of them (observed; ``patience_s`` before one was seen), never longer than ``patience_s``."""
+    floor = s.timing.final_ack_timeouts * s.rtt.timeout_s
+    if s.vehicle_rerequest_s is None:
+        return max(floor, s.timing.patience_s)
+    return max(floor, min(s.timing.patience_s, 2.5 * s.vehicle_rerequest_s))
+
+
 def _vehicle_gave_up(s: VehicleSession, silent: int, since_heard_s: float) -> bool:
     """The vehicle stopped an upload: ``retries`` timeouts in a row and a silence of ``patience_s``, or of
     4 of its own re-request intervals once one was observed (MAVSDK 0.5 s, ArduPilot 1 s), if shorter."""
@@ -150,11 +161,17 @@ def upload_items(s: VehicleSession, items: Sequence[WireItem], *, progress: Prog
     """
     stats = stats if stats is not None else TransferStats()
     attempts = max(1, s.timing.upload_attempts)
+    previous = s.unfinished_upload
+    s.unfinished_upload = len(items)
     while True:
         stats.attempts += 1
         try:
-            _upload_once(s, items, progress, stats)
+            _upload_once(s, items, progress, stats, previous)
+            s.unfinished_upload = None
             return stats
+        except FinalAckMissing:
+            s.unfinished_upload = None  # every item was requested: the vehicle asks for none of them again
+            raise
         except _VehicleGaveUp as gave_up:
             if stats.attempts >= attempts:
                 raise gave_up.error from None
@@ -164,7 +181,7 @@ def upload_items(s: VehicleSession, items: Sequence[WireItem], *, progress: Prog
 
 
 def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progress | None,
-                 stats: TransferStats) -> None:
+                 stats: TransferStats, previous: int | None = None) -> None:
     t = s.timing
     n = len(items)
     ts, tc = _targets(s)
@@ -187,6 +204,7 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
     silent = 0
     last_progress = s.clock()
     invalid_seq_acks = 0
+    stale = 0
     stats.items_requested = stats.items_sent = 0
     deadline = s.clock() + s.rtt.timeout_s
     while True:
@@ -206,9 +224,9 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
                 count_sends += 1
                 stats.retries += 1
             elif len(requested) == n and last_sent == n - 1:
-                if silent >= t.final_ack_timeouts:
+                if silent >= t.final_ack_timeouts and now - last_heard >= _final_ack_wait_s(s):
                     raise FinalAckMissing(f"no final MISSION_ACK after all {n} items were sent "
-                                          f"({silent} timeouts of {s.rtt.timeout_s:.2f} s)",
+                                          f"({now - last_heard:.1f} s without an answer)",
                                           step="upload: final MISSION_ACK")
             else:
                 if _vehicle_gave_up(s, silent, now - last_heard):
@@ -224,6 +242,15 @@ def _upload_once(s: VehicleSession, items: Sequence[WireItem], progress: Progres
         mtype = msg.get_type()
         if mtype in ("MISSION_REQUEST", "MISSION_REQUEST_INT"):
             seq = int(msg.seq)
+            if not requested and previous is not None and n <= seq < previous:
+                # before the vehicle's first request of this upload, a request for an item of our
+                # unfinished previous upload (``previous`` items): ArduPilot ignores a cancel and asks
+                # on until our MISSION_COUNT reaches it, and one already on its way arrives after the
+                # count. Not answered.
+                stale += 1
+                if stale == 1:
+                    s.note(f"upload: ignored a request for item {seq} from the vehicle's previous transfer")
+                continue
             if not 0 <= seq < n:
                 send_ack(s, MAV_MISSION_OPERATION_CANCELLED, stats)
                 raise MissionProtocolError(
@@ -296,6 +323,8 @@ def _wait_count(s: VehicleSession, stats: TransferStats, phase: str) -> int:
     ts, tc = _targets(s)
     tries = 0
     silent = 0
+    denied = 0
+    busy_s = s.timing.settle_max_s
     start = s.clock()
     while True:
         s.send(s.conn.mav.mission_request_list_encode(ts, tc, mission_type=MISSION_TYPE))
@@ -303,6 +332,7 @@ def _wait_count(s: VehicleSession, stats: TransferStats, phase: str) -> int:
         stats.messages_sent += 1
         tries += 1
         deadline = sent_at + s.rtt.timeout_s
+        was_denied = False
         while True:
             msg = _recv_until(s, deadline)
             if msg is None:
@@ -313,8 +343,20 @@ def _wait_count(s: VehicleSession, stats: TransferStats, phase: str) -> int:
                 if tries == 1:
                     s.rtt.sample(s.clock() - sent_at)
                 return int(msg.count)
+            if mtype == "MISSION_ACK" and int(msg.type) == MAV_MISSION_DENIED and s.clock() - start < busy_s:
+                # ArduPilot denies a download while an upload is open (ours, if its last item was lost:
+                # it gives that up after its upload timeout, 8 s); wait and ask again
+                if not denied:
+                    s.note(f"{phase}: the vehicle is busy with an upload (MAV_MISSION_DENIED); asking again")
+                denied += 1
+                s.pause(min(0.5, max(0.0, busy_s - (s.clock() - start))))
+                was_denied = True
+                break
             if mtype == "MISSION_ACK" and int(msg.type) != MAV_MISSION_ACCEPTED:
-                raise MissionResultError(int(msg.type), step=f"{phase}: MISSION_REQUEST_LIST")
+                raise MissionResultError(int(msg.type), step=f"{phase}: MISSION_REQUEST_LIST",
+                                         detail=f"still after {s.clock() - start:.0f} s" if denied else "")
+        if was_denied:
+            continue
         if _give_up(s, silent, s.clock() - start):
             raise MissionTimeoutError(f"no MISSION_COUNT after {tries} MISSION_REQUEST_LIST",
                                       step=f"{phase}: MISSION_REQUEST_LIST")

@@ -34,7 +34,7 @@ from lrta_mav.errors import InputError
 
 ACCEPTED = ("udpin:HOST:PORT, udp:HOST:PORT, udpout:HOST:PORT, tcp:HOST:PORT, tcpin:HOST:PORT, "
             "MAVSDK's udp://[HOST]:PORT, udpin://, udpout://, tcp://, tcpout://, tcpin://, or a serial "
-            "device /dev/ttyUSB0 (with --baud), /dev/ttyUSB0,57600, /dev/ttyUSB0:57600, COM3, serial:///dev/ttyUSB0:57600")
+            "device /dev/ttyUSB0 (with a baud rate), /dev/ttyUSB0,57600, /dev/ttyUSB0:57600, COM3, serial:///dev/ttyUSB0:57600")
 
 #: the baud rates a serial link may use [bit/s]
 BAUD_RANGE = (50, 20_000_000)

@@ -17,6 +17,7 @@ import socket
 import threading
 import time
 from collections import Counter
+from collections.abc import Callable
 from typing import Any
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
@@ -35,10 +36,20 @@ class UdpRelay:
         Every datagram is held this long [s] each way.
     seed : int
         Seed of the loss decisions.
+    drop : callable, optional
+        ``drop(direction, messages) -> bool``: drop this datagram (its parsed MAVLink messages), on
+        top of the random loss; for deterministic losses.
+    reply : callable, optional
+        ``reply(direction, messages) -> list[bytes]``: datagrams delivered back to the sender of this
+        one (after it passed), as if from the other side; for a message the other side had sent a
+        moment before.
     """
 
     def __init__(self, vehicle_port: int, *, loss_up: float = 0.0, loss_down: float = 0.0, delay_s: float = 0.0,
-                 seed: int = 0) -> None:
+                 seed: int = 0, drop: Callable[[str, list[Any]], bool] | None = None,
+                 reply: Callable[[str, list[Any]], list[bytes]] | None = None) -> None:
+        self._drop = drop
+        self._reply = reply
         self.vehicle = ("127.0.0.1", vehicle_port)
         self.loss_up, self.loss_down, self.delay_s = loss_up, loss_down, delay_s
         self._rng = random.Random(seed)
@@ -69,17 +80,20 @@ class UdpRelay:
         with self._lock:
             return self.passed[(direction, mtype)]
 
-    def _types(self, data: bytes) -> list[str]:
+    def _messages(self, data: bytes) -> list[Any]:
         parser = mavlink.MAVLink(None)
         parser.robust_parsing = True
         try:
-            return [m.get_type() for m in parser.parse_buffer(data) or []]
+            return [m for m in parser.parse_buffer(data) or [] if not isinstance(m, mavlink.MAVLink_bad_data)]
         except Exception:  # noqa: BLE001 - counting only
             return []
 
+    def _types(self, data: bytes) -> list[str]:
+        return [m.get_type() for m in self._messages(data)]
+
     def _forward(self, direction: str, data: bytes) -> None:
         loss = self.loss_up if direction == "up" else self.loss_down
-        if self._rng.random() < loss:
+        if self._rng.random() < loss or (self._drop is not None and self._drop(direction, self._messages(data))):
             with self._lock:
                 self.dropped[direction] += 1
             return
@@ -89,10 +103,17 @@ class UdpRelay:
             sock, dest = self.gcs_sock, self._gcs_addr
         if dest is None:
             return
+        msgs = self._messages(data)
         with self._lock:
-            for t in self._types(data):
-                self.passed[(direction, t)] += 1
+            for m in msgs:
+                self.passed[(direction, m.get_type())] += 1
         heapq.heappush(self._queue, (time.monotonic() + self.delay_s, next(self._n), sock, data, dest))
+        if self._reply is not None:
+            back = (self.gcs_sock, self._gcs_addr) if direction == "up" else (self.veh_sock, self.vehicle)
+            for extra in self._reply(direction, msgs):
+                if back[1] is not None:
+                    heapq.heappush(self._queue, (time.monotonic() + self.delay_s, next(self._n), back[0], extra,
+                                                 back[1]))
 
     def _run(self) -> None:
         while not self._stop.is_set():

@@ -124,7 +124,9 @@ def test_storage_model_matches_real_arduplane_field_by_field(sitl: tuple[SitlRun
 def test_round_trip_of_every_file_is_the_identity(sitl: tuple[SitlRun, Path]) -> None:
     run, _d = sitl
     back = _ok(run, 5)
-    assert back["verified"] and back["normalised"] == []  # the downloaded probe is already in stored form
+    # the downloaded probe is already in stored form; only home may move (SITL's home altitude drifts
+    # by centimetres between a download and the next upload, and ArduPilot writes its own home at 0)
+    assert back["verified"] and all(n.startswith("item 0 (home)") for n in back["normalised"]), back["normalised"]
     for i in (6, 7, 8):  # the .plan and .waypoints downloads and the backup file
         res = _ok(run, i)
         assert res["verified"] and res["items"] == 25
@@ -164,4 +166,8 @@ def test_every_example_mission_uploads_and_verifies(sitl: tuple[SitlRun, Path], 
     run, _d = sitl
     res = _ok(run, 14 + index)
     assert res["verified"] and res["vehicle"] == "new"
+    kinds = sorted({n.split(": ", 1)[0].split(" ", 2)[-1] + " " + n.split(": ", 1)[1].split(" ", 1)[0]
+                    for n in res["normalised"] if ": " in n})  # "NAV_LOITER_UNLIM param3", ...
+    print(f"\n{mission.stem}: {res['items']} items verified on ArduPlane SITL, {len(res['normalised'])} "
+          f"normalisations ({'; '.join(kinds)})")
     assert any(h.startswith("params: set NAVL1_PERIOD=") for h in res["history"])  # PARAM_SET on ArduPlane

@@ -117,7 +117,7 @@ def test_no_final_ack_and_a_wrong_vehicle_mission_restores(make_mock, mission_a,
     mock, url = make_mock(personality=odd, mission=start, faults=Faults(mode="write_final_ack_no_response"))
     with pytest.raises(VerificationError) as ei:
         upload_mission(url, as_file(mission_b), timing=FAST)
-    assert ei.value.restored and "whole new mission" in str(ei.value)
+    assert ei.value.restored and "all 24 new items but its final MISSION_ACK never came" in str(ei.value)
 
 
 def test_error_final_ack(make_mock, mission_a, mission_b):

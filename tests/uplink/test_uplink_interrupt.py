@@ -118,3 +118,39 @@ def test_sigterm_mid_upload_to_ardupilot_mock_restores(tmp_path: Path) -> None:
             rc, err, res = _finish(proc)
         assert rc == 130 and res["vehicle"] == "restored"
         assert mock.readback() == mock.readback(old)
+
+
+def test_a_stale_request_of_the_cancelled_upload_does_not_break_the_restore() -> None:
+    """ArduPlane ignores the cancel and asks for the interrupted upload's next item until the
+    restore's MISSION_COUNT reaches it; a request already on its way arrives after that count. The
+    previous uploader took it for a protocol error and declared a MIXED mission (seen on SITL)."""
+    from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+    from lrta_mav.formats.reader import MissionFile
+    from lrta_mav.uplink import Interrupted, Timing, upload_mission
+
+    old = (MissionItem(seq=0, command=16, frame=0, lat_deg=-35.36, lon_deg=149.16, alt_m=584.0),
+           *(it.with_seq(it.seq + 1) for it in _mission(N_OLD - 1, 100.0)))
+    new = MissionFile(_mission(N_NEW, 150.0), None, "items", "new")
+    vehicle = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    injected: list[int] = []
+
+    def stale_request_after_the_restore_count(direction: str, msgs: list) -> list[bytes]:  # type: ignore[type-arg]
+        if direction == "up" and not injected and any(
+                m.get_type() == "MISSION_COUNT" and int(m.count) == N_OLD for m in msgs):
+            injected.append(N_NEW - 50)
+            return [vehicle.mission_request_encode(255, 0, N_NEW - 50, mission_type=0).pack(vehicle)]
+        return []
+
+    def interrupt_at(phase: str, done: int, total: int) -> None:
+        if phase == "upload" and done == N_NEW - 51:
+            raise KeyboardInterrupt
+
+    with MockAutopilot("udpin:127.0.0.1:0", mission=old, time_scale=0.1) as mock:
+        assert mock.address is not None
+        with UdpRelay(mock.address[1], reply=stale_request_after_the_restore_count) as relay:
+            with pytest.raises(Interrupted) as ei:
+                upload_mission(relay.url, new, timing=Timing(patience_s=1.0), progress=interrupt_at)
+        assert injected, "the restore never sent its MISSION_COUNT"
+        assert ei.value.vehicle == "restored", ei.value.message
+        assert mock.readback() == mock.readback(old)

@@ -235,3 +235,17 @@ def test_mock_answers_the_parameter_protocol_and_the_check_refuses(make_mock, tm
     assert rc == 0 and mock.params["NAVL1_PERIOD"] != 25.0 and any("params: set" in h for h in res["history"])
     assert main(["upload", str(yaml), "--connect", url, "--backup", str(tmp_path / "b.waypoints"),
                  "--no-param-check", *ARGS]) == 0
+
+
+def test_px4_parameter_check_compares_its_own_names(make_mock, tmp_path, capsys):
+    """PX4's names (NPFG_PERIOD, FW_R_LIM, ...): its defaults fly no wider than planned; a smaller roll
+    limit is refused with the vehicle's and the planned value."""
+    yaml = Path(__file__).resolve().parents[2] / "missions" / "three_targets.yaml"
+    mock, url = make_mock(personality="px4", mission=())
+    args = ["upload", str(yaml), "--connect", url, "--backup", str(tmp_path / "b.waypoints"), *ARGS]
+    assert main(args) == 0
+    capsys.readouterr()
+    mock.params["FW_R_LIM"] = 30.0
+    assert main(args) == 9
+    err = capsys.readouterr().err
+    assert "FW_R_LIM 30 (planned 45)" in err and err.count("\n") == 1

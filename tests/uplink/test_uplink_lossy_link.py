@@ -70,3 +70,34 @@ def test_harsh_link_failures_are_clean() -> None:
     outcomes = _runs(1, 0.40, 10)
     print(f"\n40 % loss both ways, 10 items: {sorted(outcomes)}")
     assert len(outcomes) == 1
+
+
+def test_last_item_lost_once_still_verifies_on_ardupilot() -> None:
+    """The last item lost on the way: ArduPilot asks for it again after its re-request interval (here
+    0.51 s) and denies downloads until its upload is complete. The previous uploader stopped waiting
+    for the final MISSION_ACK after three of its own timeouts (0.3 s on loopback), started the
+    read-back, got MAV_MISSION_DENIED and failed a good upload (seen in the 20 % loss benchmark)."""
+    from tests.helpers.relay import UdpRelay
+
+    old = _mission(12, 100.0)
+    new = _mission(12, 150.0)
+    new_file = MissionFile(tuple(it.with_seq(i) for i, it in enumerate(new[1:])), None, "items", "new",
+                           home_row=new[0])
+    last_seq = len(new) - 1  # on the wire: home at seq 0, then the items
+    dropped: list[int] = []
+
+    def drop_last_once(direction: str, msgs: list) -> bool:  # type: ignore[type-arg]
+        # the first item sent up with the last seq belongs to the new mission (the backup came down)
+        if direction == "up" and not dropped and any(
+                m.get_type() == "MISSION_ITEM_INT" and int(m.seq) == last_seq for m in msgs):
+            dropped.append(last_seq)
+            return True
+        return False
+
+    with MockAutopilot("udpin:127.0.0.1:0", mission=old, time_scale=0.5) as mock:
+        assert mock.address is not None
+        with UdpRelay(mock.address[1], drop=drop_last_once) as relay:
+            rep = upload_mission(relay.url, new_file, timing=TIMING)
+        assert dropped, "the relay never saw the last item"
+        assert rep.verified
+        assert compare(GENERIC, mock.readback(new), mock.readback()).equal
