@@ -111,8 +111,22 @@ class MavsdkVehicle:
             time.sleep(0.02)
         raise TimeoutError("the MAVSDK vehicle did not report the expected event")
 
-    def held(self) -> tuple[MissionItem, ...]:
-        """The mission MAVSDK's server holds now (its last incoming transfer, or nothing after a clear)."""
+    def held(self, settle_s: float = 0.5) -> tuple[MissionItem, ...]:
+        """The mission MAVSDK's server holds now (its last incoming transfer, or nothing after a clear).
+
+        Its events come through the vehicle process's stdout a moment after the transfer ended, so
+        this first waits until no new event came for ``settle_s`` [s] (at most 10 s).
+        """
+        deadline = time.monotonic() + 10.0
+        seen, quiet_since = -1, time.monotonic()
+        while time.monotonic() < deadline:
+            with self._lock:
+                n = len(self.events)
+            if n != seen:
+                seen, quiet_since = n, time.monotonic()
+            elif time.monotonic() - quiet_since >= settle_s:
+                break
+            time.sleep(0.02)
         with self._lock:
             for ev in reversed(self.events):
                 if ev["event"] == "clear":
