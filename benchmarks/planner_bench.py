@@ -153,6 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     rows: list[dict] = []
     prep: dict = {}
+    load_start = os.getloadavg()
     want = set(a.series.split(","))
     if "A" in want:
         r, p = series("A", 3, 0.2, ["lrta", "nilrta", "astar"], a.scenarios, a.seed, a.time_limit, a.exact_limit)
@@ -163,7 +164,9 @@ def main(argv: list[str] | None = None) -> int:
         rows += r
         prep["B"] = p
     cli = cli_start() if "D" in want else {}
-    machine = f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+    load = f"load average {load_start[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end"
+    machine = (f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared with other jobs; "
+               f"{load}), Python {platform.python_version()}")
     result = {"command": "python benchmarks/planner_bench.py " + " ".join(argv if argv is not None else sys.argv[1:]),
               "machine": machine, "rows": rows, "prepare": prep, "cli": cli}
     out = Path(a.out)
@@ -188,7 +191,8 @@ def main(argv: list[str] | None = None) -> int:
         lines.append(f"\n`lrta-mav solve scenarios/three_targets.yaml --json`: cold {cli['cold_cpu_s']:.2f} CPU s "
                      f"(fresh caches: kernels and table built), warm median {cli['warm_median_cpu_s']:.3f} CPU s "
                      f"(kernels {cli['kernels']}; search {cli['warm_time_s'] * 1000:.1f} ms, preparation "
-                     f"{cli['warm_prepare_s'] * 1000:.1f} ms; Python + numpy alone {cli['python_numpy_cpu_s']:.3f} CPU s).")
+                     f"{cli['warm_prepare_s'] * 1000:.1f} ms; Python + numpy alone "
+                     f"{cli['python_numpy_cpu_s']:.3f} CPU s).")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     return 0
 
