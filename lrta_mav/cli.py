@@ -44,8 +44,19 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {text}{hint}\n")
 
 
-def _load_commands() -> list[ModuleType]:
-    return [importlib.import_module(f"lrta_mav.commands.{name}") for name in COMMAND_MODULES]
+def _load_commands(only: str | None = None) -> list[ModuleType]:
+    """The sub-command modules; with ``only`` (a module name), that one alone."""
+    names = (only,) if only else COMMAND_MODULES
+    return [importlib.import_module(f"lrta_mav.commands.{name}") for name in names]
+
+
+def _command_module(argv: Sequence[str]) -> str | None:
+    """The module of the sub-command ``argv`` starts with, if it names one (``mock-autopilot`` ->
+    ``mock_autopilot``); ``None`` otherwise (no command, an option first, an unknown word)."""
+    if not argv or argv[0].startswith("-"):
+        return None
+    name = argv[0].replace("-", "_")
+    return name if name in COMMAND_MODULES else None
 
 
 def one_line(text: str) -> str:
@@ -63,8 +74,11 @@ def one_line(text: str) -> str:
     return "".join(parts)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every available sub-command."""
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every sub-command, or with the one whose module is ``only``.
+
+    Building the parser for the one command typed imports only that command's module, so that
+    ``lrta-mav solve`` does not pay for loading the others."""
     parser = _Parser(
         prog="lrta-mav",
         description="Plan the shortest flyable path for a fixed-wing UAV to sense closely spaced "
@@ -72,7 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "and check flown telemetry against the plan.")
     parser.add_argument("--version", action="version", version=f"lrta-mav {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for mod in _load_commands():
+    for mod in _load_commands(only):
         p = sub.add_parser(mod.NAME, help=mod.HELP, description=getattr(mod, "DESCRIPTION", mod.HELP))
         mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
@@ -89,7 +103,8 @@ def _subparser(parser: argparse.ArgumentParser, name: str | None) -> argparse.Ar
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``lrta-mav`` and ``python -m lrta_mav``; returns the exit code."""
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(only=_command_module(argv))
     args, extra = parser.parse_known_args(argv)
     if extra:
         # an unknown argument after a sub-command: that sub-command's usage, not the top level's

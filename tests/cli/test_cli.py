@@ -99,3 +99,23 @@ def test_unusable_output_path_is_one_line_exit_2(tmp_path: Path, index: int,
     assert code == 2, f"{label} {argv[-1][:40]}: exit {code}: {err[-300:]}"
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in err, f"{label}: {err[-500:]}"
+
+
+def test_a_command_loads_only_its_own_module(tmp_path: Path) -> None:
+    """`lrta-mav solve` builds the parser of `solve` alone: no other command module is imported
+    (issue 13: the solve path pays only for what solve uses)."""
+    code = ("import sys\nfrom lrta_mav import cli\n"
+            f"code = cli.main(['solve', {str(_scenario(tmp_path))!r}, '--json'])\n"
+            "print(sorted(m for m in sys.modules if m.rpartition('.')[2] in cli.COMMAND_MODULES))\n"
+            "sys.exit(code)\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                       stdin=subprocess.DEVNULL)
+    assert r.returncode == 0, r.stderr
+    loaded = r.stdout.strip().splitlines()[-1]
+    assert loaded == "['lrta_mav.commands.solve']", loaded
+
+
+def test_help_still_lists_every_command() -> None:
+    text = cli.build_parser().format_help()
+    for name in cli.COMMAND_MODULES:
+        assert name.replace("_", "-") in text
