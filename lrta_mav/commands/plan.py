@@ -109,10 +109,10 @@ def output_files(pm: object, stem: str) -> dict[str, str | bytes]:
     from lrta_mav.formats.kml import kml_text
     from lrta_mav.formats.summary import summary_text
     from lrta_mav.formats.writer import mission_text
-    from lrta_mav.mapplot import render_map_png
     from lrta_mav.mission.files import mission_of_planned
     from lrta_mav.mission.outputs import plan_geometry, summary_dict
     from lrta_mav.mission.pipeline import PlannedMission
+    from lrta_mav.mission.planmap import render_map_png
 
     assert isinstance(pm, PlannedMission)
     m = pm.mission

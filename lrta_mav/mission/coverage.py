@@ -43,17 +43,6 @@ class TargetCoverage:
         return self.first_seen_along_m is not None
 
 
-def footprint_corners_m(x_m: float, y_m: float, heading_rad: float, length_m: float, width_m: float
-                        ) -> list[tuple[float, float]]:
-    """Corners of the footprint at a pose, closed ring (5 points) [m] (for maps and GeoJSON)."""
-    ax, ay = math.sin(heading_rad), math.cos(heading_rad)  # along the heading
-    cx, cy = math.cos(heading_rad), -math.sin(heading_rad)  # to the right
-    hl, hw = length_m / 2.0, width_m / 2.0
-    ring = [(x_m + sa * hl * ax + sc * hw * cx, y_m + sa * hl * ay + sc * hw * cy)
-            for sa, sc in ((1, -1), (1, 1), (-1, 1), (-1, -1))]
-    return ring + [ring[0]]
-
-
 def sample_legs(xy: Sequence[tuple[float, float]], sample_m: float) -> tuple[np.ndarray, np.ndarray]:
     """Poses along a polyline flown leg by leg.
 

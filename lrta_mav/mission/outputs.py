@@ -16,7 +16,7 @@ import numpy as np
 from lrta_mav.formats.geometry import GeoTarget, GeoWaypoint, LonLat, PlanGeometry
 from lrta_mav.formats.summary import SUMMARY_FORMAT, SUMMARY_VERSION
 from lrta_mav.items import items_digest
-from lrta_mav.mission.coverage import footprint_corners_m
+from lrta_mav.mapplot import footprint_corners_m
 from lrta_mav.mission.pipeline import PlannedMission
 
 

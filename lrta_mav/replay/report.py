@@ -97,8 +97,7 @@ def render_plot_png(rep: ReplayReport, track: Track, plan: ReplayPlan) -> bytes:
     from matplotlib.patches import Patch, Polygon
     from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
-    from lrta_mav.mapplot import _nice_length
-    from lrta_mav.mission.coverage import footprint_corners_m
+    from lrta_mav.mapplot import footprint_corners_m, nice_length
     from lrta_mav.telemetry.resample import local_track
 
     lt = local_track(track, plan.frame)
@@ -162,7 +161,7 @@ def render_plot_png(rep: ReplayReport, track: Track, plan: ReplayPlan) -> bytes:
     ax.set_xlim(cx - half, cx + half)
     ax.set_ylim(cy - half, cy + half)
     xmin, xmax = ax.get_xlim()
-    bar = _nice_length(xmax - xmin)
+    bar = nice_length(xmax - xmin)
     ax.add_artist(AnchoredSizeBar(ax.transData, bar, f"{bar:g} m", loc="lower right", pad=0.5,
                                   frameon=True, size_vertical=(xmax - xmin) / 200.0))
     buf = io.BytesIO()

@@ -16,9 +16,9 @@ from lrta_mav.formats.kml import write_kml
 from lrta_mav.formats.summary import read_summary, write_summary
 from lrta_mav.geo import LocalFrame
 from lrta_mav.items import items_digest
-from lrta_mav.mapplot import render_map_png
 from lrta_mav.mission import PlannedMission
 from lrta_mav.mission.outputs import plan_geometry, summary_dict
+from lrta_mav.mission.planmap import render_map_png
 from tests.helpers.formats import validate_geojson, validate_kml
 
 
