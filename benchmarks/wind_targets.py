@@ -20,10 +20,10 @@ from dataclasses import replace
 from pathlib import Path
 
 from lrta_mav.fsutil import write_atomic
+from lrta_mav.mission.files import load_sim_mission
 from lrta_mav.replay.analysis import ReplayReport, replay
 from lrta_mav.replay.plan import load_plan
 from lrta_mav.sim.config import Wind
-from lrta_mav.mission.flightmodel import load_sim_mission
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.track import track_from_flight
 

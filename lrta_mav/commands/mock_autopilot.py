@@ -119,10 +119,12 @@ def run(args: argparse.Namespace) -> int:
                 raise InputError("only with --fly", field="--" + name.replace("_", "-"), value=getattr(args, name))
     cfg = None
     if args.fly:
+        from lrta_mav.mission.flightmodel import mission_file_config
         from lrta_mav.mock.flight import flight_settings
 
         try:
-            cfg = flight_settings(settings, airspeed_m_s=args.airspeed, roll_limit_deg=args.roll_limit,
+            base = mission_file_config(settings) if settings is not None else None
+            cfg = flight_settings(base, airspeed_m_s=args.airspeed, roll_limit_deg=args.roll_limit,
                                   navl1_period_s=args.navl1_period, wp_radius_m=args.wp_radius)
         except InputError as exc:
             raise _as_option(exc) from None

@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
     import json
     from dataclasses import replace
 
-    from lrta_mav.mission.flightmodel import load_sim_mission
+    from lrta_mav.mission.files import load_sim_mission
     from lrta_mav.sim.config import Wind
     from lrta_mav.sim.run import simulate
     from lrta_mav.sim.telemetry import write_tlog

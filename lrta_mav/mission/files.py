@@ -12,8 +12,10 @@ from dataclasses import dataclass
 
 from lrta_mav.autopilots import by_name
 from lrta_mav.formats.reader import MissionFile, parse_mission_text, read_mission_text
-from lrta_mav.items import renumber
+from lrta_mav.items import MissionItem, renumber
+from lrta_mav.mission.flightmodel import mission_config
 from lrta_mav.mission.pipeline import PlannedMission, plan_mission_file
+from lrta_mav.sim.config import SimConfig
 
 
 @dataclass(frozen=True)
@@ -66,4 +68,48 @@ def load_any_mission(path: str | os.PathLike[str], *, home_row: bool | None = No
     return LoadedMission(parse_mission_text(text, str(path), home_row=home_row))
 
 
-__all__ = ["LoadedMission", "load_any_mission", "mission_of_planned"]
+@dataclass(frozen=True)
+class SimMission:
+    """Items to fly and the settings that go with them.
+
+    Attributes
+    ----------
+    items : tuple of MissionItem
+        The autopilot mission.
+    config : SimConfig
+        Airframe and guidance from the mission file (defaults for a ``.waypoints``).
+    kind : str
+        ``mission`` (YAML, planned here) or ``waypoints``.
+    """
+
+    items: tuple[MissionItem, ...]
+    config: SimConfig
+    kind: str
+
+
+def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None) -> SimMission:
+    """Read ``path`` and build the items and the configuration to fly them.
+
+    A mission YAML is planned with :func:`lrta_mav.mission.plan_mission_file`; its vehicle
+    (airspeed, bank limit), guidance (NAVL1_PERIOD, NAVL1_DAMPING, WP_RADIUS) and wind set the model;
+    a tight (track-following) mission is launched along its start heading, as its approach assumes.
+    A ``.waypoints`` file keeps ``base`` (ArduPlane's firmware defaults unless given).
+
+    Raises
+    ------
+    InputError
+        Unknown file type or a bad file.
+    """
+    p = str(path)
+    base = base or SimConfig()
+    loaded = load_any_mission(p)  # the format is read from the content (lrta_mav/formats/reader.py)
+    if loaded.planned is not None:
+        pm = loaded.planned
+        return SimMission(tuple(pm.items), mission_config(pm.mission, base), "mission")
+    mf = loaded.mission
+    # the flight model takes the QGC WPL layout: a home row first when the file gives a home
+    items = mf.rows() if mf.home is not None else mf.items
+    return SimMission(tuple(items), base, "waypoints")
+
+
+__all__ = ["LoadedMission", "SimMission", "load_any_mission", "load_sim_mission", "mission_of_planned"]

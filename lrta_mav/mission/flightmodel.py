@@ -1,37 +1,17 @@
-"""Mission files as the flight model takes them: a mission YAML (planned first) or a ``.waypoints``.
+"""A mission file's settings as the flight model takes them (:class:`lrta_mav.sim.config.SimConfig`).
 
 The mission layer knows the flight model (it places waypoints against it); the flight model
-(:mod:`lrta_mav.sim`) knows nothing of mission files.
+(:mod:`lrta_mav.sim`) knows nothing of mission files. :func:`lrta_mav.mission.files.load_sim_mission`
+reads any mission file to fly.
 """
 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 
-from lrta_mav.items import MissionItem
 from lrta_mav.mission.schema import Mission
 from lrta_mav.mission.turnradius import mission_guidance
 from lrta_mav.sim.config import SimConfig
-
-
-@dataclass(frozen=True)
-class SimMission:
-    """Items to fly and the settings that go with them.
-
-    Attributes
-    ----------
-    items : tuple of MissionItem
-        The autopilot mission.
-    config : SimConfig
-        Airframe and guidance from the mission file (defaults for a ``.waypoints``).
-    kind : str
-        ``mission`` (YAML, planned here) or ``waypoints``.
-    """
-
-    items: tuple[MissionItem, ...]
-    config: SimConfig
-    kind: str
 
 
 def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig:
@@ -52,28 +32,21 @@ def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig
     return cfg
 
 
-def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None) -> SimMission:
-    """Read ``path`` and build the items and the configuration to fly them.
-
-    A mission YAML is planned with :func:`lrta_mav.mission.plan_mission_file`; its vehicle
-    (airspeed, bank limit), guidance (NAVL1_PERIOD, NAVL1_DAMPING, WP_RADIUS) and wind set the model;
-    a tight (track-following) mission is launched along its start heading, as its approach assumes.
-    A ``.waypoints`` file keeps ``base`` (ArduPlane's firmware defaults unless given).
+def mission_file_config(path: str | os.PathLike[str], base: SimConfig | None = None) -> SimConfig:
+    """The model configuration a mission YAML asks for, read with the mission layer's loader and
+    not planned (:func:`mission_config`); for a vehicle flown with a file's settings (``lrta-mav
+    mock-autopilot --fly``).
 
     Raises
     ------
     InputError
-        Unknown file type or a bad file.
+        The file is not a mission YAML (``vehicle:``, ``guidance:``), or a bad one (naming the field).
     """
-    p = str(path)
-    base = base or SimConfig()
-    from lrta_mav.mission.files import load_any_mission
+    from lrta_mav.errors import InputError
+    from lrta_mav.formats.reader import sniff
+    from lrta_mav.mission.loader import load_mission
 
-    loaded = load_any_mission(p)  # the format is read from the content (lrta_mav/formats/reader.py)
-    if loaded.planned is not None:
-        pm = loaded.planned
-        return SimMission(tuple(pm.items), mission_config(pm.mission, base), "mission")
-    mf = loaded.mission
-    # the flight model takes the QGC WPL layout: a home row first when the file gives a home
-    items = mf.rows() if mf.home is not None else mf.items
-    return SimMission(tuple(items), base, "waypoints")
+    p = str(path)
+    if sniff(p) != "mission":
+        raise InputError("flight settings come from a mission YAML (vehicle:, guidance:)", source=p)
+    return mission_config(load_mission(p), base)

@@ -230,25 +230,19 @@ class MockFlight:
             self._finish()
 
 
-def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
+def flight_settings(base: SimConfig | None = None, *,
                     airspeed_m_s: float | None = None, roll_limit_deg: float | None = None,
-                    navl1_period_s: float | None = None, wp_radius_m: float | None = None,
-                    base: SimConfig | None = None) -> SimConfig:
-    """Vehicle and guidance settings of a mock flight: a mission file, then explicit values.
+                    navl1_period_s: float | None = None, wp_radius_m: float | None = None) -> SimConfig:
+    """Vehicle and guidance settings of a mock flight: ``base``, then explicit values.
 
     Parameters
     ----------
-    mission_path : path-like, optional
-        A mission YAML: read with the mission layer's loader
-        (:func:`lrta_mav.mission.load_mission`, the same validation as ``lrta-mav plan``; no
-        planning), whose ``vehicle.airspeed_m_s`` [m/s], ``vehicle.bank_limit_deg`` [deg] (when
-        given; a ``min_turn_radius_m`` file keeps the model's bank limit),
-        ``guidance.NAVL1_PERIOD`` [s], ``NAVL1_DAMPING`` and ``WP_RADIUS`` [m] set the model, as
-        ``lrta-mav simulate`` does for a YAML.
-    airspeed_m_s, roll_limit_deg, navl1_period_s, wp_radius_m : float, optional
-        Explicit values [m/s, deg, s, m]; they override the file's.
     base : SimConfig, optional
-        Everything else (ArduPlane's firmware defaults unless given).
+        The vehicle's settings (ArduPlane's firmware defaults unless given; the ``mock-autopilot
+        --fly --mission FILE.yaml`` command builds them from a mission file with
+        :func:`lrta_mav.mission.flightmodel.mission_file_config`, as ``lrta-mav simulate`` does).
+    airspeed_m_s, roll_limit_deg, navl1_period_s, wp_radius_m : float, optional
+        Explicit values [m/s, deg, s, m]; they override ``base``'s.
 
     Returns
     -------
@@ -257,26 +251,15 @@ def flight_settings(mission_path: str | os.PathLike[str] | None = None, *,
     Raises
     ------
     InputError
-        A bad mission file (naming the field), a mission file that is not YAML, or a value out
-        of range (naming the parameter, e.g. ``airspeed_m_s``; commands translate it to their
-        option).
+        A value out of range (naming the parameter, e.g. ``airspeed_m_s``; commands translate it
+        to their option).
     """
     import math
     from dataclasses import replace
 
     from lrta_mav.errors import InputError
-    from lrta_mav.mission.flightmodel import mission_config
 
     cfg = base or SimConfig()
-    if mission_path is not None:
-        p = str(mission_path)
-        from lrta_mav.formats.reader import sniff
-
-        if sniff(p) != "mission":
-            raise InputError("flight settings come from a mission YAML (vehicle:, guidance:)", source=p)
-        from lrta_mav.mission import load_mission
-
-        cfg = mission_config(load_mission(p), cfg)
     checks = (("airspeed_m_s", airspeed_m_s, 0.0, math.inf, False),
               ("roll_limit_deg", roll_limit_deg, 0.0, 89.0, False),
               ("navl1_period_s", navl1_period_s, 0.0, math.inf, False),

@@ -14,8 +14,8 @@ import pytest
 from lrta_mav.cli import main
 from lrta_mav.errors import InputError
 from lrta_mav.mission import load_mission, plan_mission_file
-from lrta_mav.mission.files import mission_of_planned
-from lrta_mav.mission.flightmodel import load_sim_mission
+from lrta_mav.mission.files import load_sim_mission, mission_of_planned
+from lrta_mav.mission.flightmodel import mission_file_config
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import attach_flight, flight_settings
 from lrta_mav.sim.config import SimConfig
@@ -32,7 +32,7 @@ THREE = ROOT / "missions" / "three_targets.yaml"
 @pytest.mark.parametrize("path", [CAMERA, THREE])
 def test_settings_come_from_the_mission_file(path: Path) -> None:
     m = load_mission(path)
-    cfg = flight_settings(path)
+    cfg = flight_settings(mission_file_config(path))
     assert cfg.guidance.airspeed_cruise_m_s == m.vehicle.airspeed_m_s
     assert cfg.aircraft.airspeed_m_s == pytest.approx(m.vehicle.airspeed_m_s * cfg.aircraft.tas_ratio)
     assert cfg.guidance.roll_limit_deg == m.vehicle.bank_limit_deg
@@ -46,7 +46,7 @@ def test_settings_come_from_the_mission_file(path: Path) -> None:
 
 
 def test_explicit_values_override_the_file_and_the_defaults() -> None:
-    cfg = flight_settings(CAMERA, airspeed_m_s=25.0, navl1_period_s=12.0)
+    cfg = flight_settings(mission_file_config(CAMERA), airspeed_m_s=25.0, navl1_period_s=12.0)
     m = load_mission(CAMERA)
     assert (cfg.aircraft.airspeed_m_s, cfg.guidance.navl1_period_s) == (25.0, 12.0)
     assert cfg.guidance.wp_radius_m == m.guidance.wp_radius_m  # not overridden: from the file
@@ -75,17 +75,17 @@ def test_bad_mission_file_names_file_and_field(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text(CAMERA.read_text().replace("airspeed_m_s: 18", "airspeed_m_s: -18"))
     with pytest.raises(InputError) as ei:
-        flight_settings(bad)
+        mission_file_config(bad)
     assert "bad.yaml" in str(ei.value) and "vehicle.airspeed_m_s" in str(ei.value)
     with pytest.raises(InputError, match="mission YAML"):
-        flight_settings(ROOT / "sitl_fixtures" / "flights" / "arc_roll65_wprad90.waypoints")
+        mission_file_config(ROOT / "sitl_fixtures" / "flights" / "arc_roll65_wprad90.waypoints")
 
 
 def test_attach_flight_keeps_the_settings_and_sets_the_wind() -> None:
     mock = MockAutopilot("udpin:127.0.0.1:0")
     try:
         f = attach_flight(mock, speedup=5.0, wind_speed_m_s=5.0, wind_from_deg=270.0,
-                          config=flight_settings(CAMERA))
+                          config=flight_settings(mission_file_config(CAMERA)))
         assert f.config.guidance.navl1_period_s == load_mission(CAMERA).guidance.navl1_period_s
         assert (f.config.wind.speed_m_s, f.config.wind.from_deg) == (5.0, 270.0)
     finally:

@@ -12,8 +12,7 @@ from pathlib import Path
 import pytest
 
 from lrta_mav.mission import plan_mission_file
-from lrta_mav.mission.files import mission_of_planned
-from lrta_mav.mission.flightmodel import load_sim_mission
+from lrta_mav.mission.files import load_sim_mission, mission_of_planned
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import MAV_CMD_MISSION_START, MockFlight
 from lrta_mav.replay.analysis import replay
