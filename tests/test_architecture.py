@@ -47,25 +47,15 @@ for _rank, _units in enumerate(
 KNOWN_CYCLES: set[frozenset[str]] = {
     frozenset({"lrta_mav.planner.heuristics", "lrta_mav.planner.kernels", "lrta_mav.planner.kernels.examples",
                "lrta_mav.planner.kernels.jit", "lrta_mav.planner.kernels.source", "lrta_mav.planner.reach"}),
-    frozenset({"lrta_mav.mission.files", "lrta_mav.mission.flightmodel", "lrta_mav.mission.pipeline"}),
 }
-KNOWN_BAD_ARROWS: set[str] = {
-    "lrta_mav.mapplot -> lrta_mav.mission.coverage",
-    "lrta_mav.mapplot -> lrta_mav.mission.pipeline",
-    "lrta_mav.mock.flight -> lrta_mav.mission",
-    "lrta_mav.mock.flight -> lrta_mav.mission.flightmodel",
-}
+KNOWN_BAD_ARROWS: set[str] = set()
 
 KNOWN_OPTION_NAMES: set[str] = {
     "lrta_mav/bench/sweep.py: --resume",
     "lrta_mav/bench/sweep.py: --out",
     "lrta_mav/bench/sweep.py: --scheduler",
 }
-KNOWN_OUTSIDE_CITATIONS: set[str] = {
-    "lrta_mav/telemetry/arcs.py: sitl_recordings",
-    "lrta_mav/sim/config.py: sitl_recordings",
-    "lrta_mav/replay/analysis.py: sitl_recordings",
-}
+KNOWN_OUTSIDE_CITATIONS: set[str] = set()
 
 #: Arrows forbidden even where the layers would allow them: (importer unit, imported unit).
 FORBIDDEN = {

@@ -47,7 +47,7 @@ from lrta_mav.telemetry.tlog import Track
 #: at other places along it).
 LEG_SLACK_R = 0.5
 #: A waypoint reported reached this far from the vehicle [m] suggests a log of another mission
-#: (ArduPlane accepted waypoints up to 87 m away in the recorded cut arcs, sitl_recordings/README.md).
+#: (ArduPlane accepted waypoints up to 87 m away in the recorded cut arcs, docs/FLIGHT_MODEL.md).
 MISMATCH_M = 250.0
 
 

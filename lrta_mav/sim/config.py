@@ -40,8 +40,8 @@ class AircraftParams:
         Largest sink rate (``TECS_SINK_MAX``) [m/s].
     turn_efficiency : float
         Achieved turn rate as a fraction of the coordinated-turn rate ``g tan(phi) / V`` [-]
-        (1 for a perfectly coordinated turn). The ArduPlane SITL "plane" recorded in
-        ``sitl_recordings`` turned at about 0.8 of it at every bank angle (steady circles:
+        (1 for a perfectly coordinated turn). The ArduPlane SITL "plane" (the arc recordings in
+        ``sitl_fixtures/flights/``) turned at about 0.8 of it at every bank angle (steady circles:
         mean roll 13-28 deg where 10-24 deg would do; see docs/FLIGHT_MODEL.md).
     sideslip_per_roll : float
         Body heading minus the direction of the air velocity, per unit of bank, negated [-]:

@@ -1,6 +1,7 @@
 """Per-arc metrics of a flown track, as the ArduPlane SITL recordings were measured.
 
-Definitions follow ``sitl_recordings/README.md`` ("How measured"): positions are taken in the
+Definitions follow the reference recordings' own measurement (their arc tables are kept beside
+the flights as ``sitl_fixtures/flights/*.arcs.json``, see sitl_fixtures/README.md): positions are taken in the
 local East/North plane about home; the window of an arc runs from the ``MISSION_ITEM_REACHED``
 of its entry waypoint to that of its last waypoint; *mean radius* is the mean distance to the
 arc centre over the window, *cross-track* is that distance minus the commanded radius; the
