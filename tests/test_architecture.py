@@ -272,3 +272,14 @@ def test_the_package_cites_no_file_outside_the_repository() -> None:
            if marker in p.read_text(encoding="utf-8")}
     assert not bad - KNOWN_OUTSIDE_CITATIONS, f"named outside the repository: {sorted(bad - KNOWN_OUTSIDE_CITATIONS)}"
     assert not KNOWN_OUTSIDE_CITATIONS - bad, f"gone, remove: {sorted(KNOWN_OUTSIDE_CITATIONS - bad)}"
+
+
+def test_tests_import_helpers_not_conftests() -> None:
+    """Tests share code through the ``tests/helpers`` package or fixtures, never a conftest module."""
+    bad = []
+    for path in sorted((ROOT / "tests").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([node.module or ""] if isinstance(node, ast.ImportFrom)
+                     else [a.name for a in node.names] if isinstance(node, ast.Import) else [])
+            bad += [f"{path.relative_to(ROOT)}: {n}" for n in names if n.split(".")[-1] == "conftest"]
+    assert not bad, bad

@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from lrta_mav.mission import PlannedMission, plan_mission_file
-
-MISSIONS = Path(__file__).resolve().parents[2] / "missions"
-EXAMPLES = sorted(p.name for p in MISSIONS.glob("*.yaml"))
+from tests.helpers.missions import EXAMPLES, MISSIONS
 
 
 @pytest.fixture(scope="session")

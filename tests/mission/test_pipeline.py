@@ -24,8 +24,7 @@ from lrta_mav.items import (
 )
 from lrta_mav.mission import PlannedMission, mission_from_dict, plan_mission
 from lrta_mav.planner.tree import SENSE_EPS, replay_moves, sensed_bits
-
-from .conftest import EXAMPLES, MISSIONS
+from tests.helpers.missions import EXAMPLES, MISSIONS
 
 
 def test_at_least_three_examples() -> None:
