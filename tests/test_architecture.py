@@ -44,10 +44,7 @@ for _rank, _units in enumerate(
 
 #: Violations present when this test was written, each owned by an open piece of work. The list
 #: may only shrink: a new violation fails, and so does an entry here that no longer occurs.
-KNOWN_CYCLES: set[frozenset[str]] = {
-    frozenset({"lrta_mav.planner.heuristics", "lrta_mav.planner.kernels", "lrta_mav.planner.kernels.examples",
-               "lrta_mav.planner.kernels.jit", "lrta_mav.planner.kernels.source", "lrta_mav.planner.reach"}),
-}
+KNOWN_CYCLES: set[frozenset[str]] = set()
 KNOWN_BAD_ARROWS: set[str] = set()
 
 KNOWN_OPTION_NAMES: set[str] = {

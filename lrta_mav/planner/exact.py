@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from lrta_mav.planner.clock import SearchClock
-from lrta_mav.planner.heuristics import HeuristicParams, h_value
+from lrta_mav.planner.hvalue import HeuristicParams, h_value
 from lrta_mav.planner.kernels import Kernels
 from lrta_mav.planner.kernels.records import (
     I_BOUND,

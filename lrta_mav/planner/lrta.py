@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lrta_mav.planner.clock import SearchClock
-from lrta_mav.planner.heuristics import HeuristicParams, h_value
+from lrta_mav.planner.hvalue import HeuristicParams, h_value
 from lrta_mav.planner.kernels import Kernels
 from lrta_mav.planner.kernels.records import (
     C_BEST,

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from lrta_mav.planner.clock import SearchClock
-from lrta_mav.planner.heuristics import HeuristicParams, h_value
+from lrta_mav.planner.hvalue import HeuristicParams, h_value
 from lrta_mav.planner.kernels.records import INF, NodeState
 from lrta_mav.planner.lrta import LrtaOutcome, root_h
 from lrta_mav.planner.result import (

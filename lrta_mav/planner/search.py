@@ -22,14 +22,9 @@ from dataclasses import dataclass
 
 from lrta_mav.errors import PlanningError
 from lrta_mav.planner.clock import SearchClock
-from lrta_mav.planner.heuristics import (
-    ADMISSIBLE,
-    DEFAULT_HEURISTIC,
-    HeuristicParams,
-    evaluate,
-    heuristic_spec,
-)
+from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, heuristic_spec
 from lrta_mav.planner.heuristics import prepare as prepare_heuristic
+from lrta_mav.planner.hvalue import HeuristicParams, evaluate
 from lrta_mav.planner.kernels import Kernels
 from lrta_mav.planner.kernels.records import NodeState
 from lrta_mav.planner.result import (

@@ -149,7 +149,7 @@ def test_lrta_lower_bound_never_exceeds_k_star_while_running():
         res = solve(scn, "lrta", limits=Limits(node_visits=n))
         assert res.lower_bound_steps <= k <= res.steps
     # the root's initial heuristic is a lower bound too
-    from lrta_mav.planner.heuristics import evaluate
+    from lrta_mav.planner.hvalue import evaluate
     from lrta_mav.planner.tree import tree_params
 
     hd = prepare(scn)

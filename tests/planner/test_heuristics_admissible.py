@@ -17,7 +17,8 @@ import pytest
 
 from lrta_mav.bench.scenarios import paper_scenario
 from lrta_mav.planner import Footprint, Limits, Pose, Scenario, solve
-from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, HeuristicParams, evaluate, first_leg, prepare
+from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, prepare
+from lrta_mav.planner.hvalue import HeuristicParams, evaluate, first_leg
 from lrta_mav.planner.reach import build_table
 from lrta_mav.planner.tree import replay_moves, tree_params
 from tests.helpers.planner import exact_remaining, random_node, root_node

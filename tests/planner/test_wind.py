@@ -25,7 +25,7 @@ from lrta_mav.bench.scenarios import paper_scenario
 from lrta_mav.errors import InputError
 from lrta_mav.planner import Footprint, Limits, Pose, Scenario, ground_track, move_track, scenario_from_dict, solve
 from lrta_mav.planner.check import check_result
-from lrta_mav.planner.heuristics import drift_moves
+from lrta_mav.planner.hvalue import drift_moves
 from lrta_mav.planner.initial import initial_path
 from lrta_mav.planner.scenario import MAX_WIND
 from lrta_mav.planner.tree import child_pose, replay_moves, tree_params

@@ -41,7 +41,7 @@ from typing import Any
 MODES = ("auto", "aot", "jit")
 ENV_MODE = "LRTA_MAV_KERNELS"
 #: The files whose text decides the compiled code (relative to the planner package).
-SOURCES = ("tree.py", "heuristics.py", "kernels/records.py", "kernels/source.py", "kernels/examples.py",
+SOURCES = ("tree.py", "hvalue.py", "kernels/records.py", "kernels/source.py", "kernels/examples.py",
            "kernels/jit.py", "kernels/aot.py")
 #: Longest an ahead-of-time build may take before it is given up [s].
 BUILD_TIMEOUT_S = 900.0

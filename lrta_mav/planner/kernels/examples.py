@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from lrta_mav.planner.heuristics import FAMILY_BOUND, FAMILY_CODES, HeuristicParams
+from lrta_mav.planner.hvalue import FAMILY_BOUND, FAMILY_CODES, HeuristicParams
 from lrta_mav.planner.kernels.records import (
     C_BEST,
     C_BLOCKS,

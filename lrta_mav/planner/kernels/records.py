@@ -3,7 +3,7 @@
 Each kernel takes a handful of these records (numba compiles named tuples of arrays and scalars
 into plain structures), so a new parameter touches one record and the code that reads it, not
 every call. Tree and heuristic constants are :class:`lrta_mav.planner.tree.TreeParams` and
-:class:`lrta_mav.planner.heuristics.HeuristicParams`.
+:class:`lrta_mav.planner.hvalue.HeuristicParams`.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 Plain Python over numpy arrays and the records of :mod:`.records`; :mod:`.jit` compiles these
 functions with numba just in time and :mod:`.aot` ahead of time, into the same machine code. The
 tree formulas, the sensing test, the look-back rule and the heuristic are the functions of
-:mod:`lrta_mav.planner.tree` and :mod:`lrta_mav.planner.heuristics`, called, not re-derived.
+:mod:`lrta_mav.planner.tree` and :mod:`lrta_mav.planner.hvalue`, called, not re-derived.
 
 All kernels are resumable where they can run long: their state lives in arrays owned by the
 caller, and each call stops after a budget of node visits, so the driver can check the clock,
@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from lrta_mav.planner.heuristics import HeuristicParams, h_bounded, h_value
+from lrta_mav.planner.hvalue import HeuristicParams, h_bounded, h_value
 from lrta_mav.planner.kernels.records import (
     C_BACKUPS,
     C_BEST,
@@ -772,9 +772,9 @@ def reach_extend(src: np.ndarray, dst: np.ndarray, todo: np.ndarray, origin: flo
 
 def jitable_functions() -> tuple:  # type: ignore[type-arg]
     """Every plain function the kernels call (compiled into them): the tree's, the heuristic's and the helpers."""
-    from lrta_mav.planner import heuristics, tree
+    from lrta_mav.planner import hvalue, tree
 
     return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
-            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, heuristics.h_value, heuristics.h_bounded,
-            heuristics.first_leg, heuristics.table_value, heuristics.drift_moves, sincos, _alloc_block,
+            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, hvalue.h_value, hvalue.h_bounded,
+            hvalue.first_leg, hvalue.table_value, hvalue.drift_moves, sincos, _alloc_block,
             _free_subtree, prune_deep, popcount, ida_run, subset_bound, pair_bound)
