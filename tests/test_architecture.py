@@ -47,11 +47,7 @@ for _rank, _units in enumerate(
 KNOWN_CYCLES: set[frozenset[str]] = set()
 KNOWN_BAD_ARROWS: set[str] = set()
 
-KNOWN_OPTION_NAMES: set[str] = {
-    "lrta_mav/bench/sweep.py: --resume",
-    "lrta_mav/bench/sweep.py: --out",
-    "lrta_mav/bench/sweep.py: --scheduler",
-}
+KNOWN_OPTION_NAMES: set[str] = set()
 KNOWN_OUTSIDE_CITATIONS: set[str] = set()
 
 #: Arrows forbidden even where the layers would allow them: (importer unit, imported unit).

@@ -203,7 +203,7 @@ def dask_executor(address: str, config: SweepConfig, timeout_s: float = 30.0) ->
     try:
         from distributed import Client
     except ImportError:
-        raise LrtaMavError("--scheduler needs Dask: pip install 'lrta-mav[cluster]'") from None
+        raise LrtaMavError("scheduler=ADDRESS needs Dask: pip install 'lrta-mav[cluster]'") from None
     try:
         client = Client(address, timeout=timeout_s)
     except (OSError, TimeoutError) as exc:
@@ -230,9 +230,8 @@ def _check_config(out: Path, config: SweepConfig, resume: bool) -> None:
     csv_path = out / RESULTS_CSV
     has_rows = csv_path.exists() and csv_path.stat().st_size > 0
     if has_rows and not resume:
-        raise InputError("results already exist; pass --resume to continue this sweep or choose "
-                         "another --out",
-                         source=str(csv_path))
+        raise InputError("results already exist; pass resume=True to continue this sweep or choose "
+                         "another out_dir", source=str(csv_path))
     cfg_path = out / SWEEP_JSON
     if resume and cfg_path.exists():
         old = read_json(cfg_path)
@@ -241,8 +240,8 @@ def _check_config(out: Path, config: SweepConfig, resume: bool) -> None:
         new = config.to_dict()
         for key in _RESULT_KEYS:
             if key in old and old[key] != new[key]:
-                raise InputError("--resume with a setting that changes results; use the original or a new "
-                                 f"--out (the folder has {old[key]!r})", source=str(cfg_path), field=key,
+                raise InputError("resume=True with a setting that changes results; use the original or a new "
+                                 f"out_dir (the folder has {old[key]!r})", source=str(cfg_path), field=key,
                                  value=new[key])
 
 
@@ -330,7 +329,7 @@ def run_sweep(config: SweepConfig, out_dir: str | os.PathLike[str], *, workers: 
             restarts += 1
             if restarts > _POOL_RESTARTS:
                 raise LrtaMavError(f"the worker pool broke {restarts} times (workers killed?); "
-                                   f"{len(queue)} runs not done: rerun with --resume")
+                                   f"{len(queue)} runs not done: rerun with resume=True")
             stream.write("a worker process died; restarting the pool (finished runs are kept)\n")
     progress.finish()
     return outcome

@@ -10,7 +10,7 @@ import sys
 from collections.abc import Mapping
 from typing import Any
 
-from lrta_mav.errors import InputError
+from lrta_mav.errors import InputError, LrtaMavError
 
 NAME = "bench"
 HELP = "reproduce the paper's experiments: random scenarios, LRTA*/NILRTA*/A*, CSV + summary + plots"
@@ -113,6 +113,24 @@ def _command(args: argparse.Namespace) -> str:
     return " ".join(shlex.quote(p) for p in parts)
 
 
+#: How the sweep library names its parameters in messages -> this command's options.
+_OPTION_OF = {"resume=True": "--resume", "out_dir": "--out", "scheduler=ADDRESS": "--scheduler"}
+
+
+def _as_options(exc: LrtaMavError) -> LrtaMavError:
+    """The same error naming this command's options instead of :func:`run_sweep`'s parameters."""
+    def words(text: str) -> str:
+        for param, option in _OPTION_OF.items():
+            text = text.replace(param, option)
+        return text
+
+    if isinstance(exc, InputError):
+        return InputError(words(exc.message), source=exc.source, field=exc.field, value=exc.value)
+    if type(exc) is LrtaMavError:
+        return LrtaMavError(words(str(exc)))
+    return exc
+
+
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -144,8 +162,11 @@ def run(args: argparse.Namespace) -> int:
         algorithms=tuple(args.algorithms), time_limit_s=args.time_limit or None, heuristic=args.heuristic,
         lookback=args.lookback, engine=args.engine)
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
-    outcome = run_sweep(config, out, workers=workers, scheduler=args.scheduler, resume=args.resume,
-                        progress_interval_s=args.progress_interval, command=command)
+    try:
+        outcome = run_sweep(config, out, workers=workers, scheduler=args.scheduler, resume=args.resume,
+                            progress_interval_s=args.progress_interval, command=command)
+    except LrtaMavError as exc:
+        raise _as_options(exc) from None
     for run_id, err in outcome.failed:
         print(f"lrta-mav: run {run_id} failed: {err}", file=sys.stderr)
     rows, _ = read_rows(out / RESULTS_CSV)

@@ -80,7 +80,7 @@ def test_resume_skips_finished_runs_and_refuses_changed_settings(tmp_path: Path)
     # Lose the last 5 rows as an interruption would, with a half-written line.
     lines = (out / "results.csv").read_text().splitlines(keepends=True)
     (out / "results.csv").write_text("".join(lines[:-5]) + lines[-5][:20])
-    with pytest.raises(InputError, match="--resume"):
+    with pytest.raises(InputError, match="resume=True"):
         run_sweep(SMALL, out, workers=0, progress_stream=_quiet())
     again = run_sweep(SMALL, out, workers=0, resume=True, progress_stream=_quiet())
     assert again.skipped == first.total - 5 and again.done == 5
