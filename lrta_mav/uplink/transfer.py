@@ -370,8 +370,8 @@ def download_wire(s: VehicleSession, *, progress: Progress | None = None,
 
     Each request is re-sent when its (adaptive) timeout passes, or at once when the vehicle repeats
     its ``MISSION_COUNT`` (it did not get the request). A vehicle that stops answering (MAVSDK's
-    server gives up after 5 x 0.5 s) gets a new ``MISSION_REQUEST_LIST``: the download starts again,
-    ``upload_attempts`` times in all.
+    server gives up after 5 x 0.5 s), or keeps answering with another item than the one asked for,
+    gets a new ``MISSION_REQUEST_LIST``: the download starts again, ``upload_attempts`` times in all.
 
     Raises
     ------
@@ -428,10 +428,11 @@ def _download_once(s: VehicleSession, progress: Progress | None, stats: Transfer
                     raise MissionResultError(int(msg.type), step=f"{phase}: item {seq}")
             if item is None:
                 if _give_up(s, silent, s.clock() - started):
-                    if wrong is not None:
-                        raise MissionProtocolError(
+                    if wrong is not None:  # a server stuck on another item (MAVSDK's, once at 20 % loss):
+                        # a new MISSION_REQUEST_LIST starts its transfer afresh
+                        raise _VehicleGaveUp(MissionProtocolError(
                             f"vehicle answered the request for item {seq} with item {wrong} ({tries} tries)",
-                            step=f"{phase}: item {seq}")
+                            step=f"{phase}: item {seq}"))
                     raise _VehicleGaveUp(MissionTimeoutError(f"no item {seq} after {tries} requests",
                                                              step=f"{phase}: item {seq}"))
                 stats.retries += 1

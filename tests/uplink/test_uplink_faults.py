@@ -154,10 +154,23 @@ def test_download_no_response_to_request(make_mock, mission_a, seq):
 
 @pytest.mark.parametrize("seq", [0, 1])
 def test_download_incorrect_sequence(make_mock, mission_a, seq):
+    """A vehicle that always answers with the wrong item: a protocol error after every attempt."""
     _mock, url = make_mock(mission=mission_a,
-                           faults=Faults(mode=f"read_request{seq}_incorrect_sequence"))
+                           faults=Faults(mode=f"read_request{seq}_incorrect_sequence", transfers=0))
     with pytest.raises(MissionProtocolError, match=f"request for item {seq} with item {seq + 1}"):
-        download_mission(url, timing=FAST)
+        download_mission(url, timing=replace(FAST, upload_attempts=2))
+
+
+@pytest.mark.parametrize("seq", [0, 1])
+def test_download_stuck_on_a_wrong_item_asks_again_from_request_list(make_mock, mission_a, seq):
+    """A server stuck answering another item (MAVSDK's, once in 40 runs at 20 % loss) is asked
+    again from MISSION_REQUEST_LIST, which starts a new transfer on MAVSDK's server; a vehicle that
+    stays wrong still ends in the protocol error."""
+    mock, url = make_mock(mission=mission_a,
+                          faults=Faults(mode=f"read_request{seq}_incorrect_sequence", transfers=0))
+    with pytest.raises(MissionProtocolError, match=f"request for item {seq} with item {seq + 1}"):
+        download_mission(url, timing=replace(FAST, upload_attempts=2))
+    assert len(received(mock, "MISSION_REQUEST_LIST")) == 2
 
 
 @pytest.mark.parametrize("seq", [0, 1])
