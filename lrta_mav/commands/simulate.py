@@ -64,6 +64,9 @@ def run(args: argparse.Namespace) -> int:
         from lrta_mav.errors import InputError
 
         raise InputError("must be below 89 degrees", field="--roll-limit", value=args.roll_limit)
+    from lrta_mav.commands.common import check_output
+
+    check_output(args.out, option="--out")  # before the flight: a bad path fails at once
     sm = load_sim_mission(args.mission)
     cfg = sm.config
     ac, g = cfg.aircraft, cfg.guidance

@@ -34,3 +34,16 @@ def test_simulate_stops_at_max_time_with_a_warning(tmp_path: Path) -> None:
     assert r.returncode == 0
     assert "stopped at --max-time 30" in r.stderr
     assert read_tlog(out).duration_s() <= 30.5
+
+
+def test_a_bad_output_path_fails_before_the_flight(tmp_path: Path, monkeypatch, capsys) -> None:
+    """``-o`` into a folder that cannot take files: exit 2 naming ``--out``, and no flight flown."""
+    import lrta_mav.sim.run
+    from lrta_mav.cli import main
+
+    def never(*_a: object, **_k: object) -> None:
+        raise AssertionError("the flight ran before the output path was checked")
+
+    monkeypatch.setattr(lrta_mav.sim.run, "simulate", never)
+    code = main(["simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"), "-o", "/proc/x.tlog"])
+    assert code == 2 and "--out" in capsys.readouterr().err
