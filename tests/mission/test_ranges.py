@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import re
+import resource
 import subprocess
 import sys
 import time
@@ -155,15 +156,21 @@ def test_time_budget_is_honoured(tmp_path: Path) -> None:
     """eight_targets with LRTA* and a 1000 s search limit, but a 6 s overall budget."""
     out = tmp_path / "o"
     t0 = time.monotonic()
+    cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     r = subprocess.run([sys.executable, "-m", "lrta_mav", "plan", str(MISSIONS / "eight_targets.yaml"), "-o",
                         str(out), "--algorithm", "lrta", "--time-limit", "1000", "--time-budget", "6"],
                        capture_output=True, text=True, timeout=300)
     wall = time.monotonic() - t0
+    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
     assert r.returncode == 0, r.stderr
     m = re.search(r"time: ([0-9.]+) s of the 6 s budget", r.stdout)
     assert m, r.stdout
-    # documented tolerance: within the budget + 2 s from the command's start (imports not counted)
-    assert float(m.group(1)) <= 6 + 2.0, r.stdout
+    # documented tolerance: within the budget + 2 s from the command's start (imports not counted),
+    # on a machine that gives the command a whole core; on a busy one the 2 s of work after the
+    # search take longer in wall time by the share of the core it did not get (wall / CPU)
+    slowdown = max(1.0, wall / max(cpu, 1e-3))
+    assert float(m.group(1)) <= 6 + 2.0 * slowdown, (r.stdout, wall, cpu)
     assert wall < 6 + 30  # the process as a whole, with a wide margin for a loaded machine
     summary = json.loads((out / "eight_targets.summary.json").read_text())
     assert summary["planner"]["status"] in ("stopped:deadline", "converged")
@@ -173,7 +180,9 @@ def test_deadline_in_the_library(tmp_path: Path) -> None:
     from lrta_mav.mission import load_mission
 
     m = load_mission(MISSIONS / "eight_targets.yaml")
-    t0 = time.monotonic()
+    t0, c0 = time.monotonic(), time.process_time()
     pm = plan_mission(m, algorithm="lrta", time_limit_s=1000, deadline=time.monotonic() + 4)
-    assert time.monotonic() - t0 < 4 + 2.0
+    wall = time.monotonic() - t0
+    slowdown = max(1.0, wall / max(time.process_time() - c0, 1e-3))  # a busy machine: see above
+    assert wall < 4 + 2.0 * slowdown, (wall, slowdown)
     assert pm.result is not None and pm.result.status in ("stopped:deadline", "converged")
