@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""How weak the default heuristic is on 8 targets, and what exact pair / triple bounds would add (issue 13).
+
+    python benchmarks/bound_gap.py [--seeds 30003,30007,30009] [--targets 8] [--step 0.25]
+                                   [--f-max 38] [--nodes 120] [--budget 2000000] [--policies 10]
+
+For each scenario (``lrta_mav.bench.scenarios.paper_scenario(seed, targets, step)``; the default
+seeds are tuning seeds, not the held-out 20000-20049 of ``planner_bench.py``):
+
+- at the root: the default heuristic ``h`` (``mhp-reach``), the exact number of moves the hardest
+  PAIR of targets needs (``pair_bound``, IDA* per pair), and that of the hardest TRIPLE
+  (``subset_bound`` over every triple);
+- at random nodes whose ``g + h < --f-max`` (the nodes a proof of ``k* >= f-max`` must expand;
+  drawn by random walks of 5 to 29 allowed moves): the mean of ``h`` and the mean gain of the
+  exact pair and triple bounds over it, by the number of targets left.
+
+With ``--policies S``: LRTA* on the same scenarios for S CPU seconds under each ``PairBounds``
+setting of :data:`POLICIES` (when and where LRTA* raises node values to exact IDA* bounds),
+printing the proofs, the lower bound reached and the node visits.
+
+A pair bound is what a tabulated exact two-target cost combined by ``max`` could give at best;
+the gains say how much a per-node pair or triple bound would tighten the search. Every bound here
+is an exact IDA* result (or a lower bound reached within ``--budget`` visits), so all are
+admissible. CPU time is printed per scenario.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import math
+import time
+
+import numpy as np
+
+from lrta_mav.bench.scenarios import paper_scenario
+from lrta_mav.planner import Limits, PairBounds
+from lrta_mav.planner import prepare as prepare_search
+from lrta_mav.planner.heuristics import prepare
+from lrta_mav.planner.hvalue import h_value
+from lrta_mav.planner.kernels import load
+from lrta_mav.planner.kernels.records import NodeState, ida_scratch, trig_memo
+from lrta_mav.planner.tree import child_pose, next_since, sense, tree_params, turn_allowed
+
+#: ``PairBounds`` settings tried (the first is the default).
+POLICIES = {
+    "default": PairBounds(),
+    "pairs from the first visit": PairBounds(after=0),
+    "exact with 4 left": PairBounds(exact_left=4),
+    "pairs to depth 6, 1 M budget": PairBounds(depth=6, budget=1_000_000),
+    "exact with 4 left, 1 M budget": PairBounds(exact_left=4, exact_budget=1_000_000),
+    "exact within 20 of best": PairBounds(exact_within=20),
+    "exact with 5 left, within 20, 1 M": PairBounds(exact_left=5, exact_within=20, exact_budget=1_000_000),
+    "pairs to depth 10, 3 k budget": PairBounds(depth=10, budget=3_000, after=0),
+    "pairs to depth 14, 2 k budget": PairBounds(depth=14, budget=2_000, after=0),
+    "exact budget 1 M": PairBounds(exact_budget=1_000_000),
+    "exact within 30 of best, 1 M": PairBounds(exact_within=30, exact_budget=1_000_000),
+    "from 100 k visits, exact within 30, 1 M": PairBounds(after=100_000, exact_within=30, exact_budget=1_000_000),
+}
+
+
+def random_node(scn, rng: np.random.Generator, depth: int) -> NodeState:  # type: ignore[no-untyped-def]
+    """A node ``depth`` allowed moves below the root, each drawn uniformly."""
+    t = tree_params(scn)
+    x, y, psi = scn.start.x, scn.start.y, scn.start.heading
+    sensed = sense(t, x, y, math.sin(psi), math.cos(psi))
+    sl = sr = t.lookback
+    for _ in range(depth):
+        m = int(rng.choice([m for m in range(3) if turn_allowed(m, sl, sr, t.lookback)]))
+        x, y, psi = child_pose(x, y, psi, m, t)
+        sl, sr = next_since(m, sl, sr, t.lookback)
+        sensed |= sense(t, x, y, math.sin(psi), math.cos(psi))
+    return NodeState(x, y, psi, sensed, sl, sr)
+
+
+def bounds(k, node: NodeState, g, hd, budget: int) -> tuple[int, int, int]:  # type: ignore[no-untyped-def]
+    """``(h, hardest pair, hardest triple)`` at ``node`` [moves]."""
+    left = g.all_bits & ~node.sensed
+    h = h_value(g, hd, node.x, node.y, math.sin(node.psi), math.cos(node.psi), left)
+    sc = ida_scratch(96)
+    memo = trig_memo(g.dpsi)
+    pair, _ = k.pair_bound(node, left, 0, 80, budget, sc, g, hd, memo)
+    triple = pair
+    idx = [i for i in range(g.tx.shape[0]) if (left >> i) & 1]
+    for tri in itertools.combinations(idx, 3):
+        r, _ = k.subset_bound(node, sum(1 << i for i in tri), triple, 80, budget, sc, g, hd, memo)
+        triple = max(triple, r)
+    return int(h), int(pair), int(triple)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", default="30003,30007,30009")
+    ap.add_argument("--targets", type=int, default=8)
+    ap.add_argument("--step", type=float, default=0.25)
+    ap.add_argument("--f-max", type=int, default=38)
+    ap.add_argument("--nodes", type=int, default=120)
+    ap.add_argument("--budget", type=int, default=2_000_000)
+    ap.add_argument("--policies", type=float, default=0.0, metavar="S")
+    a = ap.parse_args()
+    k = load()
+    seeds = [int(s) for s in a.seeds.split(",")]
+    if a.policies > 0:
+        for name, pb in POLICIES.items():
+            out = []
+            for seed in seeds:
+                scn = paper_scenario(seed, a.targets, a.step)
+                r = prepare_search(scn, "lrta", pair_bounds=pb).run(Limits(time_s=a.policies, clock=time.process_time))
+                out.append(f"{seed}: {'proven' if r.converged else 'open'} {r.lower_bound_steps}..{r.steps} "
+                           f"{r.stats.node_visits / 1e6:.0f} M visits")
+            print(f"{name}: " + "; ".join(out), flush=True)
+        return
+    for seed in seeds:
+        c0 = time.process_time()
+        scn = paper_scenario(seed, a.targets, a.step)
+        g = tree_params(scn)
+        hd = prepare(scn)
+        root = random_node(scn, np.random.default_rng(0), 0)
+        h, p, t = bounds(k, root, g, hd, a.budget)
+        print(f"seed {seed}: root h {h}, hardest pair {p}, hardest triple {t}")
+        rng = np.random.default_rng(seed)
+        by_left: dict[int, list[tuple[int, int, int]]] = {}
+        draws = 0
+        while sum(map(len, by_left.values())) < a.nodes and draws < 200 * a.nodes:
+            draws += 1
+            d = int(rng.integers(5, 30))
+            n = random_node(scn, rng, d)
+            left = g.all_bits & ~n.sensed
+            if left == 0 or d + h_value(g, hd, n.x, n.y, math.sin(n.psi), math.cos(n.psi), left) >= a.f_max:
+                continue
+            by_left.setdefault(bin(left).count("1"), []).append(bounds(k, n, g, hd, a.budget))
+        for cnt in sorted(by_left):
+            v = np.array(by_left[cnt])
+            print(f"  {len(v)} nodes with g + h < {a.f_max}, {cnt} targets left: mean h {v[:, 0].mean():.1f}, "
+                  f"exact pair +{np.mean(v[:, 1] - v[:, 0]):.1f}, exact triple +{np.mean(v[:, 2] - v[:, 0]):.1f} "
+                  f"(pair above h at {np.mean(v[:, 1] > v[:, 0]):.0%})")
+        print(f"  ({time.process_time() - c0:.1f} CPU s)")
+
+
+if __name__ == "__main__":
+    main()
