@@ -36,7 +36,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--time-budget", type=float, metavar="S", default=DEFAULT_TIME_BUDGET_S,
                         help=f"the whole command's budget [s] (default {DEFAULT_TIME_BUDGET_S:g}): the search "
                              "stops early enough that loading, searching, waypoints, checks and outputs fit "
-                             "in it (one-off compilation on a first run is paid from it too)")
+                             "in it; one-off compilation and table builds on a first run come on top, "
+                             "and the report says how long they took)")
     parser.add_argument("--turn-radius", metavar="MODE|M",
                         help="tight (the default: the smallest radius the airframe tracks, >= 1.5 x the "
                              "bank-limited radius, waypoints placed so the flight model's track follows the "
@@ -94,8 +95,10 @@ def run(args: argparse.Namespace) -> int:
     _report(pm, out, list(files))
     res = pm.result
     elapsed = time.monotonic() - t_start
-    print(f"time: {elapsed:.1f} s of the {args.time_budget:g} s budget"
-          + (f" (planner preparation {res.stats.prepare_s:.1f} s, search {res.stats.time_s:.1f} s)"
+    prep = res.stats.prepare_s if res is not None else 0.0
+    print(f"time: {elapsed - prep:.1f} s of the {args.time_budget:g} s budget"
+          + (f" (search {res.stats.time_s:.1f} s), and {prep:.1f} s of one-off planner preparation"
+             + (" (kernels and tables, cached for the next runs)" if prep >= 1.0 else "")
              if res is not None else ""))
     if method == "per-file":
         print(f"note: {out} is the current folder, a mount point or holds sub-folders: its files were "

@@ -255,6 +255,8 @@ def _solve(scenario: Scenario, algorithm: str, time_limit_s: float, deadline: fl
     except ImportError as exc:  # pragma: no cover - only while the planner is not installed
         raise PlanningError(f"the planner is not available ({exc})") from None
     search = prepare(scenario, algorithm=algorithm)  # one-off work before the search clock starts
+    if deadline is not None:  # ... and before the budget's clock: the search keeps its share
+        deadline += search.prepare_s
     result: SearchResult = search.run(Limits(time_s=time_limit_s, deadline=deadline))
     return result
 
@@ -316,7 +318,9 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         ``time.monotonic()`` by which the whole planning should be done (``plan --time-budget``): the
         search stops by ``deadline`` less a reserve for the work after it
         (:data:`POST_SEARCH_RESERVE_S`, :data:`POST_SEARCH_RESERVE_FRACTION`), whatever
-        ``time_limit_s`` says; one-off preparation (kernels, tables) is paid from the same budget.
+        ``time_limit_s`` says. One-off preparation (kernels loaded or compiled, the first-sensing
+        table built on a first run; ``result.stats.prepare_s``) is not paid from the budget: the
+        deadline moves by what it took, so a cold first run plans as well as a warm one.
 
     Raises
     ------
@@ -355,6 +359,8 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             search_deadline = deadline - max(POST_SEARCH_RESERVE_S, POST_SEARCH_RESERVE_FRACTION * budget)
         result = _solve(scenario, algorithm or mission.planner.algorithm,
                         mission.planner.time_limit_s if time_limit_s is None else time_limit_s, search_deadline)
+        if deadline is not None:
+            deadline += result.stats.prepare_s  # the work after the search keeps its reserve too
         moves = result.moves
     replay = replay_moves(scenario, moves)
     if not replay.all_sensed:

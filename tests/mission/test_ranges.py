@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import resource
@@ -186,3 +187,31 @@ def test_deadline_in_the_library(tmp_path: Path) -> None:
     slowdown = max(1.0, wall / max(time.process_time() - c0, 1e-3))  # a busy machine: see above
     assert wall < 4 + 2.0 * slowdown, (wall, slowdown)
     assert pm.result is not None and pm.result.status in ("stopped:deadline", "converged")
+
+
+def test_one_off_preparation_does_not_eat_the_search_budget(monkeypatch) -> None:
+    """A cold first run (kernels compiled, tables built: 30 s seen) used to leave the search 0.0 s of
+    a 20 s budget and fly the initial path; the deadline now moves by the preparation's time."""
+    import lrta_mav.planner
+    from lrta_mav.mission import load_mission
+
+    real = lrta_mav.planner.prepare
+    calls: list[float] = []
+
+    def slow_prepare(*args: object, **kw: object):
+        t0 = time.perf_counter()
+        search = real(*args, **kw)  # type: ignore[arg-type]
+        if not calls:
+            time.sleep(3.0)  # what a first run's compilation costs, in wall time (once: then cached)
+        calls.append(time.perf_counter() - t0)
+        return dataclasses.replace(search, prepare_s=calls[-1])
+
+    monkeypatch.setattr(lrta_mav.planner, "prepare", slow_prepare)
+    m = load_mission(MISSIONS / "eight_targets.yaml")
+    pm = plan_mission(m, algorithm="lrta", time_limit_s=1000, deadline=time.monotonic() + 4.0)
+    assert calls[0] >= 3.0 and pm.result is not None
+    # budget 4 s, reserve 2 s: the search still gets its ~2 s (before: stopped:deadline at once) and
+    # converges in them on this mission (0.2 s warm)
+    st = pm.result.stats
+    assert pm.result.status == "converged" or (pm.result.status == "stopped:deadline" and st.time_s >= 1.0), \
+        (pm.result.status, calls, st)
