@@ -3,6 +3,7 @@
 
     python benchmarks/bound_gap.py [--seeds 30003,30007,30009] [--targets 8] [--step 0.25]
                                    [--f-max 38] [--nodes 120] [--budget 2000000] [--policies 10]
+                                   [--free-pair 120]
 
 For each scenario (``lrta_mav.bench.scenarios.paper_scenario(seed, targets, step)``; the default
 seeds are tuning seeds, not the held-out 20000-20049 of ``planner_bench.py``):
@@ -17,6 +18,11 @@ seeds are tuning seeds, not the held-out 20000-20049 of ``planner_bench.py``):
 With ``--policies S``: LRTA* on the same scenarios for S CPU seconds under each ``PairBounds``
 setting of :data:`POLICIES` (when and where LRTA* raises node values to exact IDA* bounds),
 printing the proofs, the lower bound reached and the node visits.
+
+With ``--free-pair S``: LRTA* for S CPU seconds with the default settings, then with the exact
+pair bound at every node it reaches (``PairBounds(depth=200, after=0, budget=10**9)``), printing
+the node visits of the search itself apart from those of the bounds' IDA*: what the search would
+cost if the pair bound were free (as a table lookup would nearly be).
 
 A pair bound is what a tabulated exact two-target cost combined by ``max`` could give at best;
 the gains say how much a per-node pair or triple bound would tighten the search. Every bound here
@@ -59,6 +65,10 @@ POLICIES = {
 }
 
 
+#: The exact pair bound at every node LRTA* reaches, whatever it costs.
+FREE_PAIR = PairBounds(depth=200, after=0, budget=10**9)
+
+
 def random_node(scn, rng: np.random.Generator, depth: int) -> NodeState:  # type: ignore[no-untyped-def]
     """A node ``depth`` allowed moves below the root, each drawn uniformly."""
     t = tree_params(scn)
@@ -97,9 +107,20 @@ def main() -> None:
     ap.add_argument("--nodes", type=int, default=120)
     ap.add_argument("--budget", type=int, default=2_000_000)
     ap.add_argument("--policies", type=float, default=0.0, metavar="S")
+    ap.add_argument("--free-pair", type=float, default=0.0, metavar="S")
     a = ap.parse_args()
     k = load()
     seeds = [int(s) for s in a.seeds.split(",")]
+    if a.free_pair > 0:
+        for seed in seeds:
+            for name, pb in (("default", PairBounds()), ("pair bound at every node", FREE_PAIR)):
+                scn = paper_scenario(seed, a.targets, a.step)
+                r = prepare_search(scn, "lrta", pair_bounds=pb).run(Limits(time_s=a.free_pair, clock=time.process_time))
+                st = r.stats
+                print(f"{seed} {name}: {'proven' if r.converged else 'open'} {r.lower_bound_steps}..{r.steps}, "
+                      f"{st.node_visits:,} visits = search {st.node_visits - st.bound_visits:,} "
+                      f"+ bounds {st.bound_visits:,}", flush=True)
+        return
     if a.policies > 0:
         for name, pb in POLICIES.items():
             out = []
