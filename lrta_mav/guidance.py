@@ -27,6 +27,11 @@ ARDUPLANE_WP_RADIUS_M = 90.0
 ARDUPLANE_WP_LOITER_RAD_M = 80.0
 ARDUPLANE_ROLL_LIMIT_DEG = 45.0
 ARDUPLANE_AIRSPEED_CRUISE_M_S = 22.0
+ARDUPLANE_RTL_RADIUS_M = 0.0
+#: ArduPlane's sideslip controller (``AP_YawController``): ``YAW2SRV_DAMP`` 0 switches it off.
+ARDUPLANE_YAW2SRV_DAMP = 0.0
+ARDUPLANE_YAW2SRV_INT = 0.0
+ARDUPLANE_YAW2SRV_SLIP = 0.0
 
 
 def l1_distance_m(navl1_period_s: float, navl1_damping: float, ground_speed_m_s: float) -> float:
@@ -87,7 +92,16 @@ class Guidance:
     roll_limit_deg : float
         ``ROLL_LIMIT_DEG`` [deg].
     airspeed_cruise_m_s : float
-        ``AIRSPEED_CRUISE`` [m/s].
+        ``AIRSPEED_CRUISE`` [m/s]: an equivalent airspeed (EAS) that ArduPlane's TECS holds; the
+        true airspeed is larger by the site's EAS-to-TAS ratio.
+    rtl_radius_m : float
+        ``RTL_RADIUS`` [m]: the circle flown round home in RTL (positive: clockwise); 0 =
+        ``WP_LOITER_RAD``.
+    yaw2srv_damp, yaw2srv_int, yaw2srv_slip : float
+        ``YAW2SRV_DAMP``, ``YAW2SRV_INT``, ``YAW2SRV_SLIP``: ArduPlane's sideslip controller
+        (rudder from yaw rate and lateral acceleration). All three above 0 = turns coordinated by
+        the rudder (:attr:`sideslip_control`); ``YAW2SRV_DAMP`` 0 (the firmware default) switches
+        it off.
     """
 
     navl1_period_s: float = ARDUPLANE_NAVL1_PERIOD_S
@@ -97,6 +111,23 @@ class Guidance:
     loiter_radius_m: float = ARDUPLANE_WP_LOITER_RAD_M
     roll_limit_deg: float = ARDUPLANE_ROLL_LIMIT_DEG
     airspeed_cruise_m_s: float = ARDUPLANE_AIRSPEED_CRUISE_M_S
+    rtl_radius_m: float = ARDUPLANE_RTL_RADIUS_M
+    yaw2srv_damp: float = ARDUPLANE_YAW2SRV_DAMP
+    yaw2srv_int: float = ARDUPLANE_YAW2SRV_INT
+    yaw2srv_slip: float = ARDUPLANE_YAW2SRV_SLIP
+
+    @property
+    def sideslip_control(self) -> bool:
+        """True when ArduPlane's sideslip controller runs: ``YAW2SRV_DAMP``, ``YAW2SRV_INT`` and
+        ``YAW2SRV_SLIP`` all above 0 (``AP_YawController``: DAMP 0 returns no rudder at all, INT 0
+        leaves a steady slip, SLIP 0 does not measure it)."""
+        return self.yaw2srv_damp > 0.0 and self.yaw2srv_int > 0.0 and self.yaw2srv_slip > 0.0
+
+    @property
+    def rtl_circle_radius_m(self) -> float:
+        """Radius ArduPlane commands round home in RTL: ``RTL_RADIUS``, or ``WP_LOITER_RAD`` when it is
+        0 [m] (signed: positive clockwise; before ArduPlane's altitude scaling of loiter radii)."""
+        return self.rtl_radius_m if self.rtl_radius_m else self.loiter_radius_m
 
     def l1_distance_m(self, ground_speed_m_s: float) -> float:
         """L1 distance at ``ground_speed_m_s`` [m] (:func:`l1_distance_m`)."""
@@ -109,15 +140,16 @@ class Guidance:
 
     def params(self) -> dict[str, float]:
         """The settings as ArduPlane parameters, ``{name: value}`` (for PARAM_SET / checks)."""
-        return {"NAVL1_PERIOD": self.navl1_period_s, "NAVL1_DAMPING": self.navl1_damping,
-                "NAVL1_XTRACK_I": self.navl1_xtrack_i, "WP_RADIUS": self.wp_radius_m,
-                "WP_LOITER_RAD": self.loiter_radius_m, "ROLL_LIMIT_DEG": self.roll_limit_deg,
-                "AIRSPEED_CRUISE": self.airspeed_cruise_m_s}
+        return {name: float(getattr(self, attr)) for name, attr in PARAM_FIELDS.items()}
 
     def with_params(self, params: dict[str, float]) -> Guidance:
         """A copy with the ArduPlane parameters in ``params`` (names as :meth:`params`; others ignored)."""
-        names = {"NAVL1_PERIOD": "navl1_period_s", "NAVL1_DAMPING": "navl1_damping",
-                 "NAVL1_XTRACK_I": "navl1_xtrack_i", "WP_RADIUS": "wp_radius_m",
-                 "WP_LOITER_RAD": "loiter_radius_m", "ROLL_LIMIT_DEG": "roll_limit_deg",
-                 "AIRSPEED_CRUISE": "airspeed_cruise_m_s"}
-        return replace(self, **{names[k]: float(v) for k, v in params.items() if k in names})
+        return replace(self, **{PARAM_FIELDS[k]: float(v) for k, v in params.items() if k in PARAM_FIELDS})
+
+
+#: ArduPlane parameter name -> :class:`Guidance` attribute.
+PARAM_FIELDS = {"NAVL1_PERIOD": "navl1_period_s", "NAVL1_DAMPING": "navl1_damping",
+                "NAVL1_XTRACK_I": "navl1_xtrack_i", "WP_RADIUS": "wp_radius_m",
+                "WP_LOITER_RAD": "loiter_radius_m", "ROLL_LIMIT_DEG": "roll_limit_deg",
+                "AIRSPEED_CRUISE": "airspeed_cruise_m_s", "RTL_RADIUS": "rtl_radius_m",
+                "YAW2SRV_DAMP": "yaw2srv_damp", "YAW2SRV_INT": "yaw2srv_int", "YAW2SRV_SLIP": "yaw2srv_slip"}

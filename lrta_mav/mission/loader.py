@@ -197,13 +197,18 @@ def _vehicle(root: _Node) -> Vehicle:
 
 
 def _guidance(root: _Node) -> Guidance:
-    g = root.child("guidance", {"NAVL1_PERIOD", "NAVL1_DAMPING", "WP_RADIUS"}, required=False)
+    g = root.child("guidance", {"NAVL1_PERIOD", "NAVL1_DAMPING", "WP_RADIUS", "RTL_RADIUS", "YAW2SRV_DAMP",
+                                "YAW2SRV_INT", "YAW2SRV_SLIP"}, required=False)
     if g is None:
         return Guidance()
     d = Guidance()
     return Guidance(navl1_period_s=g.num("NAVL1_PERIOD", d.navl1_period_s, minimum=1.0, maximum=60.0),
                     navl1_damping=g.num("NAVL1_DAMPING", d.navl1_damping, minimum=0.6, maximum=1.0),
-                    wp_radius_m=g.num("WP_RADIUS", d.wp_radius_m, positive=True, maximum=32767.0))
+                    wp_radius_m=g.num("WP_RADIUS", d.wp_radius_m, positive=True, maximum=32767.0),
+                    rtl_radius_m=g.opt_num("RTL_RADIUS"),
+                    yaw2srv_damp=g.num("YAW2SRV_DAMP", d.yaw2srv_damp),
+                    yaw2srv_int=g.num("YAW2SRV_INT", d.yaw2srv_int),
+                    yaw2srv_slip=g.num("YAW2SRV_SLIP", d.yaw2srv_slip))
 
 
 def _sensor(root: _Node, altitude_m: float) -> Sensor:

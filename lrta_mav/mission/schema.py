@@ -59,6 +59,10 @@ RANGES: dict[str, FieldRange] = {
     "guidance.NAVL1_PERIOD": FieldRange(1.0, 60.0, "s"),
     "guidance.NAVL1_DAMPING": FieldRange(0.6, 1.0, ""),
     "guidance.WP_RADIUS": FieldRange(1.0, 32767.0, "m"),
+    "guidance.RTL_RADIUS": FieldRange(-32767.0, 32767.0, "m (sign: direction; 0 = WP_LOITER_RAD)"),
+    "guidance.YAW2SRV_DAMP": FieldRange(0.0, 2.0, ""),
+    "guidance.YAW2SRV_INT": FieldRange(0.0, 2.0, ""),
+    "guidance.YAW2SRV_SLIP": FieldRange(0.0, 4.0, ""),
     "sensor.length_m": FieldRange(1.0, 10_000.0, "m"),
     "sensor.width_m": FieldRange(1.0, 10_000.0, "m"),
     "sensor.camera.fov_along_deg": FieldRange(1.0, 170.0, "deg"),
@@ -132,11 +136,21 @@ class Guidance:
         ``NAVL1_DAMPING`` [-].
     wp_radius_m : float
         ``WP_RADIUS`` [m].
+    rtl_radius_m : float or None
+        ``RTL_RADIUS`` [m] (positive: clockwise); ``None`` = chosen by the plan (a circle round
+        home the airframe flies with spare bank in the planned wind, docs/MISSIONS.md).
+    yaw2srv_damp, yaw2srv_int, yaw2srv_slip : float
+        ArduPlane's sideslip controller (``YAW2SRV_DAMP``, ``YAW2SRV_INT``, ``YAW2SRV_SLIP``; 0 =
+        off, the firmware default). All three above 0: the plan assumes coordinated turns.
     """
 
     navl1_period_s: float = ARDUPLANE_NAVL1_PERIOD
     navl1_damping: float = ARDUPLANE_NAVL1_DAMPING
     wp_radius_m: float = ARDUPLANE_WP_RADIUS_M
+    rtl_radius_m: float | None = None
+    yaw2srv_damp: float = 0.0
+    yaw2srv_int: float = 0.0
+    yaw2srv_slip: float = 0.0
 
 
 @dataclass(frozen=True)
