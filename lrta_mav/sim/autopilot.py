@@ -7,7 +7,9 @@ current item and the item's completion check. Commands flown:
 
 - ``NAV_TAKEOFF``: climb on the take-off heading, wings level, until the item's altitude.
   The next leg starts from where the climb ended (no cross-track, as ArduPlane).
-- ``NAV_WAYPOINT``: L1 along the leg from the previous waypoint. Done when the vehicle is
+- ``NAV_WAYPOINT``: L1 along the leg from the previous waypoint (from where the vehicle is when
+  it is already past the waypoint's finish line as the leg starts, as ArduPlane's
+  ``set_next_WP``). Done when the vehicle is
   within the acceptance distance (the item's param2 if > 0, else
   ``min(WP_RADIUS, L1) * min(|turn|, 90) / 90`` with ``turn`` the heading change to the next
   leg: ArduPlane's turn anticipation) or when it has crossed the line through the waypoint
@@ -169,6 +171,7 @@ class Simulator:
                              source=source)
         g = self.config.guidance
         self.l1 = L1Controller(g, self.config.l1_gain)
+        self._eta = self.config.turn_efficiency
         ac = self.config.aircraft
         self.t_s = 0.0
         self.n = 0.0
@@ -266,6 +269,11 @@ class Simulator:
             self._prev = here
             self._crosstrack_next = True
         self._next = loc
+        if past_finish_line(self._prev, self._next, here):
+            # ArduPlane (Plane::set_next_WP): already past the new waypoint's finish line when its
+            # leg starts, the leg starts here instead, so the waypoint is flown to (not passed at
+            # once). Waypoints closer than the turn can make the aircraft turn back: a loop.
+            self._prev = here
         self._turn_angle = 90.0
         nxt = self._next_nav(i)
         if c.command == MAV_CMD_NAV_WAYPOINT and nxt is not None and nxt.command == MAV_CMD_NAV_WAYPOINT \
@@ -317,8 +325,8 @@ class Simulator:
         pos = (self.n, self.e)
         vel = self._ground_velocity()
         if self._in_rtl:
-            r = abs(g.loiter_radius_m)
-            d = 1 if g.loiter_radius_m >= 0 else -1
+            r = abs(g.rtl_circle_radius_m) * self.config.aircraft.loiter_radius_scale
+            d = 1 if g.rtl_circle_radius_m >= 0 else -1
             self.lat_acc = self.l1.loiter((0.0, 0.0), r, d, pos, vel, self.yaw)
             self._set_target((0.0, 0.0))
             if self._loiter_progress((0.0, 0.0), r) >= self.config.rtl_laps:
@@ -334,7 +342,7 @@ class Simulator:
                 self._complete("Takeoff complete")
             return
         if c.command in _LOITERS:
-            radius = abs(c.p3) if c.p3 else abs(g.loiter_radius_m)
+            radius = (abs(c.p3) if c.p3 else abs(g.loiter_radius_m)) * self.config.aircraft.loiter_radius_scale
             d = -1 if c.p3 < 0 else 1
             self.lat_acc = self.l1.loiter(self._next, radius, d, pos, vel, self.yaw)
             self._set_target(self._next)
@@ -406,7 +414,7 @@ class Simulator:
         self.roll += rate * dt
         self.roll_rate = rate
         self.v_air = ac.airspeed_m_s * (1.0 + ac.turn_speed_gain * (1.0 / math.cos(self.roll) - 1.0))
-        self.yaw_rate = ac.turn_efficiency * GRAVITY_M_S2 * math.tan(self.roll) / max(self.v_air, 1.0)
+        self.yaw_rate = self._eta * GRAVITY_M_S2 * math.tan(self.roll) / max(self.v_air, 1.0)
         self.yaw = (self.yaw + self.yaw_rate * dt) % (2 * math.pi)
         vn, ve = self._ground_velocity()
         self.n += vn * dt

@@ -33,16 +33,28 @@ class AircraftParams:
     roll_rate_limit_deg_s : float
         Largest roll rate the airframe achieves [deg/s].
     roll_time_constant_s : float
-        First-order lag of the achieved bank angle behind the demanded one [s].
+        First-order lag of the achieved bank angle behind the demanded one [s]. 0.2 s fits the
+        ArduPlane SITL plane's ATTITUDE.roll against its NAV_CONTROLLER_OUTPUT.nav_roll (eight_targets
+        at R = 74 m: RMS 2.7 deg; 5.4 deg with 0.5 s; docs/FLIGHT_MODEL.md).
     climb_rate_m_s : float
         Largest climb rate (``TECS_CLMB_MAX``) [m/s].
     sink_rate_m_s : float
         Largest sink rate (``TECS_SINK_MAX``) [m/s].
     turn_efficiency : float
-        Achieved turn rate as a fraction of the coordinated-turn rate ``g tan(phi) / V`` [-]
-        (1 for a perfectly coordinated turn). The ArduPlane SITL "plane" (the arc recordings in
-        ``sitl_fixtures/flights/``) turned at about 0.8 of it at every bank angle (steady circles:
-        mean roll 13-28 deg where 10-24 deg would do; see docs/FLIGHT_MODEL.md).
+        Achieved turn rate as a fraction of the coordinated-turn rate ``g tan(phi) / V`` [-] when
+        the autopilot's sideslip controller is off (ArduPlane's default, ``YAW2SRV_DAMP`` 0; 1 for
+        a perfectly coordinated turn). The ArduPlane SITL "plane" turned at about 0.8 of it at every
+        bank angle (the arc recordings in ``sitl_fixtures/flights/``; steady circles: mean roll
+        13-28 deg where 10-24 deg would do; loiters 0.75: docs/FLIGHT_MODEL.md): it slips in a turn
+        and its fuselage's side force pushes it out of the turn.
+    turn_efficiency_coordinated : float
+        The same with the sideslip controller on (:attr:`lrta_mav.guidance.Guidance.sideslip_control`):
+        the SITL plane turned at 0.995-1.012 of the coordinated rate (loiters of 100 and 150 m with
+        YAW2SRV_DAMP 0.5 / INT 1 / SLIP 2 and 1 / 2 / 4; docs/FLIGHT_MODEL.md).
+    loiter_radius_scale : float
+        ArduPlane flies loiter and RTL circles at the commanded radius times ``EAS2TAS^2``
+        (``AP_L1_Control::loiter_radius``) [-]: the SITL plane flew 100 / 150 m loiters at 106.6 /
+        160.2 m round the centre (1.066) at its site.
     sideslip_per_roll : float
         Body heading minus the direction of the air velocity, per unit of bank, negated [-]:
         the nose points ``sideslip_per_roll * |roll|`` outside the turn. The ArduPlane SITL plane
@@ -63,10 +75,12 @@ class AircraftParams:
 
     airspeed_m_s: float = 22.0
     roll_rate_limit_deg_s: float = 60.0
-    roll_time_constant_s: float = 0.5
+    roll_time_constant_s: float = 0.2
     climb_rate_m_s: float = 5.0
     sink_rate_m_s: float = 5.0
     turn_efficiency: float = 0.8
+    turn_efficiency_coordinated: float = 1.0
+    loiter_radius_scale: float = 1.066
     turn_speed_gain: float = 0.15
     sideslip_per_roll: float = 0.087
     tas_ratio: float = SITL_TAS_M_S / SITL_AIRSPEED_CRUISE_M_S
@@ -139,6 +153,19 @@ class SimConfig:
     def turn_radius_m(self) -> float:
         """Bank-limited turn radius at the model's airspeed in still air [m]."""
         return bank_limited_radius_m(self.aircraft.airspeed_m_s, self.guidance.roll_limit_deg)
+
+    @property
+    def turn_efficiency(self) -> float:
+        """The airframe's turn rate per coordinated-turn rate with these autopilot settings [-]
+        (:attr:`AircraftParams.turn_efficiency_coordinated` when the sideslip controller runs)."""
+        ac = self.aircraft
+        return ac.turn_efficiency_coordinated if self.guidance.sideslip_control else ac.turn_efficiency
+
+    def min_turn_radius_m(self, wind_m_s: float = 0.0) -> float:
+        """The smallest circle the airframe flies at its bank limit, ``(V + W)^2 / (eta g tan(limit))``
+        at its true airspeed ``V`` (plus ``wind_m_s``: the largest ground speed) [m]."""
+        return bank_limited_radius_m(self.aircraft.airspeed_m_s + wind_m_s,
+                                     self.guidance.roll_limit_deg) / self.turn_efficiency
 
     def with_guidance(self, guidance: Guidance, airspeed_m_s: float | None = None) -> SimConfig:
         """A copy flying with ``guidance`` at true airspeed ``airspeed_m_s`` [m/s] (default: its
