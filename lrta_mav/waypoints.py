@@ -35,6 +35,8 @@ ROLE_ARC = "arc"
 ROLE_LEG_END = "leg_end"
 ROLE_SENSE = "sense"
 ROLE_EXIT = "exit"
+#: Waypoints after the exit that bring the aircraft onto the RTL circle (off the planned path).
+ROLE_RETURN = "return"
 
 #: Smallest heading change between arc waypoints [deg]: a tiny cross-track tolerance would ask
 #: for millions of waypoints (issue 10: 1e-9 m ran past 240 s); at 1 deg the chord is within

@@ -162,13 +162,15 @@ class ReplayReport:
     max_roll_whole_flight_deg: float = math.nan
     wind: WindEstimate | None = None
     planned_wind: tuple[float, float] | None = None
+    max_roll_before_deg: float = math.nan
+    max_roll_after_deg: float = math.nan
 
     @property
     def achieved(self) -> bool:
         """Every target seen inside the planned window and every path waypoint reached."""
         if self.targets and self.targets_seen < len(self.targets):
             return False
-        return all(w.status == "reached" for w in self.waypoints if w.role not in ("lead_in", "exit"))
+        return all(w.status == "reached" for w in self.waypoints if w.role not in ("lead_in", "exit", "return"))
 
     @property
     def targets_seen(self) -> int:
@@ -192,6 +194,8 @@ class ReplayReport:
             "waypoints_not_reached": sum(1 for w in self.waypoints if w.status == "not reached"),
             "max_roll_deg": r(self.max_roll_deg),
             "max_roll_whole_flight_deg": r(self.max_roll_whole_flight_deg),
+            "max_roll_before_window_deg": r(self.max_roll_before_deg),
+            "max_roll_after_window_deg": r(self.max_roll_after_deg),
             "wind": {"estimated": None if self.wind is None else {
                          "speed_m_s": round(self.wind.speed_m_s, 2), "from_deg": round(self.wind.from_deg, 1),
                          "method": self.wind.method, "samples": self.wind.samples},
@@ -460,15 +464,21 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
         warnings.append(f"MISSION_CURRENT went backwards {back} time(s)")
     roll_all = float(np.degrees(np.max(np.abs(track.att_roll_rad)))) if track.att_roll_rad.size else math.nan
     roll = roll_all
+    roll_before = roll_after = math.nan
     if track.att_roll_rad.size and in_win.any():
         pos = np.flatnonzero(in_win)
         k0, k1 = int(track.idx[pos[0]]), int(track.idx[pos[-1]])
         sel = (track.att_idx >= k0) & (track.att_idx <= k1)
         roll = float(np.degrees(np.max(np.abs(track.att_roll_rad[sel])))) if sel.any() else math.nan
+        # take-off, approach and lead-in before the window; exit, return, RTL or loiter after it
+        bef, aft = track.att_idx < k0, track.att_idx > k1
+        roll_before = float(np.degrees(np.max(np.abs(track.att_roll_rad[bef])))) if bef.any() else math.nan
+        roll_after = float(np.degrees(np.max(np.abs(track.att_roll_rad[aft])))) if aft.any() else math.nan
     path = plan.path_waypoints
     planned = (float(path[-1].path_s_m) - float(path[0].path_s_m)  # type: ignore[arg-type]
                if len(path) >= 2 else plan.planned_length_m)
     return ReplayReport(plan.name, plan.kind, track.source, track.n_samples, float(t_rel[-1] - t_rel[0]),
                         tuple(results), tuple(wres), int(d.size), rms, p95, mx, flown,
                         planned, roll, back, tuple(warnings), win, bool(far), roll_all,
-                        estimate_wind(track, in_win if in_win.any() else None))
+                        estimate_wind(track, in_win if in_win.any() else None),
+                        max_roll_before_deg=roll_before, max_roll_after_deg=roll_after)

@@ -225,7 +225,7 @@ def _summary_waypoints(wps: Any, raw: dict[str, Any], line: np.ndarray, cum: np.
         s: float | None = None
         if isinstance(dep, (int, float)) and not isinstance(dep, bool) and math.isfinite(dep):
             s = _s_of_depth(float(dep), depths, cum)
-        elif dep == "absent" and w.role not in ("lead_in", "exit"):
+        elif dep == "absent" and w.role not in ("lead_in", "exit", "return"):
             missing.append(i)
         out.append(PlanWaypoint(w.seq, w.role, w.x_m, w.y_m, s))
     if missing:

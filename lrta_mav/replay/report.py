@@ -68,8 +68,9 @@ def format_report(rep: ReplayReport) -> str:
     if n_n:
         line += f", not reached: {', '.join(str(w.seq) for w in n_n)}"
     out.append(line)
-    out.append(f"max roll {_f(rep.max_roll_deg)} deg in the planned window ({_f(rep.max_roll_whole_flight_deg)} "
-               f"deg over the whole log); MISSION_CURRENT went backwards {rep.mission_current_backwards} time(s)")
+    out.append(f"max roll {_f(rep.max_roll_deg)} deg in the planned window (before it {_f(rep.max_roll_before_deg)}, "
+               f"after it {_f(rep.max_roll_after_deg)}; {_f(rep.max_roll_whole_flight_deg)} deg over the whole log); "
+               f"MISSION_CURRENT went backwards {rep.mission_current_backwards} time(s)")
     we = rep.wind
     est = ("not estimated (no WIND messages and no turn to fit)" if we is None else
            f"{we.speed_m_s:.1f} m/s from {we.from_deg:.0f} deg ({we.method}, {we.samples} samples)")
