@@ -105,7 +105,7 @@ def load_sim_mission(path: str | os.PathLike[str], base: SimConfig | None = None
     loaded = load_any_mission(p)  # the format is read from the content (lrta_mav/formats/reader.py)
     if loaded.planned is not None:
         pm = loaded.planned
-        return SimMission(tuple(pm.items), mission_config(pm.mission, base), "mission")
+        return SimMission(tuple(pm.items), mission_config(pm.mission, base, pm.guidance), "mission")
     mf = loaded.mission
     # the flight model takes the QGC WPL layout: a home row first when the file gives a home
     items = mf.rows() if mf.home is not None else mf.items

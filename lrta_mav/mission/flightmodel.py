@@ -9,14 +9,16 @@ from __future__ import annotations
 
 import os
 
+from lrta_mav.guidance import Guidance
 from lrta_mav.mission.schema import Mission
 from lrta_mav.mission.turnradius import mission_guidance
 from lrta_mav.sim.config import SimConfig
 
 
-def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig:
+def mission_config(mission: Mission, base: SimConfig | None = None, guidance: Guidance | None = None) -> SimConfig:
     """The model configuration for a mission file: its autopilot settings
-    (:func:`lrta_mav.mission.turnradius.mission_guidance`) and its ``wind`` on top of ``base``;
+    (:func:`lrta_mav.mission.turnradius.mission_guidance`, or ``guidance``: a planned mission's
+    :attr:`~lrta_mav.mission.pipeline.PlannedMission.guidance`) and its ``wind`` on top of ``base``;
     a mission planned with track-following waypoints (``planner.turn_radius`` not ``guidance``)
     is launched along its start heading, as its approach assumes."""
     from dataclasses import replace
@@ -24,7 +26,7 @@ def mission_config(mission: Mission, base: SimConfig | None = None) -> SimConfig
     from lrta_mav.sim.config import Wind
 
     base = base or SimConfig()
-    cfg = base.with_guidance(mission_guidance(mission, base.guidance))
+    cfg = base.with_guidance(guidance if guidance is not None else mission_guidance(mission, base.guidance))
     if mission.wind.speed_m_s > 0:
         cfg = replace(cfg, wind=Wind(mission.wind.speed_m_s, mission.wind.from_deg))
     if mission.planner.turn_radius != "guidance":

@@ -34,6 +34,7 @@ from lrta_mav.mission.loader import load_mission
 from lrta_mav.mission.schema import MAX_MISSION_ITEMS, Mission
 from lrta_mav.mission.turnradius import (
     TurnRadius,
+    mission_guidance,
     planning_turn_radius,
     tight_turn_radius,
 )
@@ -52,6 +53,10 @@ from lrta_mav.waypoints import (
 #: Lead-in leg before the start, in L1 distances: the calibration saw the track settle within
 #: 0-2 L1 of a turn's end (NAVL1_PERIOD 7-20), so 3 L1 puts the aircraft on the start heading.
 LEAD_IN_L1 = 3.0
+#: Track-following waypoints: the straight lead-in after the approach turn [L1]. With 3 L1 the
+#: flight model met the start heading within 4.4 deg (ArduPlane SITL 6.3 deg) on three_targets,
+#: with 5 L1 within 0.9 deg.
+TIGHT_LEAD_IN_L1 = 5.0
 #: Coverage sampling along the legs [m].
 SAMPLE_M = 1.0
 #: How many times the arc spacing may be halved to recover a target missed by the straight legs.
@@ -100,6 +105,15 @@ class PlannedMission:
         The planner's footprint was the real one shrunk by this much on every side [m].
     notes : tuple of str
         What was adjusted or deserves attention.
+    placement : Placement or None
+        Track-following waypoints: how the flight model followed the path with them.
+    guidance : lrta_mav.guidance.Guidance
+        The autopilot settings the mission is planned for (the file's, with the ``RTL_RADIUS`` the
+        plan chose for its return): the parameters the vehicle must have for the plan to fly as
+        planned (the uploader's parameter check compares NAVL1_*, WP_RADIUS, ROLL_LIMIT_DEG and
+        AIRSPEED_CRUISE so far; YAW2SRV_* and RTL_RADIUS are not checked, docs/MISSIONS.md).
+    end : MissionEnd
+        The return waypoints and the circle after the exit.
     """
 
     mission: Mission
@@ -122,6 +136,8 @@ class PlannedMission:
     planning_margin_m: float = 0.0
     notes: tuple[str, ...] = field(default=())
     placement: Any = None
+    guidance: Any = None
+    end: Any = None
 
     @property
     def turn_radius_m(self) -> float:
@@ -163,7 +179,7 @@ class PlannedMission:
         return np.array([self.poses_m[0, :2]] + [(p[0], p[1]) for p in pts], dtype=np.float64)
 
 
-def planning_margin_m(mission: Mission, turn: TurnRadius) -> float:
+def planning_margin_m(mission: Mission, turn: TurnRadius, extra_m: float = 0.0) -> float:
     """Footprint shrink per side the planner works with [m].
 
     The file's ``sensor.planning_margin_m`` if given, else the expected excess of the flown
@@ -174,7 +190,7 @@ def planning_margin_m(mission: Mission, turn: TurnRadius) -> float:
     if mission.sensor.planning_margin_m is not None:
         return mission.sensor.planning_margin_m
     excess = TRACK_TOLERANCE_R * turn.radius_m if turn.track_following else turn.expected_excess_m
-    return min(excess, 0.25 * min(mission.sensor.length_m, mission.sensor.width_m))
+    return min(excess + extra_m, 0.25 * min(mission.sensor.length_m, mission.sensor.width_m))
 
 
 def scenario_wind(mission: Mission) -> tuple[float, float]:
@@ -261,11 +277,38 @@ def _solve(scenario: Scenario, algorithm: str, time_limit_s: float, deadline: fl
     return result
 
 
+@dataclass(frozen=True)
+class MissionEnd:
+    """How the mission ends after its exit waypoint.
+
+    Attributes
+    ----------
+    waypoints : tuple of Waypoint
+        Return waypoints (role ``return``) from the exit onto the circle the autopilot flies next
+        (RTL round home, or the final loiter), arriving along its tangent in its direction, on
+        turns no tighter than a gentle radius (:data:`GENTLE_BANK_FRACTION` of the bank limit).
+    circle_m : float
+        Radius of that circle as flown [m] (``0`` when no circle is planned).
+    command_radius_m : float
+        The radius to command for it (RTL_RADIUS, or the loiter's param3): ``circle_m`` divided by
+        ArduPlane's altitude scaling of loiter radii, signed (positive = clockwise) [m].
+    loiter_xy : (x_m, y_m) or None
+        Centre of the final ``NAV_LOITER_UNLIM`` (``mission.end: loiter``).
+    """
+
+    waypoints: tuple[Waypoint, ...] = ()
+    circle_m: float = 0.0
+    command_radius_m: float = 0.0
+    loiter_xy: tuple[float, float] | None = None
+
+
 def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...],
-                   home: tuple[float, float, float], radius_m: float
+                   home: tuple[float, float, float], radius_m: float, end: MissionEnd | None = None
                    ) -> tuple[tuple[MissionItem, ...], tuple[int, ...]]:
     opts = m.mission
     alt = m.altitude_m
+    if end is not None and end.waypoints:
+        waypoints = tuple(waypoints) + end.waypoints
     lat, lon = frame.to_geodetic(np.array([w.x_m for w in waypoints]), np.array([w.y_m for w in waypoints]))
     items: list[MissionItem] = []
     if opts.autopilot == "ardupilot":
@@ -289,15 +332,75 @@ def _mission_items(m: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...
     if opts.end == "rtl":
         items.append(MissionItem(seq=0, command=MAV_CMD_NAV_RETURN_TO_LAUNCH, frame=MAV_FRAME_MISSION))
     elif opts.end == "loiter":
+        la, lo, r3 = float(lat[-1]), float(lon[-1]), radius_m
+        if end is not None and end.loiter_xy is not None:
+            la_c, lo_c = frame.to_geodetic(np.array([end.loiter_xy[0]]), np.array([end.loiter_xy[1]]))
+            la, lo, r3 = float(la_c[0]), float(lo_c[0]), end.command_radius_m
         items.append(MissionItem(seq=0, command=MAV_CMD_NAV_LOITER_UNLIM, frame=MAV_FRAME_GLOBAL_RELATIVE_ALT,
-                                 param3=radius_m, lat_deg=float(lat[-1]), lon_deg=float(lon[-1]),
-                                 alt_m=alt))
+                                 param3=r3, lat_deg=la, lon_deg=lo, alt_m=alt))
     return renumber(items), tuple(seqs)
+
+
+#: Turns outside the planned path (the approach after take-off, the return to RTL or the final
+#: loiter and that circle itself) are planned at this fraction of the bank limit, at the largest
+#: ground speed (true airspeed + wind): ArduPlane SITL overshot its 45-deg limit to 46-51 deg when
+#: such turns demanded the full limit.
+GENTLE_BANK_FRACTION = 0.5
+#: The return ends with a straight of this many L1 along the circle's tangent onto it.
+RETURN_STRAIGHT_L1 = 1.5
+
+
+def mission_end(mission: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...],
+                home: tuple[float, float, float], cfg: Any, l1_m: float, acc_cap: float) -> MissionEnd:
+    """The return waypoints and the circle after the exit (see :class:`MissionEnd`).
+
+    ArduPilot missions that end in RTL return onto the circle round home (``RTL_RADIUS``, chosen
+    here); a final loiter is centred beside the exit so the aircraft enters it along its tangent.
+    Circles and return turns are flown at :data:`GENTLE_BANK_FRACTION` of the bank limit at the
+    largest ground speed of the planned wind (flight model: true airspeed, turn efficiency).
+    PX4 missions and ``end: none`` are left as they are.
+    """
+    from lrta_mav.mission.placement import dubins_points, gentle_radius_m, return_to_circle
+    from lrta_mav.waypoints import ROLE_RETURN, acceptance_radii_m
+
+    opts = mission.mission
+    if opts.end == "none" or opts.autopilot != "ardupilot" or len(waypoints) < 2:
+        return MissionEnd()
+    v_max = cfg.aircraft.airspeed_m_s + cfg.wind.speed_m_s
+    circle = gentle_radius_m(v_max, cfg.guidance.roll_limit_deg, cfg.turn_efficiency, GENTLE_BANK_FRACTION)
+    scale = cfg.aircraft.loiter_radius_scale
+    a = next(w for w in reversed(waypoints) if w.depth is not None)  # the last node
+    b = waypoints[-1]
+    exit_pose = (b.x_m, b.y_m, math.atan2(b.x_m - a.x_m, b.y_m - a.y_m))
+    if opts.end == "loiter":
+        # centre to the right of the exit (a clockwise circle): the exit is on it, along its tangent
+        c = exit_pose[2]
+        r_cmd = math.ceil(circle / scale)
+        centre = (b.x_m + r_cmd * scale * math.cos(c), b.y_m - r_cmd * scale * math.sin(c))
+        return MissionEnd((), r_cmd * scale, float(r_cmd), centre)
+    if mission.guidance.rtl_radius_m is not None:  # the file's RTL_RADIUS (0: WP_LOITER_RAD): onto that circle
+        r_cmd = mission.guidance.rtl_radius_m or cfg.guidance.loiter_radius_m
+        circle = abs(r_cmd) * scale
+        dirs: tuple[int, ...] = (1 if r_cmd >= 0 else -1,)
+    else:
+        circle = math.ceil(circle / scale) * scale
+        dirs = (1, -1)
+    if circle <= 0.0:
+        return MissionEnd()
+    hx, hy = (float(v) for v in frame.to_local(home[0], home[1]))
+    path, d, entry = return_to_circle(exit_pose, (hx, hy), circle,
+                                      gentle_radius_m(v_max, cfg.guidance.roll_limit_deg, cfg.turn_efficiency,
+                                                      GENTLE_BANK_FRACTION), RETURN_STRAIGHT_L1 * l1_m, dirs)
+    pts = dubins_points(path, math.radians(15.0)) + [entry]
+    xy = [(w.x_m, w.y_m) for w in waypoints] + pts
+    acc = acceptance_radii_m(xy, l1_m, acc_cap)[len(waypoints):]
+    wps = tuple(Waypoint(x, y, ROLE_RETURN, None, 0.0, r) for (x, y), r in zip(pts, acc, strict=True))
+    return MissionEnd(wps, circle, d * circle / scale)
 
 
 def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
                  moves: str | None = None, turn_radius: str | float | None = None,
-                 deadline: float | None = None, _retry: int = 0) -> PlannedMission:
+                 deadline: float | None = None, _retry: int = 0, _extra_margin_m: float = 0.0) -> PlannedMission:
     """Plan a validated mission end to end.
 
     Parameters
@@ -339,7 +442,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         from lrta_mav.mission.flightmodel import mission_config
 
         cfg = mission_config(mission)
-        rmin = cfg.turn_radius_m() / cfg.aircraft.turn_efficiency
+        rmin = cfg.min_turn_radius_m()
         try:
             turn = tight_turn_radius(mission.vehicle, mission.guidance,
                                      None if mode == "tight" else float(mode),
@@ -347,7 +450,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         except ValueError as exc:
             raise InputError(str(exc), source=mission.source, field="turn_radius", value=mode) from None
     radius = turn.radius_m
-    margin = planning_margin_m(mission, turn)
+    margin = planning_margin_m(mission, turn, _extra_margin_m)
     scenario, targets_m = build_scenario(mission, frame, radius, margin)
     check_budgets(mission, scenario, radius,
                   spacing_rule(radius, mission.waypoints.cross_track_tolerance_m, mission.waypoints.max_spacing_deg))
@@ -387,7 +490,8 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                          f"({2 * turn.l1_m:.0f} m): the aircraft may pass the start before the take-off "
                          f"completes, or not be on the start heading yet")
     else:
-        lead_in = mission.start.lead_in_m if mission.start.lead_in_m is not None else LEAD_IN_L1 * turn.l1_m
+        lead_l1 = TIGHT_LEAD_IN_L1 if turn.track_following else LEAD_IN_L1
+        lead_in = mission.start.lead_in_m if mission.start.lead_in_m is not None else lead_l1 * turn.l1_m
         home = (mission.start.lat_deg, mission.start.lon_deg, 0.0)
 
     hl_planned = [target_coverage(poses_m, None, t, mission.sensor.length_m, mission.sensor.width_m, radius)
@@ -416,29 +520,60 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         spacing = SpacingRule(spacing.spacing_rad / 2.0,
                               radius * (1.0 - math.cos(spacing.spacing_rad / 4.0)),
                               spacing.reason + "; halved to keep every target in the footprint")
+    from lrta_mav.mission.flightmodel import mission_config
+
+    end = mission_end(mission, frame, waypoints, home, mission_config(mission), turn.l1_m, acc_cap)
+    guidance = mission_guidance(mission)
+    if mission.mission.end == "rtl" and end.waypoints and mission.guidance.rtl_radius_m is None:
+        guidance = replace(guidance, rtl_radius_m=end.command_radius_m)
     placement = None
     if turn.track_following:
         placement = _place_for_track(mission, frame, scenario, poses_m, moves, radius, turn, waypoints, home,
-                                     lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap)
+                                     lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap, end,
+                                     guidance)
         waypoints = placement.waypoints
         flown = [target_coverage(placement.track_poses, None, t, mission.sensor.length_m,
                                  mission.sensor.width_m, radius) for t in targets_m]
         chk = placement.check
         model_missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
-        bad = chk.max_offset_m > TRACK_TOLERANCE_R * radius or bool(model_missed)
+        strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S
+        if (model_missed or strayed) and moves_given is None and mission.sensor.planning_margin_m is None \
+                and _extra_margin_m < MARGIN_RETRIES * MARGIN_RETRY_MIN_M - 1e-9:
+            # a footprint grazes a target, or the track strays on this path: plan again at the same
+            # radius with the footprint shrunk by what was missing (a little more; another path)
+            deficit = max((-c.margin_m for c in flown if not c.seen), default=0.0)
+            extra = min(_extra_margin_m + max(MARGIN_RETRY_MIN_M, deficit + 1.0), MARGIN_RETRIES * MARGIN_RETRY_MIN_M)
+            try:
+                pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=mode,
+                                  deadline=deadline, _retry=_retry, _extra_margin_m=extra)
+            except PlanningError:
+                pm = None
+            if pm is not None:
+                what = (f"missed {', '.join(model_missed)} by up to {deficit:.1f} m" if model_missed
+                        else f"held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
+                        else f"strayed {chk.max_offset_m:.1f} m from the planned path")
+                why = (f"turn radius {radius:.1f} m: the flight-model track {what}; planned again with the "
+                       f"footprint shrunk by {pm.planning_margin_m:.1f} m a side")
+                return replace(pm, notes=(why, *pm.notes))
+        bad = strayed or bool(model_missed)
         if bad and (mode == "tight" or _retry) and moves_given is None and _retry < TIGHT_RETRIES:
             wider = radius * TIGHT_RETRY_FACTOR
             pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=wider,
                               deadline=deadline, _retry=_retry + 1)
             why = (f"tight radius {radius:.1f} m: the flight-model track strayed {chk.max_offset_m:.1f} m "
                    f"from the planned path (0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m)"
+                   + (f" and held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
+                      else "")
                    + (f" and missed {', '.join(model_missed)}" if model_missed else "")
                    + f"; planned again at {wider:.1f} m")
             return replace(pm, turn=replace(pm.turn, reason=why + "; " + pm.turn.reason),
                            notes=(why, *pm.notes))
         if model_missed:
+            worst = ", ".join(f"{mission.targets[i].name} (margin {c.margin_m:.1f} m)"
+                              for i, c in enumerate(flown) if not c.seen)
             raise PlanningError(f"{mission.source}: the flight model's track with track-following waypoints "
-                                f"misses {', '.join(model_missed)} at turn radius {radius:.1f} m")
+                                f"misses {worst} at turn radius {radius:.1f} m (track within "
+                                f"{chk.max_offset_m:.1f} m of the planned path)")
         if chk.max_offset_m > TRACK_TOLERANCE_R * radius:
             notes.append(f"the flight-model track strays {chk.max_offset_m:.1f} m from the planned path, more "
                          f"than 0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m: a larger turn radius would be "
@@ -452,7 +587,8 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         if c.margin_m < excess:
             notes.append(f"target {mission.targets[i].name}: margin {c.margin_m:.1f} m is below the "
                          f"{excess:.1f} m the aircraft is expected to fly outside the arcs")
-    items, seqs = _mission_items(mission, frame, waypoints, home, radius)
+    items, seqs = _mission_items(mission, frame, waypoints, home, radius, end)
+    waypoints = tuple(waypoints) + end.waypoints
     if len(items) > MAX_MISSION_ITEMS:
         raise InputError(f"the mission would have {len(items):,} items, more than {MAX_MISSION_ITEMS:,} "
                          f"({spacing.reason}): raise waypoints.cross_track_tolerance_m or max_spacing_deg",
@@ -462,15 +598,14 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                           order=replay.order, targets_m=targets_m, waypoints=waypoints, items=items,
                           waypoint_seqs=seqs,
                           planned_coverage=tuple(hl_planned), flown_coverage=tuple(flown), home=home,
-                          planning_margin_m=margin, notes=tuple(notes), placement=placement)
+                          planning_margin_m=margin, notes=tuple(notes), placement=placement,
+                          guidance=guidance, end=end)
 
 
 #: Take-off: seconds past altitude / climb rate before the climb counts as done (TECS levels off).
 TAKEOFF_SETTLE_S = 6.0
 #: Straight flown after the estimated end of the climb before the approach turns [L1].
 APPROACH_STRAIGHT_L1 = 1.5
-#: Approach turns from the take-off to the lead-in at this many bank-limited radii (gentle).
-APPROACH_RADIUS_BANK = 2.0
 #: Fraction of the measured track offset corrected per placement flight.
 PLACEMENT_GAIN = 0.3
 #: A waypoint is moved by the track's offset this far (in L1) *after* its station: the phase
@@ -481,6 +616,15 @@ PLACEMENT_LEAD_L1 = -0.3
 #: this much larger, at most this many times.
 TIGHT_RETRY_FACTOR = 1.1
 TIGHT_RETRIES = 3
+#: Track-following: when the flight model's track follows the path but misses a target, plan again
+#: at the same radius with the footprint shrunk by the deficit + 1 m (at least this much) more, up
+#: to MARGIN_RETRIES x this in all, before a wider radius is tried [m].
+MARGIN_RETRY_MIN_M = 3.0
+MARGIN_RETRIES = 3
+#: Track-following: the flight model may hold the bank limit on the path for at most this long [s]:
+#: no headroom left, and ArduPlane SITL (which turned a little wider than the model in a 10 m/s
+#: wind) looped where the model held it for 4.8 s (eight_targets, wind from 180 deg, R = 74 m).
+MAX_SATURATED_S = 3.0
 #: Track-following waypoints: largest allowed offset of the flight model's track from the
 #: planned path, as a fraction of the turn radius (issue 12: within 0.1 R).
 TRACK_TOLERANCE_R = 0.1
@@ -489,39 +633,66 @@ TRACK_TOLERANCE_R = 0.1
 def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, poses_m: np.ndarray, moves: str,
                      radius: float,
                      turn: TurnRadius, waypoints: tuple[Waypoint, ...], home: tuple[float, float, float],
-                     lead_in_m: float, acc_cap: float) -> Any:
+                     lead_in_m: float, acc_cap: float, end: MissionEnd | None = None, guidance: Any = None) -> Any:
     """Move the waypoints so that the flight model's track follows the planned path."""
     from lrta_mav.mission.flightmodel import mission_config
     from lrta_mav.mission.placement import (
         PathGeometry,
         approach_path,
         dubins_points,
+        feedforward_offsets_m,
+        gentle_radius_m,
+        local_l1_m,
         path_with_stations,
         place_waypoints,
         with_steering_points,
     )
 
     # the approach: from the end of the take-off climb (on the start heading from home, as the
-    # aircraft is launched) a gentle Dubins path to the lead-in, so no turn needs the bank limit;
+    # aircraft is launched) a Dubins path to the lead-in on gentle turns (GENTLE_BANK_FRACTION of
+    # the bank limit at the largest ground speed), so no turn needs the bank limit;
     # a mission with a take-off leg (home form) climbs on the leg itself
     psi0 = float(poses_m[0, 2])
     we, wn = scenario_wind(mission)
     course0 = math.atan2(math.sin(psi0) + we, math.cos(psi0) + wn)  # ground course of the lead-in
     hx, hy = (float(v) for v in frame.to_local(home[0], home[1]))
-    v = mission.vehicle.airspeed_m_s
+    cfg = replace(mission_config(mission, guidance=guidance), start_heading_deg=mission.start.heading_deg)
+    # the take-off climbs on the start heading through the air and drifts with the wind: its end
+    # is where the ground velocity (the model's true airspeed along the heading + wind) takes it
+    w_e, w_n = mission.wind.velocity_en_m_s() if mission.wind.speed_m_s > 0 else (0.0, 0.0)
+    tas = cfg.aircraft.airspeed_m_s
+    g_e, g_n = tas * math.sin(psi0) + w_e, tas * math.cos(psi0) + w_n
+    v = math.hypot(g_e, g_n)
+    climb_course = math.atan2(g_e, g_n)
     climb_m = ((mission.altitude_m / mission.vehicle.climb_rate_m_s + TAKEOFF_SETTLE_S) * v
                if mission.mission.takeoff else 0.0)
     app_pts: list[tuple[float, float]] = []
     app_st: list[float] = []
     dense = None
+    approach = mission.start.home is None
     if mission.start.home is not None:
-        lead_in_m = max(math.hypot(hx, hy) - climb_m, 1.0)
-    else:
+        # the take-off leg (home form) is the lead-in when the climb, drifting with the wind, ends
+        # far enough before the start, on its line and course; else an approach as below
+        ex, ey = hx + climb_m * math.sin(climb_course), hy + climb_m * math.cos(climb_course)
+        dx, dy = float(poses_m[0, 0]) - ex, float(poses_m[0, 1]) - ey
+        along = dx * math.sin(course0) + dy * math.cos(course0)
+        cross = dx * math.cos(course0) - dy * math.sin(course0)
+        off = abs(math.remainder(climb_course - course0, 2.0 * math.pi))
+        if along >= TIGHT_LEAD_IN_L1 * turn.l1_m and abs(cross) <= 0.1 * turn.l1_m and off <= math.radians(5.0):
+            lead_in_m = along
+        else:
+            approach = True
+            lead_in_m = TIGHT_LEAD_IN_L1 * turn.l1_m
+            lx = float(poses_m[0, 0]) - lead_in_m * math.sin(course0)
+            ly = float(poses_m[0, 1]) - lead_in_m * math.cos(course0)
+            waypoints = (Waypoint(lx, ly, "lead_in", None), *waypoints)
+    if approach:
         climb_m += APPROACH_STRAIGHT_L1 * turn.l1_m
-        t_end = (hx + climb_m * math.sin(psi0), hy + climb_m * math.cos(psi0), psi0)
+        t_end = (hx + climb_m * math.sin(climb_course), hy + climb_m * math.cos(climb_course), climb_course)
         lead_pose = (float(poses_m[0, 0]) - lead_in_m * math.sin(course0),
                      float(poses_m[0, 1]) - lead_in_m * math.cos(course0), course0)
-        r_app = max(radius, APPROACH_RADIUS_BANK * (turn.bank_radius_m or radius))
+        r_app = max(radius, gentle_radius_m(tas + mission.wind.speed_m_s, cfg.guidance.roll_limit_deg,
+                                            cfg.turn_efficiency, GENTLE_BANK_FRACTION))
         app = approach_path(t_end, lead_pose, r_app)
         app_pts = [(t_end[0], t_end[1])] + dubins_points(app, math.radians(15.0))[:-1]
         dense = app.sample(2.0)[:, :2]
@@ -529,21 +700,38 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
         app_st = [float(d_app[int(np.argmin(np.hypot(dense[:, 0] - x, dense[:, 1] - y)))]) for x, y in app_pts]
     pre_m = 0.0 if dense is None else float(np.sum(np.hypot(*np.diff(dense, axis=0).T)))
     track_at = ground_track_at(scenario, moves, radius) if any(scenario.wind) else None
-    line, station, depth_of, runs = path_with_stations(poses_m, moves, radius, lead_in_m, dense, track_at, course0)
-    wps, stations = with_steering_points(waypoints, station, depth_of, runs, turn.l1_m, lead_in_m,
-                                         app_pts, app_st)
+    exit_w = waypoints[-1]
+    exit_xy = (exit_w.x_m, exit_w.y_m) if exit_w.depth is None else None
+    line, station, depth_of, runs = path_with_stations(poses_m, moves, radius, lead_in_m, dense, track_at, course0,
+                                                       exit_xy=exit_xy)
+    end_station = station(float(len(moves)))
     geom = PathGeometry.from_polyline(line)
-    cfg = replace(mission_config(mission), start_heading_deg=mission.start.heading_deg)
+    g = cfg.guidance
+    vn, ve = cfg.wind.velocity_ne()
+    flow: dict[str, Any] = {"airspeed_m_s": cfg.aircraft.airspeed_m_s, "wind_en_m_s": (ve, vn),
+                            "navl1_period_s": g.navl1_period_s, "navl1_damping": g.navl1_damping}
+
+    wps, stations = with_steering_points(waypoints, station, depth_of, runs, turn.l1_m, lead_in_m,
+                                         app_pts, app_st, exit_station_m=None if exit_xy is None else runs[-1][1])
     start_index = next(i for i, w in enumerate(wps) if w.depth == 0.0)
 
     def items_of(ws: tuple[Waypoint, ...]) -> tuple[tuple[MissionItem, ...], tuple[int, ...]]:
-        return _mission_items(mission, frame, ws, home, radius)
+        return _mission_items(mission, frame, ws, home, radius, end)
 
+    movable_st = np.array([s_ for s_ in stations if s_ is not None], dtype=np.float64)
+    # first guess: the L1 law's inverse on the path's local curvature (feedforward_offsets_m); the
+    # approach and the lead-in start on the path
+    init = feedforward_offsets_m(geom, movable_st, **flow)
+    init[movable_st < pre_m + 0.5 * lead_in_m] = 0.0
+    init = np.clip(init, -0.75 * radius, 0.75 * radius)
+    # the phase lead in L1 of the local ground speed (it changes with the course in wind)
+    shift = PLACEMENT_LEAD_L1 * local_l1_m(geom, movable_st, **flow)
     return place_waypoints(wps, stations, geom, items_of, cfg, start_heading_rad=float(poses_m[0, 2]),
                            l1_m=turn.l1_m, acceptance_cap_m=acc_cap, tolerance_m=0.5 * TRACK_TOLERANCE_R * radius,
                            measure_from_m=pre_m + lead_in_m, start_index=start_index,
                            max_offset_m=0.75 * radius, gain=PLACEMENT_GAIN, frame=frame,
-                           window_shift_m=PLACEMENT_LEAD_L1 * turn.l1_m)
+                           window_shift_m=shift, initial_offsets_m=init, measure_to_m=end_station,
+                           end_index=max(i for i, w in enumerate(wps) if w.depth is not None))
 
 
 def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = None,

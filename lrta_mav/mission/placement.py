@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from lrta_mav.guidance import L1_FACTOR
 from lrta_mav.items import MissionItem
 from lrta_mav.sim.config import SimConfig
 from lrta_mav.sim.run import FlightLog, simulate
@@ -117,6 +118,9 @@ class TrackCheck:
         Samples in the window.
     iterations : int
         Placement iterations flown (0 = checked only).
+    saturated_s : float
+        Longest time in the window with the bank within 1 deg of its limit [s] (no headroom left:
+        ArduPlane SITL looped where the model held the limit for 5 s in a 10 m/s wind).
     """
 
     max_offset_m: float
@@ -127,6 +131,7 @@ class TrackCheck:
     flown_length_m: float
     samples: int
     iterations: int = 0
+    saturated_s: float = 0.0
 
 
 def _window(log: FlightLog, start_seq: int, end_seq: int) -> tuple[int, int]:
@@ -150,12 +155,14 @@ def window_poses(log: FlightLog, start_seq: int, end_seq: int, shift: tuple[floa
 
 def check_track(log: FlightLog, geom: PathGeometry, start_seq: int, end_seq: int,
                 start_heading_rad: float, iterations: int = 0, measure_from_m: float = 0.0,
-                shift: tuple[float, float] = (0.0, 0.0)) -> tuple[TrackCheck, np.ndarray, np.ndarray]:
+                shift: tuple[float, float] = (0.0, 0.0), measure_to_m: float = math.inf,
+                roll_limit_deg: float = math.inf) -> tuple[TrackCheck, np.ndarray, np.ndarray]:
     """Measure a flown log against the planned path (see :class:`TrackCheck`).
 
     ``shift`` is home (the flight model's origin) in the path's frame [m].
     The window runs from reaching ``start_seq`` to reaching ``end_seq``; the offsets of samples
-    at stations below ``measure_from_m`` steer the placement but do not count in the check.
+    at stations below ``measure_from_m`` or above ``measure_to_m`` steer the placement but do not
+    count in the check.
     Returns the check and the stations and offsets of the window's samples [m].
     """
     i0, i1 = _window(log, start_seq, end_seq)
@@ -167,18 +174,26 @@ def check_track(log: FlightLog, geom: PathGeometry, start_seq: int, end_seq: int
         return (TrackCheck(math.inf, math.inf, math.inf, math.nan, float(np.max(roll)), 0.0, 0, iterations),
                 np.zeros(0), np.zeros(0))
     st, off = geom.project(x, y)
-    counted = st >= measure_from_m
+    counted = (st >= measure_from_m) & (st <= measure_to_m)
     if not counted.any():
         counted[:] = True
     j0 = int(np.argmax(counted))
+    j1 = int(counted.size - np.argmax(counted[::-1]))  # one past the last counted sample
     s0 = smp[j0]
     course = math.degrees(math.remainder(s0.yaw_rad - start_heading_rad, 2.0 * math.pi))
     inside = np.zeros(roll.size, dtype=bool)
-    inside[i0 + j0:i1] = True
+    inside[i0 + j0:i0 + j1] = True
     oc = off[counted]
+    sat = roll[inside] >= roll_limit_deg - 1.0
+    run = longest = 0
+    for v in sat:
+        run = run + 1 if v else 0
+        longest = max(longest, run)
+    dt = (log.samples[-1].t_s - log.samples[0].t_s) / max(len(log.samples) - 1, 1)
     chk = TrackCheck(float(np.max(np.abs(oc))), float(np.sqrt(np.mean(oc * oc))), course,
                      float(np.max(roll[inside])), float(np.max(roll[~inside])) if (~inside).any() else 0.0,
-                     float(np.sum(np.hypot(np.diff(x[j0:]), np.diff(y[j0:])))), int(oc.size), iterations)
+                     float(np.sum(np.hypot(np.diff(x[j0:j1]), np.diff(y[j0:j1])))), int(oc.size), iterations,
+                     longest * dt)
     return chk, st, off
 
 
@@ -199,8 +214,9 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
                     offset_window_m: float | None = None, measure_from_m: float = 0.0,
                     start_index: int | None = None, max_offset_m: float = math.inf,
                     initial_offsets_m: np.ndarray | None = None,
-                    frame: Any = None, window_shift_m: float = 0.0,
-                    max_slope: float = 0.6) -> Placement:
+                    frame: Any = None, window_shift_m: float | np.ndarray = 0.0,
+                    max_slope: float = 0.6,
+                    measure_to_m: float = math.inf, end_index: int | None = None) -> Placement:
     """Move the path's waypoints until the flight model's track follows ``geom`` (module docstring).
 
     Parameters
@@ -242,13 +258,19 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
     frame : LocalFrame, optional
         The path's tangent plane (the flight model flies about the mission's home, or its first
         positioned item when it has no home item); ``None`` = the model's own frame.
-    window_shift_m : float
+    window_shift_m : float or numpy.ndarray
         The offsets averaged for a waypoint are those this far before its station [m] (the
-        track approaching a waypoint is steered by the leg that ends there).
+        track approaching a waypoint is steered by the leg that ends there); one value, or one
+        per movable waypoint.
     max_slope : float
         Neighbouring waypoints' offsets differ by at most this much per metre of station
         between them [-]: no leg turns more than ``atan(max_slope)`` from the path, and moved
         waypoints never bunch up into legs of a few metres (which made ArduPlane SITL loop).
+    measure_to_m : float
+        Station up to which the offsets count in the check (the last node's) [m].
+    end_index : int, optional
+        Index of the last path waypoint in ``waypoints`` (the kept track poses end when it is
+        reached; default the last movable waypoint).
 
     A step that makes the largest offset 20 % worse than the best so far is taken back and
     tried at half the gain (a moved waypoint can make the autopilot cut or loop).
@@ -257,7 +279,9 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
     movable = [i for i, s in enumerate(stations_m) if s is not None]
     st_w = np.array([stations_m[i] for i in movable], dtype=np.float64)
     base = [geom.point(float(s)) for s in st_w]
-    offs = np.zeros(len(movable)) if initial_offsets_m is None else np.asarray(initial_offsets_m, dtype=np.float64)
+    offs = np.zeros(len(movable)) if initial_offsets_m is None else \
+        _slope_limited(np.clip(np.asarray(initial_offsets_m, dtype=np.float64), -max_offset_m, max_offset_m),
+                       st_w, max_slope)
     if offset_window_m is None:
         gaps = np.diff(st_w) if st_w.size > 1 else np.array([10.0])
         left = np.concatenate([[gaps[0] if gaps.size else 10.0], gaps])
@@ -290,12 +314,13 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
             hx, hy = frame.to_local(log.home.lat_deg, log.home.lon_deg)
             home_shift_m = (float(hx), float(hy))
         chk, st, off = check_track(log, geom, seqs[movable[0]], seqs[movable[-1]], start_heading_rad, it,
-                                   measure_from_m, home_shift_m)
+                                   measure_from_m, home_shift_m, measure_to_m, config.guidance.roll_limit_deg)
         history.append(chk.max_offset_m)
         improved = best is None or chk.max_offset_m < best.check.max_offset_m
         if improved:
             first = movable[0] if start_index is None else start_index
-            best = Placement(cur, chk, (), window_poses(log, seqs[first], seqs[movable[-1]], home_shift_m))
+            last = movable[-1] if end_index is None else end_index
+            best = Placement(cur, chk, (), window_poses(log, seqs[first], seqs[last], home_shift_m))
             best_offs = offs.copy()
         if chk.max_offset_m <= tolerance_m or it == max_iterations or st.size == 0:
             break
@@ -320,6 +345,48 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
         offs = _slope_limited(np.clip(offs + step, -max_offset_m, max_offset_m), st_w, max_slope)
     assert best is not None
     return Placement(best.waypoints, best.check, tuple(history), best.track_poses)
+
+
+def _course_speed(geom: PathGeometry, airspeed_m_s: float, wind_en_m_s: tuple[float, float]
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stations (segment starts), ground course [rad, unwrapped] and ground speed [m/s] along the path."""
+    d = np.diff(geom.xy, axis=0)
+    ang = np.unwrap(np.arctan2(d[:, 0], d[:, 1]))  # ground course, clockwise from North
+    we, wn = wind_en_m_s
+    te, tn = np.sin(ang), np.cos(ang)
+    along = we * te + wn * tn
+    cross = we * tn - wn * te
+    vg = along + np.sqrt(np.maximum(airspeed_m_s ** 2 - cross ** 2, 1.0))
+    return geom.s[:-1], ang, vg
+
+
+def local_l1_m(geom: PathGeometry, stations_m: np.ndarray, *, airspeed_m_s: float,
+               wind_en_m_s: tuple[float, float], navl1_period_s: float, navl1_damping: float) -> np.ndarray:
+    """ArduPlane's L1 distance at each station, from the ground speed the path's course gives in
+    the wind (airspeed along the air heading plus the wind) [m]."""
+    s_mid, _ang, vg = _course_speed(geom, airspeed_m_s, wind_en_m_s)
+    return np.interp(stations_m, s_mid, L1_FACTOR * navl1_damping * navl1_period_s * vg)
+
+
+def feedforward_offsets_m(geom: PathGeometry, stations_m: np.ndarray, *, airspeed_m_s: float,
+                          wind_en_m_s: tuple[float, float], navl1_period_s: float, navl1_damping: float,
+                          smooth_m: float = 10.0) -> np.ndarray:
+    """First guess of each waypoint's offset from the path: the L1 law's inverse on an arc [m].
+
+    Round waypoints on a circle of radius ``R'`` ArduPlane's L1 law (gain ``K = 4 NAVL1_DAMPING^2``)
+    flies radius ``r`` with ``r (r - R') = L1^2 / K``; to fly the path's local radius ``r = 1 / kappa``
+    the waypoints go ``L1^2 kappa / K`` to the inside of the turn, with the L1 distance of the local
+    ground speed (airspeed and wind along the path's ground course). ``kappa`` is smoothed over
+    ``smooth_m``. Positive = right of the path.
+    """
+    s_mid, ang, vg = _course_speed(geom, airspeed_m_s, wind_en_m_s)
+    ds = np.maximum(np.diff(geom.s), 1e-9)
+    kap = np.concatenate([[0.0], np.diff(ang) / ds[1:]])  # > 0: turning right
+    n = max(1, int(round(smooth_m / max(float(np.median(ds)), 1e-3))))
+    if n > 1:
+        kap = np.convolve(kap, np.ones(n) / n, mode="same")
+    l1 = L1_FACTOR * navl1_damping * navl1_period_s * vg
+    return np.interp(stations_m, s_mid, l1 * l1 * kap / (4.0 * navl1_damping ** 2))
 
 
 def _slope_limited(offs: np.ndarray, st: np.ndarray, slope: float) -> np.ndarray:
@@ -361,7 +428,7 @@ def steer_stations(run_bounds: Sequence[tuple[float, float, bool]], l1_m: float)
 
 
 __all__ = ["ROLE_ARC", "ROLE_STEER", "PathGeometry", "Placement", "TrackCheck", "check_track",
-           "place_waypoints", "steer_stations"]
+           "feedforward_offsets_m", "local_l1_m", "place_waypoints", "steer_stations"]
 
 
 def dubins_points(path: Any, spacing_rad: float) -> list[tuple[float, float]]:
@@ -386,6 +453,44 @@ def dubins_points(path: Any, spacing_rad: float) -> list[tuple[float, float]]:
     return out
 
 
+def gentle_radius_m(speed_m_s: float, bank_limit_deg: float, turn_efficiency: float,
+                    bank_fraction: float) -> float:
+    """Radius of a ground circle flown at ``speed_m_s`` (the largest ground speed) with
+    ``bank_fraction`` of the bank limit, for an airframe turning at ``turn_efficiency`` of the
+    coordinated rate: ``V^2 / (eta g tan(fraction x limit))`` [m]."""
+    from lrta_mav.guidance import bank_limited_radius_m
+
+    return bank_limited_radius_m(speed_m_s, bank_fraction * bank_limit_deg) / turn_efficiency
+
+
+def return_to_circle(exit_pose: tuple[float, float, float], centre: tuple[float, float], circle_m: float,
+                     radius_m: float, straight_m: float, directions: Sequence[int] = (1, -1),
+                     samples: int = 72) -> tuple[Any, int, tuple[float, float]]:
+    """The shortest way from ``exit_pose`` (x, y [m], course [rad] clockwise from North) onto the
+    circle of ``circle_m`` round ``centre``: a Dubins path (turns of ``radius_m``) to a point
+    ``straight_m`` before the circle on one of its tangents, then straight along the tangent onto
+    it, in one of ``directions`` (+1 clockwise, -1 counter-clockwise) [m].
+
+    An autopilot that then circles ``centre`` (ArduPlane's RTL, a loiter) starts on the circle,
+    going its way, from a straight: no capture turn at the bank limit and no reversal of the
+    bank. Returns the Dubins path, the direction and the entry point on the circle.
+    """
+    from lrta_mav.dubins import shortest_path
+
+    best: tuple[float, Any, int, tuple[float, float]] | None = None
+    for d in directions:
+        for k in range(samples):
+            th = 2.0 * math.pi * k / samples  # bearing of the entry point from the centre
+            ex, ey = centre[0] + circle_m * math.sin(th), centre[1] + circle_m * math.cos(th)
+            c = (th + d * 0.5 * math.pi) % (2.0 * math.pi)
+            pose = (ex - straight_m * math.sin(c), ey - straight_m * math.cos(c), c)
+            path = shortest_path(exit_pose, pose, radius_m)
+            if best is None or path.length < best[0]:
+                best = (path.length, path, d, (ex, ey))
+    assert best is not None
+    return best[1], best[2], best[3]
+
+
 def approach_path(takeoff_end: tuple[float, float, float], lead_pose: tuple[float, float, float],
                   radius_m: float) -> Any:
     """The shortest Dubins path from the end of the take-off climb to the lead-in's start [m, rad]."""
@@ -397,7 +502,7 @@ def approach_path(takeoff_end: tuple[float, float, float], lead_pose: tuple[floa
 def path_with_stations(poses_m: np.ndarray, moves: str, turn_radius_m: float, lead_in_m: float,
                        prefix: np.ndarray | None = None,
                        track_at: Callable[[float], tuple[float, float]] | None = None,
-                       lead_course_rad: float | None = None
+                       lead_course_rad: float | None = None, exit_xy: tuple[float, float] | None = None
                        ) -> tuple[np.ndarray, Callable[[float], float], Callable[[float], float],
                                   list[tuple[float, float, bool]]]:
     """The planned path preceded by the straight lead-in (and ``prefix``), as a fine polyline [m].
@@ -408,6 +513,8 @@ def path_with_stations(poses_m: np.ndarray, moves: str, turn_radius_m: float, le
     then the lead-in, straight). ``track_at`` gives the ground track in wind
     (:func:`lrta_mav.waypoints.path_points`); ``lead_course_rad`` the lead-in's ground course
     (default the start heading; in wind the course the aircraft makes good with that heading).
+    ``exit_xy`` continues the path straight to the exit waypoint (depth above the last node), so
+    the track into the last node is steered and measured beyond it.
     """
     from lrta_mav.planner.tree import MOVE_S, encode_moves
     from lrta_mav.waypoints import path_points
@@ -418,6 +525,9 @@ def path_with_stations(poses_m: np.ndarray, moves: str, turn_radius_m: float, le
     lead = (x0 - lead_in_m * math.sin(c0), y0 - lead_in_m * math.cos(c0))
     line = np.array([lead, (x0, y0)] + [(p[0], p[1]) for p in pts], dtype=np.float64)
     depths = np.array([-1.0, 0.0] + [p[2] for p in pts], dtype=np.float64)
+    if exit_xy is not None:
+        line = np.vstack([line, np.array([exit_xy], dtype=np.float64)])
+        depths = np.concatenate([depths, [depths[-1] + 1.0]])
     pre_len = 0.0
     if prefix is not None and prefix.shape[0] >= 2:
         dp = np.diff(prefix, axis=0)
@@ -443,13 +553,16 @@ def path_with_stations(poses_m: np.ndarray, moves: str, turn_radius_m: float, le
             e += 1
         runs.append((station(float(k)), station(float(e)), bool(codes[k] == MOVE_S)))
         k = e
+    if exit_xy is not None:
+        runs.append((station(float(len(codes))), float(cum[-1]), True))
     return line, station, depth_of, runs
 
 
 def with_steering_points(waypoints: Sequence[Waypoint], station: Callable[[float], float],
                          depth_of: Callable[[float], float], runs: Sequence[tuple[float, float, bool]],
                          l1_m: float, lead_in_m: float, approach: Sequence[tuple[float, float]] = (),
-                         approach_stations: Sequence[float] = ()) -> tuple[list[Waypoint], list[float | None]]:
+                         approach_stations: Sequence[float] = (), exit_station_m: float | None = None
+                         ) -> tuple[list[Waypoint], list[float | None]]:
     """The waypoints with hidden steering points inserted, and every waypoint's station [m].
 
     ``approach`` waypoints (from the take-off to the lead-in, at ``approach_stations``) come
@@ -463,8 +576,8 @@ def with_steering_points(waypoints: Sequence[Waypoint], station: Callable[[float
     for w in waypoints:
         if w.role == "lead_in":
             wl.append((pre, w, pre if approach else None))
-        elif w.depth is None:  # exit
-            wl.append((math.inf, w, None))
+        elif w.depth is None:  # exit: moved when the path runs on to it (``exit_station_m``)
+            wl.append((math.inf, w, None) if exit_station_m is None else (exit_station_m, w, exit_station_m))
         else:
             s = station(float(w.depth))
             wl.append((s, w, s))
@@ -482,6 +595,8 @@ def with_steering_points(waypoints: Sequence[Waypoint], station: Callable[[float
         have.append(s)
         if s < pre + lead_in_m:
             wl.append((s, Waypoint(0.0, 0.0, "lead_in", None), s))
+        elif exit_station_m is not None and s > runs[-1][0]:  # on the exit leg, off the planned path
+            wl.append((s, Waypoint(0.0, 0.0, "exit", None), s))
         else:
             wl.append((s, Waypoint(0.0, 0.0, ROLE_STEER, depth_of(s)), s))
     wl.sort(key=lambda t: t[0])

@@ -34,13 +34,18 @@ def mission_guidance(mission: Mission, base: gd.Guidance | None = None) -> gd.Gu
 
     ``vehicle.airspeed_m_s`` -> ``AIRSPEED_CRUISE``, ``vehicle.bank_limit_deg`` -> ``ROLL_LIMIT_DEG``
     (kept from ``base`` when the file gives ``min_turn_radius_m`` instead), ``guidance.NAVL1_PERIOD``,
-    ``NAVL1_DAMPING``, ``WP_RADIUS``; everything else from ``base`` (ArduPlane's defaults).
+    ``NAVL1_DAMPING``, ``WP_RADIUS``, ``YAW2SRV_DAMP/INT/SLIP`` and ``RTL_RADIUS`` when given;
+    everything else from ``base`` (ArduPlane's defaults). The plan may choose ``RTL_RADIUS``
+    itself (:attr:`lrta_mav.mission.pipeline.PlannedMission.guidance`).
     This is the one place that maps a mission file to autopilot settings.
     """
     g = base or gd.Guidance()
     v, mg = mission.vehicle, mission.guidance
     g = replace(g, airspeed_cruise_m_s=v.airspeed_m_s, navl1_period_s=mg.navl1_period_s,
-                navl1_damping=mg.navl1_damping, wp_radius_m=mg.wp_radius_m)
+                navl1_damping=mg.navl1_damping, wp_radius_m=mg.wp_radius_m, yaw2srv_damp=mg.yaw2srv_damp,
+                yaw2srv_int=mg.yaw2srv_int, yaw2srv_slip=mg.yaw2srv_slip)
+    if mg.rtl_radius_m is not None:
+        g = replace(g, rtl_radius_m=mg.rtl_radius_m)
     if v.bank_limit_deg is not None:
         g = replace(g, roll_limit_deg=v.bank_limit_deg)
     return g
@@ -184,12 +189,12 @@ DEFAULT_TURN_RADIUS = PlannerOptions().turn_radius
 
 
 #: Tight radius: at least this many times the smallest radius the airframe can fly at all (its
-#: achieved turn rate at the bank limit, flight model): the track needs spare bank to follow the
-#: path within 0.1 R. Measured with the flight model (SITL plane, 23.6 m/s true, turn efficiency
-#: 0.8: 71 m at 45 deg): three_targets / eight_targets tracked to 0.05 / 0.045 R at 1.2 x (85 m),
-#: 0.13 / 0.98 R at 1.11 x (79 m), 0.56 / 0.38 R at 1.04 x (74 m = 1.5 x the 49.4 m bank-limited
-#: radius at 22 m/s).
-TRACK_BANK_HEADROOM = 1.6
+#: achieved turn rate at the bank limit and its true airspeed, flight model): the track needs
+#: spare bank to follow the path within 0.1 R. The SITL plane with its sideslip controller on
+#: (turn efficiency 1.0, 23.5 m/s true airspeed: 56 m at 45 deg) followed three_targets at 74.1 m
+#: = 1.32 x that (37 deg of its 45 needed on the arcs) within 0.085 R on ArduPlane SITL
+#: (docs/MISSIONS.md); without it (turn efficiency 0.8: 71 m) 1.3 x is 92 m.
+TRACK_BANK_HEADROOM = 1.3
 
 
 def tight_turn_radius(vehicle: Vehicle, guidance: Guidance, radius_m: float | None = None,

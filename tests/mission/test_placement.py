@@ -50,11 +50,13 @@ def test_flight_model_track_stays_within_a_tenth_of_the_radius(tight) -> None:  
     d = distance_to_polyline(x, y, tight.dense_path_m(1.0))
     r = tight.turn_radius_m
     assert float(np.max(d)) < 0.1 * r
-    # the start pose is met: course over ground within 5 deg of the planned heading
-    s0 = win[0]
-    course = math.degrees(math.remainder(math.atan2(s0.ve_m_s, s0.vn_m_s) - float(tight.poses_m[0, 2]),
-                                         2 * math.pi))
-    assert abs(course) < 5.0
+    # the start pose is met: the pose's heading is the body heading (the footprint is body-fixed),
+    # within 5 deg where the track crosses the start pose's line (as tests/sitl and
+    # benchmarks/sitl_flights.py measure it on ATTITUDE.yaw). The course over ground there can be
+    # a few degrees further off: the autopilot rolls into the first turn ~0.7 s early.
+    x0, y0, psi0 = (float(v) for v in tight.poses_m[0])
+    s0 = next(s for s in win if (s.east_m - x0) * math.sin(psi0) + (s.north_m - y0) * math.cos(psi0) >= 0.0)
+    assert abs(math.degrees(math.remainder(s0.yaw_rad - psi0, 2 * math.pi))) < 5.0
     # and every target is seen by the model's track with a positive margin
     assert all(c.margin_m > 0 for c in tight.flown_coverage)
 

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -39,8 +40,10 @@ def test_settings_come_from_the_mission_file(path: Path) -> None:
     assert cfg.guidance.navl1_period_s == m.guidance.navl1_period_s
     assert cfg.guidance.navl1_damping == m.guidance.navl1_damping
     assert cfg.guidance.wp_radius_m == m.guidance.wp_radius_m
-    # exactly what `lrta-mav simulate MISSION.yaml` flies with
-    assert cfg == load_sim_mission(path).config
+    # exactly what `lrta-mav simulate MISSION.yaml` flies with, but for the RTL circle that the
+    # plan chooses (RTL_RADIUS, PlannedMission.guidance)
+    sim = load_sim_mission(path).config
+    assert replace(cfg, guidance=replace(cfg.guidance, rtl_radius_m=sim.guidance.rtl_radius_m)) == sim
     # and not the model's defaults (the examples were chosen with SITL's settings)
     assert cfg != SimConfig()
 

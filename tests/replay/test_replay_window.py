@@ -232,7 +232,8 @@ def test_summary_waypoints_placed_along_the_path_with_or_without_depth(tmp_path:
     assert np.all(np.diff(a) > 0)
     assert np.max(np.abs(np.array(a) - np.array(b))) < 2.0  # arc waypoints are <= 1.6 m off the chords
     assert np.max(np.abs(np.array(a) - np.array(c))) < 2.0  # chords vs the exact arcs
-    assert {w.role for w in with_depth.waypoints if w.path_s_m is None} == {"lead_in", "exit"}
+    # off the planned path: the lead-in, the exit and the return onto the RTL circle
+    assert {w.role for w in with_depth.waypoints if w.path_s_m is None} == {"lead_in", "exit", "return"}
 
 
 def test_log_of_another_plan_is_flagged_in_the_cross_track_line(tmp_path: Path,
