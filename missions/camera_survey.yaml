@@ -13,6 +13,9 @@ guidance:
   NAVL1_PERIOD: 10
   NAVL1_DAMPING: 0.75
   WP_RADIUS: 30
+  YAW2SRV_DAMP: 0.5         # ArduPlane's sideslip controller on: coordinated turns (docs/MISSIONS.md)
+  YAW2SRV_INT: 1.0
+  YAW2SRV_SLIP: 2.0
 sensor:
   camera:
     fov_along_deg: 70       # 2 * 120 m * tan(35 deg) = 168 m along the heading

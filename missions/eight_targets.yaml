@@ -2,15 +2,18 @@
 # ~2.0 R_t x 1.8 R_t patch north of the ArduPilot CMAC SITL home.
 schema_version: 1
 name: eight_targets
-description: Eight targets at CMAC, ArduPlane SITL defaults (NAVL1_PERIOD 15)
+description: Eight targets at CMAC, ArduPlane SITL, sideslip controller on, NAVL1_PERIOD 10
 vehicle:
   airspeed_m_s: 22
   bank_limit_deg: 45
   turn_radius_margin: 0.1
-guidance:
-  NAVL1_PERIOD: 15
+guidance:                   # ArduPlane settings the plan is made for: set all of them on the vehicle
+  NAVL1_PERIOD: 10          # plane.parm has 15; 10 follows the tight arcs closely (calibrated 7-20 s)
   NAVL1_DAMPING: 0.75
   WP_RADIUS: 50
+  YAW2SRV_DAMP: 0.5         # ArduPlane's sideslip controller on (firmware default 0 = off): the SITL
+  YAW2SRV_INT: 1.0          # plane then turns coordinated (1.0 of g tan(bank)/V instead of 0.8), so
+  YAW2SRV_SLIP: 2.0         # the tight radius is 1.5 x the bank-limited radius (docs/MISSIONS.md)
 sensor:
   length_m: 222
   width_m: 92

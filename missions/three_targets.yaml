@@ -4,15 +4,18 @@
 # the footprint is the paper's 1.2 R_t x 0.5 R_t.
 schema_version: 1
 name: three_targets
-description: Paper three-target case at CMAC, ArduPlane SITL defaults (NAVL1_PERIOD 15)
+description: Paper three-target case at CMAC, ArduPlane SITL, sideslip controller on, NAVL1_PERIOD 10
 vehicle:
   airspeed_m_s: 22          # AIRSPEED_CRUISE of the SITL plane
   bank_limit_deg: 45        # ROLL_LIMIT_DEG
   turn_radius_margin: 0.1
-guidance:                   # as read back from ArduPlane 4.6 SITL (plane.parm)
-  NAVL1_PERIOD: 15
+guidance:                   # ArduPlane settings the plan is made for: set all of them on the vehicle
+  NAVL1_PERIOD: 10          # plane.parm has 15; 10 follows the tight arcs closely (calibrated 7-20 s)
   NAVL1_DAMPING: 0.75
   WP_RADIUS: 50
+  YAW2SRV_DAMP: 0.5         # ArduPlane's sideslip controller on (firmware default 0 = off): the SITL
+  YAW2SRV_INT: 1.0          # plane then turns coordinated (1.0 of g tan(bank)/V instead of 0.8), so
+  YAW2SRV_SLIP: 2.0         # the tight radius is 1.5 x the bank-limited radius (docs/MISSIONS.md)
 sensor:
   length_m: 222             # 1.2 R_t
   width_m: 92               # 0.5 R_t

@@ -4,12 +4,13 @@
 # the footprint is the paper's 1.2 R_t x 0.5 R_t.
 schema_version: 1
 name: three_targets_tight
-description: Paper three-target case at CMAC at the tight turn radius (track-following waypoints)
+description: Paper three-target case at CMAC, tight radius, the SITL plane as plane.parm sets it up (NAVL1_PERIOD 15, no sideslip controller)
 vehicle:
   airspeed_m_s: 22          # AIRSPEED_CRUISE of the SITL plane
   bank_limit_deg: 45        # ROLL_LIMIT_DEG
   turn_radius_margin: 0.1
-guidance:                   # as read back from ArduPlane 4.6 SITL (plane.parm)
+guidance:                   # as read back from ArduPlane 4.6 SITL (plane.parm): no sideslip controller, the
+                            # plane turns at 0.8 of the coordinated rate, tight R = 1.3 x its 71 m circle
   NAVL1_PERIOD: 15
   NAVL1_DAMPING: 0.75
   WP_RADIUS: 50

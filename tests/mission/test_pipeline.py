@@ -179,6 +179,7 @@ def _corner_mission() -> dict:
     # tree senses it there, but the chords' headings differ from the arc's, and at 45-deg arc
     # spacing no point of the straight legs sees it.
     d = _mission_dict()
+    d["guidance"] = {"NAVL1_PERIOD": 15, "NAVL1_DAMPING": 0.75, "WP_RADIUS": 50}  # the R this case was built at
     d["planner"]["step_rad"] = 0.5
     d["waypoints"] = {"max_spacing_deg": 45}
     d["sensor"]["planning_margin_m"] = 0
