@@ -36,7 +36,6 @@ sys.path.insert(0, str(ROOT))
 
 from lrta_mav.formats.wpl import format_wpl  # noqa: E402
 from lrta_mav.mission.flightmodel import mission_config  # noqa: E402
-from lrta_mav.mission.turnradius import mission_guidance  # noqa: E402
 from lrta_mav.replay.analysis import ReplayReport, replay  # noqa: E402
 from lrta_mav.sim.config import Wind  # noqa: E402
 from lrta_mav.sim.run import simulate  # noqa: E402
@@ -55,6 +54,8 @@ def score(rep: ReplayReport) -> dict[str, Any]:
             "xtrack_rms_m": round(rep.xtrack_rms_m, 2), "xtrack_max_m": round(rep.xtrack_max_m, 2),
             "max_roll_deg": round(rep.max_roll_deg, 1),
             "max_roll_whole_flight_deg": round(rep.max_roll_whole_flight_deg, 1),
+            "max_roll_before_window_deg": round(rep.max_roll_before_deg, 1),
+            "max_roll_after_window_deg": round(rep.max_roll_after_deg, 1),
             "wind_estimate": None if wind is None else
             {"speed_m_s": round(wind.speed_m_s, 2), "from_deg": round(wind.from_deg, 1), "method": wind.method},
             "achieved": rep.achieved}
@@ -88,7 +89,7 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
     m0 = load_mission(mission)
     m0 = replace(m0, wind=MissionWind(wind[0], wind[1] % 360.0))  # planned for the wind it flies in
     pm = plan_mission(m0, turn_radius=None if turn_radius == "file" else turn_radius)
-    g = mission_guidance(pm.mission)
+    g = pm.guidance  # the file's settings with the RTL_RADIUS the plan chose
     params = dict(g.params())
     params.pop("NAVL1_XTRACK_I", None)
     params.update({"SIM_WIND_SPD": wind[0], "SIM_WIND_DIR": wind[1], "SIM_WIND_T": 1.0, "SIM_WIND_TURB": 0.0})
@@ -110,7 +111,7 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
                             "placement_max_offset_m": None if pm.placement is None
                             else round(pm.placement.check.max_offset_m, 2)}
     # flight model
-    cfg = replace(mission_config(pm.mission), wind=Wind(*wind), start_heading_deg=home[3])
+    cfg = replace(mission_config(pm.mission, guidance=pm.guidance), wind=Wind(*wind), start_heading_deg=home[3])
     t0 = time.process_time()
     log = simulate(pm.items, cfg, source=tag)
     mdir = keep or Path(tempfile.mkdtemp())
@@ -161,11 +162,13 @@ def markdown(cases: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main() -> int:
-    if len(sys.argv) >= 2 and sys.argv[1] == "--inside":  # older callers: the flight runs in the helper
-        from tests.helpers.sitl_flight import main as inside
+def repo_relative(text: str) -> str:
+    """``text`` with this checkout's absolute paths written relative to it (``missions/...``,
+    ``../shared/...``): the results name files by their path in the repository."""
+    return text.replace(str(ROOT) + "/", "").replace(str(ROOT.parent) + "/", "../")
 
-        return inside()
+
+def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--missions", nargs="+", default=["three_targets", "eight_targets", "camera_survey"])
     ap.add_argument("--winds", nargs="+", default=["0"], help="SPEED or SPEED@FROM_DEG")
@@ -189,6 +192,7 @@ def main() -> int:
             except Exception as exc:  # noqa: BLE001 - one failed case must not lose the others
                 c = {"mission": mission.stem, "wind": {"speed_m_s": float(sp), "from_deg": float(dr or 0.0)},
                      "error": f"{type(exc).__name__}: {exc}"}
+            c = json.loads(repo_relative(json.dumps(c)))
             cases.append(c)
             print(json.dumps(c), flush=True)
     if args.out:

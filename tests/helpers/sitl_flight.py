@@ -1,54 +1,41 @@
 """Fly a mission on the real ArduPlane SITL, inside a private network namespace (loopback only).
 
 Used by the SITL flight tests (``tests/sitl/``, marker ``sitl``) and by
-``benchmarks/sitl_flights.py``. :func:`fly_sitl` re-runs this module as a script inside
-``unshare -n``: there it starts the SITL binary (``$LRTA_MAV_SITL`` or ``../shared/sitl/arduplane``)
-with its home at the mission's home and heading, sets the autopilot parameters and the wind
-(PARAM_SET, read back), uploads the mission with lrta-mav's uploader, arms in AUTO and records
-the telemetry into a ``.tlog`` until the last item has been current for ``tail_s`` of autopilot
-time, then ends the SITL by its process group.
+``benchmarks/sitl_flights.py``. :func:`fly_sitl` runs on the project's one SITL harness,
+:func:`tests.helpers.sitl.run_with_sitl` (binary lookup, ``unshare -n``, the SITL started with
+its home at the mission's home and heading and ended by its process group); its one step is this
+module run as a script (``--fly REQ.json RES.json``), which sets the autopilot parameters and the
+wind (PARAM_SET, read back), uploads the mission with lrta-mav's uploader, arms in AUTO and
+records the telemetry into a ``.tlog`` until the last item has been current for ``tail_s`` of
+autopilot time.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import signal
 import struct
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.helpers.sitl import Step, run_with_sitl, sitl_binary, skip_reason
 
-
-def sitl_binary() -> Path | None:
-    env = os.environ.get("LRTA_MAV_SITL")
-    p = Path(env) if env else ROOT.parent / "shared" / "sitl" / "arduplane"
-    return p if p.is_file() else None
+__all__ = ["fly_sitl", "sitl_binary", "skip_reason"]
 
 
 # ----------------------------------------------------------------------------- inside the namespace
-def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
-    """Run one SITL flight (we are inside a private network namespace). Returns the result dict."""
+def _fly(req: dict[str, Any]) -> dict[str, Any]:
+    """Run one flight on the SITL the harness started (TCP 5760 in this namespace); the result dict."""
     from pymavlink import mavutil
 
     from lrta_mav.formats.reader import mission_from_wpl_rows
     from lrta_mav.items import MissionItem
     from lrta_mav.uplink import upload_mission
 
-    subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
-    work = Path(req["workdir"])
-    home = req["home"]
-    cmd = [req["binary"], "--model", "plane", "--speedup", str(req["speedup"]), "--defaults", req["defaults"],
-           "--home", f"{home[0]:.7f},{home[1]:.7f},{home[2]:.1f},{home[3]:.1f}", "-w"]
-    sitl = subprocess.Popen(cmd, cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    out: dict[str, Any] = {"sitl_pid": sitl.pid, "command": " ".join(cmd)}
+    out: dict[str, Any] = {}
     records: list[bytes] = []
     try:
         conn = None
@@ -142,13 +129,7 @@ def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
                     break
         out["completed"] = boot_end is not None
     finally:
-        os.killpg(sitl.pid, signal.SIGTERM)
-        try:
-            sitl.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            os.killpg(sitl.pid, signal.SIGKILL)
-            sitl.wait()
-    Path(req["tlog"]).write_bytes(b"".join(records))
+        Path(req["tlog"]).write_bytes(b"".join(records))
     return out
 
 
@@ -156,35 +137,42 @@ def _fly_in_namespace(req: dict[str, Any]) -> dict[str, Any]:
 def fly_sitl(items: list[Any], params: dict[str, float], home: tuple[float, float, float, float],
              tlog: Path, end_seq: int, speedup: float, tail_s: float = 40.0, max_wall_s: float = 900.0
              ) -> dict[str, Any]:
-    """Fly ``items`` on the SITL (in ``unshare -n``), write the tlog; return the provenance."""
-    binary = sitl_binary()
-    if binary is None:
-        raise RuntimeError("no SITL binary: set LRTA_MAV_SITL or put it at ../shared/sitl/arduplane")
-    work = Path(tempfile.mkdtemp(prefix="sitl_"))
-    req = {"binary": str(binary), "defaults": str(binary.parent / "plane.parm"), "workdir": str(work),
-           "home": list(home), "params": params, "tlog": str(tlog), "end_seq": end_seq, "speedup": speedup,
-           "tail_s": tail_s, "max_wall_s": max_wall_s,
-           "items": [it.__dict__ for it in items]}
-    reqf = work / "req.json"
-    reqf.write_text(json.dumps(req))
-    resf = work / "res.json"
-    proc = subprocess.run(["unshare", "-n", sys.executable, "-m", "tests.helpers.sitl_flight", "--inside",
-                           str(reqf), str(resf)], cwd=ROOT, capture_output=True, text=True,
-                          timeout=max_wall_s + 400)
-    if proc.returncode != 0:
-        raise RuntimeError(f"SITL flight failed: {proc.stderr[-2000:]}")
-    res = json.loads(resf.read_text())
-    shutil.rmtree(work, ignore_errors=True)
-    return dict(res)
+    """Fly ``items`` on the SITL (in ``unshare -n``, :func:`tests.helpers.sitl.run_with_sitl`), write
+    the tlog; return the provenance (SITL command line, parameters read back, upload, arm, completion).
+
+    Raises
+    ------
+    RuntimeError
+        No SITL here (:func:`tests.helpers.sitl.skip_reason`), or the flight failed.
+    """
+    work = Path(tempfile.mkdtemp(prefix="sitl_flight_"))
+    try:
+        req = {"params": params, "tlog": str(Path(tlog).resolve()), "end_seq": end_seq, "tail_s": tail_s,
+               "max_wall_s": max_wall_s, "items": [it.__dict__ for it in items]}
+        reqf, resf = work / "req.json", work / "res.json"
+        reqf.write_text(json.dumps(req))
+        run = run_with_sitl([Step([sys.executable, "-m", "tests.helpers.sitl_flight", "--fly", str(reqf), str(resf)],
+                                  timeout_s=max_wall_s + 300.0)], speedup=speedup, home=home,
+                            timeout_s=max_wall_s + 400.0)
+        step = run.steps[0]
+        if step.returncode != 0 or not resf.exists():
+            raise RuntimeError(f"SITL flight failed (exit {step.returncode}): {step.stderr[-2000:]}")
+        res = dict(json.loads(resf.read_text()))
+        res["command"] = run.sitl_command
+        res["boot_s"] = round(run.boot_s, 1)
+        return res
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
-
-def main() -> int:
-    req = json.loads(Path(sys.argv[2]).read_text())
-    res = _fly_in_namespace(req)
-    Path(sys.argv[3]).write_text(json.dumps(res))
+def main(argv: list[str]) -> int:
+    if len(argv) != 3 or argv[0] != "--fly":
+        print("usage: python -m tests.helpers.sitl_flight --fly REQ.json RES.json", file=sys.stderr)
+        return 2
+    req = json.loads(Path(argv[1]).read_text())
+    Path(argv[2]).write_text(json.dumps(_fly(req)))
     return 0
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(main(sys.argv[1:]))

@@ -8,42 +8,33 @@ from __future__ import annotations
 
 import math
 import os
-import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
 
 from lrta_mav.mission import plan_mission_file
-from lrta_mav.mission.turnradius import mission_guidance
 from lrta_mav.replay.analysis import replay
 from lrta_mav.replay.plan import plan_from_planned
 from lrta_mav.telemetry.resample import local_track
 from lrta_mav.telemetry.tlog import read_tlog
-from tests.helpers.sitl_flight import fly_sitl, sitl_binary
+from tests.helpers.sitl import skip_reason
+from tests.helpers.sitl_flight import fly_sitl
 
 pytestmark = pytest.mark.sitl
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _namespaces_work() -> bool:
-    if shutil.which("unshare") is None or shutil.which("ip") is None:
-        return False
-    return subprocess.run(["unshare", "-n", "true"], capture_output=True).returncode == 0
-
-
 @pytest.fixture(scope="module")
 def sitl_ready() -> None:
-    if sitl_binary() is None:
-        pytest.skip("no ArduPlane SITL binary (set LRTA_MAV_SITL or put it at ../shared/sitl/arduplane)")
-    if not _namespaces_work():
-        pytest.skip("cannot make a private network namespace (unshare -n needs root)")
+    why = skip_reason()
+    if why:
+        pytest.skip(why)
 
 
 def test_tight_mission_on_sitl_follows_the_path_and_sees_every_target(sitl_ready: None, tmp_path: Path) -> None:
     pm = plan_mission_file(ROOT / "missions" / "three_targets_tight.yaml")
     m = pm.mission
-    params = {k: v for k, v in mission_guidance(m).params().items() if k != "NAVL1_XTRACK_I"}
+    params = {k: v for k, v in pm.guidance.params().items() if k != "NAVL1_XTRACK_I"}  # + the RTL_RADIUS chosen
     params.update({"SIM_WIND_SPD": 0.0, "SIM_WIND_DIR": 0.0})
     log = tmp_path / "sitl.tlog"
     prov = fly_sitl(list(pm.items), params, (m.start.lat_deg, m.start.lon_deg, 584.0, m.start.heading_deg),
