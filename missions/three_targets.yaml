@@ -1,6 +1,6 @@
 # The paper's closely spaced three-target case (Howlett, McLain & Goodrich, Fig. 1/2), placed
 # north of the ArduPilot CMAC SITL home (-35.363261, 149.165230). Start and targets are the
-# PLANNER.md example scenario (in R_t units) scaled by the planning radius (~185 m here);
+# PLANNER.md example scenario (in R_t units) scaled by R_t = 185 m (the guidance-rule radius at NAVL1_PERIOD 15);
 # the footprint is the paper's 1.2 R_t x 0.5 R_t.
 schema_version: 1
 name: three_targets
