@@ -433,6 +433,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         The branch does not sense every target, or the straight legs miss a target even after
         densifying the arc waypoints.
     """
+    t_start = time.monotonic()
     frame = LocalFrame(mission.start.lat_deg, mission.start.lon_deg)
     moves_given = moves
     mode: str | float = mission.planner.turn_radius if turn_radius is None else turn_radius
@@ -537,7 +538,13 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         chk = placement.check
         model_missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
         strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S
-        if (model_missed or strayed) and moves_given is None and mission.sensor.planning_margin_m is None \
+        # another attempt only when one as long as this one still fits before the deadline
+        now = time.monotonic()
+        in_time = deadline is None or now + (now - t_start) <= deadline
+        if (model_missed or strayed) and not in_time and moves_given is None:
+            notes.append("the time budget allows no further planning attempt at another footprint margin or "
+                         "turn radius")
+        if (model_missed or strayed) and in_time and moves_given is None and mission.sensor.planning_margin_m is None \
                 and _extra_margin_m < MARGIN_RETRIES * MARGIN_RETRY_MIN_M - 1e-9:
             # a footprint grazes a target, or the track strays on this path: plan again at the same
             # radius with the footprint shrunk by what was missing (a little more; another path)
@@ -556,7 +563,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                        f"footprint shrunk by {pm.planning_margin_m:.1f} m a side")
                 return replace(pm, notes=(why, *pm.notes))
         bad = strayed or bool(model_missed)
-        if bad and (mode == "tight" or _retry) and moves_given is None and _retry < TIGHT_RETRIES:
+        if bad and in_time and (mode == "tight" or _retry) and moves_given is None and _retry < TIGHT_RETRIES:
             wider = radius * TIGHT_RETRY_FACTOR
             pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=wider,
                               deadline=deadline, _retry=_retry + 1)

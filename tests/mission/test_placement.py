@@ -4,13 +4,14 @@ measured independently of the placement's own check, follows the planned path wi
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from lrta_mav.errors import InputError
+from lrta_mav.errors import InputError, PlanningError
 from lrta_mav.guidance import bank_limited_radius_m
 from lrta_mav.mission import plan_mission_file
 from lrta_mav.mission.flightmodel import mission_config
@@ -81,3 +82,26 @@ def test_a_tiny_cross_track_tolerance_is_floored_not_a_hang() -> None:
     pm = plan_mission(m)
     assert time.process_time() - t0 < 60.0
     assert len(pm.waypoints) < 1000
+
+
+def test_no_further_planning_attempt_past_the_deadline(monkeypatch: pytest.MonkeyPatch) -> None:
+    # camera_survey's first tight attempt (49.6 m) strays; with no time left plan_mission must not
+    # plan again at other margins and radii (without the check it ran 20+ CPU s past a 10 s
+    # budget: tests/fuzz/test_fuzz_cli.py)
+    from lrta_mav.mission import pipeline
+
+    calls: list[float] = []
+    place = pipeline._place_for_track
+
+    def counted(*a, **k):  # type: ignore[no-untyped-def]
+        calls.append(a[5])  # the turn radius
+        return place(*a, **k)
+
+    monkeypatch.setattr(pipeline, "_place_for_track", counted)
+    try:
+        pm = plan_mission_file(ROOT / "missions" / "camera_survey.yaml", deadline=time.monotonic() + 0.1)
+    except PlanningError as exc:
+        assert "misses" in str(exc)
+    else:
+        assert any("time budget" in n for n in pm.notes)
+    assert len(calls) == 1, calls
