@@ -531,7 +531,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     if turn.track_following:
         placement = _place_for_track(mission, frame, scenario, poses_m, moves, radius, turn, waypoints, home,
                                      lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap, end,
-                                     guidance)
+                                     guidance, deadline)
         waypoints = placement.waypoints
         flown = [target_coverage(placement.track_poses, None, t, mission.sensor.length_m,
                                  mission.sensor.width_m, radius) for t in targets_m]
@@ -640,8 +640,10 @@ TRACK_TOLERANCE_R = 0.1
 def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, poses_m: np.ndarray, moves: str,
                      radius: float,
                      turn: TurnRadius, waypoints: tuple[Waypoint, ...], home: tuple[float, float, float],
-                     lead_in_m: float, acc_cap: float, end: MissionEnd | None = None, guidance: Any = None) -> Any:
-    """Move the waypoints so that the flight model's track follows the planned path."""
+                     lead_in_m: float, acc_cap: float, end: MissionEnd | None = None, guidance: Any = None,
+                     deadline: float | None = None) -> Any:
+    """Move the waypoints so that the flight model's track follows the planned path (no placement
+    flight starts after ``deadline``, a ``time.monotonic()`` value)."""
     from lrta_mav.mission.flightmodel import mission_config
     from lrta_mav.mission.placement import (
         PathGeometry,
@@ -738,7 +740,8 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
                            measure_from_m=pre_m + lead_in_m, start_index=start_index,
                            max_offset_m=0.75 * radius, gain=PLACEMENT_GAIN, frame=frame,
                            window_shift_m=shift, initial_offsets_m=init, measure_to_m=end_station,
-                           end_index=max(i for i, w in enumerate(wps) if w.depth is not None))
+                           end_index=max(i for i, w in enumerate(wps) if w.depth is not None),
+                           deadline=deadline)
 
 
 def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = None,

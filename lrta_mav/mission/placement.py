@@ -24,6 +24,7 @@ The result is the set of waypoints with the smallest largest offset seen, and th
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -216,7 +217,8 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
                     initial_offsets_m: np.ndarray | None = None,
                     frame: Any = None, window_shift_m: float | np.ndarray = 0.0,
                     max_slope: float = 0.6,
-                    measure_to_m: float = math.inf, end_index: int | None = None) -> Placement:
+                    measure_to_m: float = math.inf, end_index: int | None = None,
+                    deadline: float | None = None) -> Placement:
     """Move the path's waypoints until the flight model's track follows ``geom`` (module docstring).
 
     Parameters
@@ -241,6 +243,9 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
         Stop when the largest offset is within this [m].
     max_iterations : int
         Most flights.
+    deadline : float, optional
+        ``time.monotonic()`` after which no further flight starts (the best set so far is kept;
+        the planning's overall time budget).
     gain : float
         Fraction of the measured offset corrected per iteration.
     offset_window_m : float, optional
@@ -322,7 +327,8 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
             last = movable[-1] if end_index is None else end_index
             best = Placement(cur, chk, (), window_poses(log, seqs[first], seqs[last], home_shift_m))
             best_offs = offs.copy()
-        if chk.max_offset_m <= tolerance_m or it == max_iterations or st.size == 0:
+        if chk.max_offset_m <= tolerance_m or it == max_iterations or st.size == 0 \
+                or (deadline is not None and time.monotonic() >= deadline):
             break
         if not improved and chk.max_offset_m > 1.2 * best.check.max_offset_m:  # type: ignore[union-attr]
             # a step too far (a waypoint now cut or looped): back to the best, half the step

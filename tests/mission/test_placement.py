@@ -84,24 +84,25 @@ def test_a_tiny_cross_track_tolerance_is_floored_not_a_hang() -> None:
     assert len(pm.waypoints) < 1000
 
 
-def test_no_further_planning_attempt_past_the_deadline(monkeypatch: pytest.MonkeyPatch) -> None:
-    # camera_survey's first tight attempt (49.6 m) strays; with no time left plan_mission must not
-    # plan again at other margins and radii (without the check it ran 20+ CPU s past a 10 s
-    # budget: tests/fuzz/test_fuzz_cli.py)
-    from lrta_mav.mission import pipeline
+def test_no_placement_flight_nor_planning_attempt_past_the_deadline(monkeypatch: pytest.MonkeyPatch) -> None:
+    # camera_survey's first tight attempt (49.6 m) strays; with no time left plan_mission must
+    # neither fly the placement again nor plan again at other margins and radii (without these
+    # checks it ran 20+ CPU s past a 10 s budget: tests/fuzz/test_fuzz_cli.py, and eight_targets
+    # 10.4 s of a 6 s budget: tests/mission/test_ranges.py)
+    from lrta_mav.mission import placement
 
-    calls: list[float] = []
-    place = pipeline._place_for_track
+    flights: list[int] = []
+    fly = placement.simulate
 
     def counted(*a, **k):  # type: ignore[no-untyped-def]
-        calls.append(a[5])  # the turn radius
-        return place(*a, **k)
+        flights.append(1)
+        return fly(*a, **k)
 
-    monkeypatch.setattr(pipeline, "_place_for_track", counted)
+    monkeypatch.setattr(placement, "simulate", counted)
     try:
         pm = plan_mission_file(ROOT / "missions" / "camera_survey.yaml", deadline=time.monotonic() + 0.1)
     except PlanningError as exc:
         assert "misses" in str(exc)
     else:
         assert any("time budget" in n for n in pm.notes)
-    assert len(calls) == 1, calls
+    assert len(flights) == 1
