@@ -434,6 +434,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         densifying the arc waypoints.
     """
     t_start = time.monotonic()
+    prep_s = 0.0  # one-off planner preparation in this attempt (not part of its length)
     frame = LocalFrame(mission.start.lat_deg, mission.start.lon_deg)
     moves_given = moves
     mode: str | float = mission.planner.turn_radius if turn_radius is None else turn_radius
@@ -463,8 +464,9 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             search_deadline = deadline - max(POST_SEARCH_RESERVE_S, POST_SEARCH_RESERVE_FRACTION * budget)
         result = _solve(scenario, algorithm or mission.planner.algorithm,
                         mission.planner.time_limit_s if time_limit_s is None else time_limit_s, search_deadline)
+        prep_s = result.stats.prepare_s
         if deadline is not None:
-            deadline += result.stats.prepare_s  # the work after the search keeps its reserve too
+            deadline += prep_s  # the work after the search keeps its reserve too
         moves = result.moves
     replay = replay_moves(scenario, moves)
     if not replay.all_sensed:
@@ -540,7 +542,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S
         # another attempt only when one as long as this one still fits before the deadline
         now = time.monotonic()
-        in_time = deadline is None or now + (now - t_start) <= deadline
+        in_time = deadline is None or now + (now - t_start - prep_s) <= deadline
         if (model_missed or strayed) and not in_time and moves_given is None:
             notes.append("the time budget allows no further planning attempt at another footprint margin or "
                          "turn radius")
