@@ -258,11 +258,16 @@ def table_key(dpsi: float, length: float, width: float, lookback: int) -> str:
             f"{MAX_FOOTPRINT_CELLS}|{FRONTIER_BUDGET}|{EXTEND_PASSES}|{EXTEND_RADIUS!r}")
 
 
-def cache_path(dpsi: float, length: float, width: float, lookback: int) -> Path:
-    """The disk-cache file of a table."""
+def cache_path(dpsi: float, length: float, width: float, lookback: int, builder: str | None = None) -> Path:
+    """The disk-cache file of a table built by ``builder`` (default: these sources).
+
+    The name covers the builder too, so two installed versions sharing one cache folder keep a
+    table each instead of rebuilding the other's on every run.
+    """
     from lrta_mav.planner.kernels import cache_root
 
-    name = hashlib.sha1(table_key(dpsi, length, width, lookback).encode()).hexdigest()[:20] + ".npz"
+    b = _builder_digest() if builder is None else builder
+    name = hashlib.sha1(f"{table_key(dpsi, length, width, lookback)}|{b}".encode()).hexdigest()[:20] + ".npz"
     return cache_root() / name
 
 
@@ -301,7 +306,7 @@ def first_sensing_table(dpsi: float, length: float, width: float, lookback: int,
     """
     key = table_key(dpsi, length, width, lookback)
     builder = _builder_digest()
-    path = cache_path(dpsi, length, width, lookback)
+    path = cache_path(dpsi, length, width, lookback, builder)
     try:
         tab = _load_cached(path, key, builder)
         if tab is not None:

@@ -95,3 +95,16 @@ def test_solve_survives_a_damaged_cache(fresh_cache, caplog):
     with caplog.at_level(logging.WARNING):
         r = solve(scn, "lrta")
     assert r.converged
+
+
+def test_two_builders_sharing_a_cache_keep_a_table_each(fresh_cache, monkeypatch):
+    """Two installed versions used to rebuild each other's table on every run (one file name)."""
+    _table()
+    mine = reach.cache_path(STEP, LENGTH, WIDTH, LOOKBACK)
+    monkeypatch.setattr(reach, "_builder_digest", lambda: "another planner version")
+    reach.first_sensing_table.cache_clear()
+    _table()
+    theirs = reach.cache_path(STEP, LENGTH, WIDTH, LOOKBACK)
+    assert theirs != mine and mine.exists() and theirs.exists()
+    with np.load(mine) as z:
+        assert str(z["builder"]) != "another planner version"
