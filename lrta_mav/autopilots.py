@@ -469,13 +469,19 @@ def _generic_store(w: WireItem, mav_type: int) -> Stored:
 
 # --------------------------------------------------------------------------- the profiles
 #: Guidance fields of a mission file (``lrta_mav.mission.schema``) in the order they are checked.
-GUIDANCE_FIELDS = ("navl1_period_s", "navl1_damping", "wp_radius_m", "roll_limit_deg", "airspeed_m_s")
+#: ArduPilot adds its sideslip controller (``YAW2SRV_*``: the tight radius assumes coordinated turns
+#: when the file turns it on) and ``RTL_RADIUS`` (the circle the planned return leads onto).
+GUIDANCE_FIELDS = ("navl1_period_s", "navl1_damping", "wp_radius_m", "roll_limit_deg", "airspeed_m_s",
+                   "yaw2srv_damp", "yaw2srv_int", "yaw2srv_slip", "rtl_radius_m")
 ARDUPILOT_GUIDANCE_PARAMS = {"navl1_period_s": "NAVL1_PERIOD", "navl1_damping": "NAVL1_DAMPING",
                              "wp_radius_m": "WP_RADIUS", "roll_limit_deg": "ROLL_LIMIT_DEG",
-                             "airspeed_m_s": "AIRSPEED_CRUISE"}
-#: ArduPlane's firmware defaults (AIRSPEED_CRUISE as in SITL's plane.parm).
+                             "airspeed_m_s": "AIRSPEED_CRUISE", "yaw2srv_damp": "YAW2SRV_DAMP",
+                             "yaw2srv_int": "YAW2SRV_INT", "yaw2srv_slip": "YAW2SRV_SLIP",
+                             "rtl_radius_m": "RTL_RADIUS"}
+#: ArduPlane's firmware defaults (AIRSPEED_CRUISE as in SITL's plane.parm; sideslip controller off).
 ARDUPLANE_DEFAULT_PARAMS = {"NAVL1_PERIOD": 17.0, "NAVL1_DAMPING": 0.75, "WP_RADIUS": 90.0, "ROLL_LIMIT_DEG": 45.0,
-                            "AIRSPEED_CRUISE": 22.0}
+                            "AIRSPEED_CRUISE": 22.0, "YAW2SRV_DAMP": 0.0, "YAW2SRV_INT": 0.0, "YAW2SRV_SLIP": 0.0,
+                            "RTL_RADIUS": 0.0}
 #: PX4's fixed-wing equivalents (NPFG path following, acceptance radius, roll limit, trim airspeed).
 PX4_GUIDANCE_PARAMS = {"navl1_period_s": "NPFG_PERIOD", "navl1_damping": "NPFG_DAMPING", "wp_radius_m": "NAV_ACC_RAD",
                        "roll_limit_deg": "FW_R_LIM", "airspeed_m_s": "FW_AIRSPD_TRIM"}

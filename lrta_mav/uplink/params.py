@@ -2,10 +2,13 @@
 
 A plan is only flyable with the guidance it assumed: the turn radius the planner used and the
 waypoint spacing depend on ``NAVL1_PERIOD``, ``NAVL1_DAMPING``, ``WP_RADIUS``, ``ROLL_LIMIT_DEG``
-and ``AIRSPEED_CRUISE`` (PX4: ``NPFG_PERIOD``, ``NPFG_DAMPING``, ``NAV_ACC_RAD``, ``FW_R_LIM``,
-``FW_AIRSPD_TRIM``; names from :mod:`lrta_mav.autopilots`). :func:`guidance_checker` reads them
-before an upload and refuses (:class:`~lrta_mav.uplink.errors.ParameterError`) when the vehicle would
-fly wider than planned, giving the values and the radius it would really fly:
+and ``AIRSPEED_CRUISE``, on ArduPlane also on its sideslip controller (``YAW2SRV_DAMP``,
+``YAW2SRV_INT``, ``YAW2SRV_SLIP``: a plan made with it on is refused by a vehicle with it off) and,
+where the plan returns onto the RTL circle, ``RTL_RADIUS`` (PX4: ``NPFG_PERIOD``, ``NPFG_DAMPING``,
+``NAV_ACC_RAD``, ``FW_R_LIM``, ``FW_AIRSPD_TRIM``; names from :mod:`lrta_mav.autopilots`).
+:func:`guidance_checker` reads them before an upload and refuses
+(:class:`~lrta_mav.uplink.errors.ParameterError`) when the vehicle would fly wider than planned,
+giving the values and the radius it would really fly:
 
 * ArduPilot: the radius flown round the planned arcs is ``r (r - R) = L1^2 / 2`` with the vehicle's
   ``L1 = (1/pi) NAVL1_DAMPING NAVL1_PERIOD V`` (:mod:`lrta_mav.guidance`), at least its bank-limited
@@ -133,12 +136,18 @@ class PlannedGuidance:
     commanded_radius_m: float
     wind_m_s: float = 0.0
     waypoints_without_acceptance: int = 0
+    rtl_circle: bool = False
 
     def values(self) -> dict[str, float]:
-        """By mission field name (:data:`lrta_mav.autopilots.GUIDANCE_FIELDS`)."""
+        """By mission field name (:data:`lrta_mav.autopilots.GUIDANCE_FIELDS`); ``rtl_radius_m`` only
+        when the plan leads its return onto the RTL circle (:attr:`rtl_circle`)."""
         g = self.guidance
-        return {"navl1_period_s": g.navl1_period_s, "navl1_damping": g.navl1_damping, "wp_radius_m": g.wp_radius_m,
-                "roll_limit_deg": g.roll_limit_deg, "airspeed_m_s": g.airspeed_cruise_m_s}
+        out = {"navl1_period_s": g.navl1_period_s, "navl1_damping": g.navl1_damping, "wp_radius_m": g.wp_radius_m,
+               "roll_limit_deg": g.roll_limit_deg, "airspeed_m_s": g.airspeed_cruise_m_s,
+               "yaw2srv_damp": g.yaw2srv_damp, "yaw2srv_int": g.yaw2srv_int, "yaw2srv_slip": g.yaw2srv_slip}
+        if self.rtl_circle:
+            out["rtl_radius_m"] = g.rtl_radius_m
+        return out
 
     def flown_radius_m(self, g: Guidance | None = None) -> float:
         """Radius ArduPlane flies round the planned arcs with settings ``g`` (default: the planned) [m]."""
@@ -158,16 +167,25 @@ def check_guidance(profile: Profile, planned: PlannedGuidance, vehicle: dict[str
     """
     names = profile.guidance_params
     want = planned.values()
-    have = {f: vehicle[names[f]] for f in GUIDANCE_FIELDS if names.get(f) in vehicle}
+    have = {f: vehicle[names[f]] for f in GUIDANCE_FIELDS if f in want and names.get(f) in vehicle}
     vals = ", ".join(f"{names[f]} {have[f]:g}" + ("" if _f32(have[f]) == _f32(want[f]) else f" (planned {want[f]:g})")
                      for f in GUIDANCE_FIELDS if f in have)
     if profile.name == "ardupilot":
         g_veh = replace(planned.guidance, navl1_period_s=have["navl1_period_s"], navl1_damping=have["navl1_damping"],
                         wp_radius_m=have["wp_radius_m"], roll_limit_deg=have["roll_limit_deg"],
-                        airspeed_cruise_m_s=have["airspeed_m_s"])
+                        airspeed_cruise_m_s=have["airspeed_m_s"], yaw2srv_damp=have["yaw2srv_damp"],
+                        yaw2srv_int=have["yaw2srv_int"], yaw2srv_slip=have["yaw2srv_slip"])
         r_plan = planned.flown_radius_m()
         r_veh = planned.flown_radius_m(g_veh)
         problems = []
+        if planned.guidance.sideslip_control and not g_veh.sideslip_control:
+            problems.append("the plan assumes ArduPlane's sideslip controller (YAW2SRV_DAMP, YAW2SRV_INT and "
+                            "YAW2SRV_SLIP above 0: coordinated turns); without it the aircraft turns at about "
+                            "0.8 of the coordinated rate and cannot follow the planned arcs")
+        rtl_want = want.get("rtl_radius_m")
+        if rtl_want is not None and _f32(have.get("rtl_radius_m", rtl_want)) != _f32(rtl_want):
+            problems.append(f"RTL_RADIUS {have['rtl_radius_m']:g} m: the planned return leads onto a circle of "
+                            f"{rtl_want:g} m round home")
         if r_veh > r_plan + RADIUS_TOLERANCE_M:
             problems.append(f"with these settings it would fly the {planned.commanded_radius_m:.1f} m arcs at about "
                             f"{r_veh:.1f} m, wider than the {r_plan:.1f} m planned")
@@ -206,9 +224,9 @@ def guidance_checker(planned: PlannedGuidance, *, write: bool = False) -> Callab
         want = planned.values()
         wrote = ""
         if write:
-            done = write_params(s, {names[f]: want[f] for f in GUIDANCE_FIELDS if f in names})
+            done = write_params(s, {names[f]: want[f] for f in GUIDANCE_FIELDS if f in names and f in want})
             wrote = "set " + ", ".join(f"{k}={v:g}" for k, v in done.items()) + " (PARAM_SET, read back); "
-        have = read_params(s, [names[f] for f in GUIDANCE_FIELDS if f in names])
+        have = read_params(s, [names[f] for f in GUIDANCE_FIELDS if f in names and f in want])
         ok, text = check_guidance(prof, planned, have)
         if not ok:
             raise ParameterError(f"{wrote}the vehicle would fly wider than planned: {text}; nothing was uploaded",

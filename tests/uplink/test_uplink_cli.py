@@ -103,5 +103,22 @@ def test_upload_mission_yaml_is_planned_first(make_mock, tmp_path, capsys):
                *FAST_ARGS])
     assert rc == 0 and "verified by read-back" in capsys.readouterr().out
     assert len(mock.mission) > 3 and mock.mission[0].frame == 0  # ArduPilot: home first
+    # the file turns ArduPlane's sideslip controller on, and the plan returns onto its RTL circle
     assert {n for n, _v in mock.param_sets} == {"NAVL1_PERIOD", "NAVL1_DAMPING", "WP_RADIUS", "ROLL_LIMIT_DEG",
-                                               "AIRSPEED_CRUISE"}
+                                               "AIRSPEED_CRUISE", "YAW2SRV_DAMP", "YAW2SRV_INT", "YAW2SRV_SLIP",
+                                               "RTL_RADIUS"}
+
+
+def test_a_plan_with_the_sideslip_controller_is_refused_by_a_vehicle_without_it(make_mock, tmp_path, capsys):
+    """three_targets is planned at 1.5 x the bank radius with coordinated turns (YAW2SRV_* on); the
+    mock has ArduPlane's defaults (off): refused before anything is uploaded, exit 9, saying why."""
+    yaml = Path(__file__).resolve().parents[2] / "missions" / "three_targets.yaml"
+    mock, url = make_mock(mission=())
+    params = dict(mock.params)
+    for name, value in (("NAVL1_PERIOD", 10.0), ("WP_RADIUS", 50.0), ("RTL_RADIUS", 0.0)):
+        params[name] = value
+    mock.params.update(params)
+    rc = main(["upload", str(yaml), "--connect", url, "--backup", str(tmp_path / "b.waypoints"), *FAST_ARGS])
+    err = capsys.readouterr().err
+    assert rc == 9 and "sideslip controller" in err and "nothing was uploaded" in err, err
+    assert len(mock.mission) <= 1
