@@ -35,18 +35,23 @@ from __future__ import annotations
 import argparse
 import itertools
 import math
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from lrta_mav.bench.scenarios import paper_scenario
-from lrta_mav.planner import Limits, PairBounds
-from lrta_mav.planner import prepare as prepare_search
-from lrta_mav.planner.heuristics import prepare
-from lrta_mav.planner.hvalue import h_value
-from lrta_mav.planner.kernels import load
-from lrta_mav.planner.kernels.records import NodeState, ida_scratch, trig_memo
-from lrta_mav.planner.tree import child_pose, next_since, sense, tree_params, turn_allowed
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from anywhere: tests.helpers
+
+from lrta_mav.bench.scenarios import paper_scenario  # noqa: E402
+from lrta_mav.planner import Limits, PairBounds  # noqa: E402
+from lrta_mav.planner import prepare as prepare_search  # noqa: E402
+from lrta_mav.planner.heuristics import prepare  # noqa: E402
+from lrta_mav.planner.hvalue import h_value  # noqa: E402
+from lrta_mav.planner.kernels import load  # noqa: E402
+from lrta_mav.planner.kernels.records import NodeState, ida_scratch, trig_memo  # noqa: E402
+from lrta_mav.planner.tree import tree_params  # noqa: E402
+from tests.helpers.planner import random_node  # noqa: E402
 
 #: ``PairBounds`` settings tried (the first is the default).
 POLICIES = {
@@ -67,20 +72,6 @@ POLICIES = {
 
 #: The exact pair bound at every node LRTA* reaches, whatever it costs.
 FREE_PAIR = PairBounds(depth=200, after=0, budget=10**9)
-
-
-def random_node(scn, rng: np.random.Generator, depth: int) -> NodeState:  # type: ignore[no-untyped-def]
-    """A node ``depth`` allowed moves below the root, each drawn uniformly."""
-    t = tree_params(scn)
-    x, y, psi = scn.start.x, scn.start.y, scn.start.heading
-    sensed = sense(t, x, y, math.sin(psi), math.cos(psi))
-    sl = sr = t.lookback
-    for _ in range(depth):
-        m = int(rng.choice([m for m in range(3) if turn_allowed(m, sl, sr, t.lookback)]))
-        x, y, psi = child_pose(x, y, psi, m, t)
-        sl, sr = next_since(m, sl, sr, t.lookback)
-        sensed |= sense(t, x, y, math.sin(psi), math.cos(psi))
-    return NodeState(x, y, psi, sensed, sl, sr)
 
 
 def bounds(k, node: NodeState, g, hd, budget: int) -> tuple[int, int, int]:  # type: ignore[no-untyped-def]
