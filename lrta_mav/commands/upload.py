@@ -101,9 +101,8 @@ def _param_checker(args: argparse.Namespace, loaded: Any, pp: ProgressPrinter) -
     from lrta_mav.uplink.params import PlannedGuidance, guidance_checker
 
     m = planned.mission
-    end = getattr(planned, "end", None)
     rtl_circle = m.mission.end == "rtl" and (m.guidance.rtl_radius_m is not None
-                                             or bool(end is not None and end.waypoints))
+                                             or bool(planned.end is not None and planned.end.waypoints))
     pg = PlannedGuidance(planned.guidance or mission_guidance(m), planned.turn.radius_m, m.vehicle.wind_m_s,
                          sum(1 for it in planned.items if it.command == MAV_CMD_NAV_WAYPOINT and it.seq > 0
                              and it.param2 == 0 and not (planned.items and it is planned.items[0])),

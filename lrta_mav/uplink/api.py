@@ -110,11 +110,6 @@ class UploadReport:
     events: list[str] = field(default_factory=list)
     history: list[str] = field(default_factory=list)
 
-    @property
-    def tolerated(self) -> list[str]:
-        """Alias of :attr:`normalised` (older name)."""
-        return self.normalised
-
 
 @dataclass(frozen=True)
 class Backup:

@@ -72,34 +72,21 @@ def test_out_that_is_a_file_is_one_clear_error(tmp_path: Path, capsys: pytest.Ca
     assert "--out" in err and str(f) in err and len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("argv,option", [
-    (["--scenarios", "1e3"], "--scenarios"),
-    (["--steps", "0.2,x"], "--steps"),
-    (["--targets", "0"], "--targets"),
-    (["--algorithms", "lrta,bfs"], "--algorithms"),
-    (["--out", "/proc/x"], "--out"),
+@pytest.mark.parametrize("command,argv,option", [
+    ("bench", ["--scenarios", "1e3"], "--scenarios"),
+    ("bench", ["--steps", "0.2,x"], "--steps"),
+    ("bench", ["--targets", "0"], "--targets"),
+    ("bench", ["--algorithms", "lrta,bfs"], "--algorithms"),
+    ("bench", ["--out", "/proc/x"], "--out"),
+    ("validate", ["--scenarios", "1e3"], "--scenarios"),
+    ("validate", ["--pin-size", "0"], "--pin-size"),
+    ("validate", ["-o", "/proc/x"], "--out"),
 ])
-def test_bad_bench_options_are_one_line_exit_2(argv, option):
+def test_bad_bench_and_validate_options_are_one_line_exit_2(command, argv, option):
     import subprocess
     import sys
 
-    out = subprocess.run([sys.executable, "-m", "lrta_mav", "bench", *argv], capture_output=True, text=True,
-                         timeout=120)
-    assert out.returncode == 2, out.stderr
-    lines = out.stderr.strip().splitlines()
-    assert len(lines) == 1 and option in lines[0] and "Traceback" not in out.stderr, out.stderr
-
-
-@pytest.mark.parametrize("argv,option", [
-    (["--scenarios", "1e3"], "--scenarios"),
-    (["--pin-size", "0"], "--pin-size"),
-    (["-o", "/proc/x"], "--out"),
-])
-def test_bad_validate_options_are_one_line_exit_2(argv, option):
-    import subprocess
-    import sys
-
-    out = subprocess.run([sys.executable, "-m", "lrta_mav", "validate", *argv], capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-m", "lrta_mav", command, *argv], capture_output=True, text=True,
                          timeout=120)
     assert out.returncode == 2, out.stderr
     lines = out.stderr.strip().splitlines()
