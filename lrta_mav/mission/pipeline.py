@@ -400,7 +400,8 @@ def mission_end(mission: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, 
 
 def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
                  moves: str | None = None, turn_radius: str | float | None = None,
-                 deadline: float | None = None, _retry: int = 0, _extra_margin_m: float = 0.0) -> PlannedMission:
+                 deadline: float | None = None, _retry: int = 0, _extra_margin_m: float = 0.0,
+                 _placed: dict[tuple[float, str, tuple[int | None, ...]], Any] | None = None) -> PlannedMission:
     """Plan a validated mission end to end.
 
     Parameters
@@ -530,16 +531,21 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     if mission.mission.end == "rtl" and end.waypoints and mission.guidance.rtl_radius_m is None:
         guidance = replace(guidance, rtl_radius_m=end.command_radius_m)
     placement = None
+    placed = {} if _placed is None else _placed  # placements of this call's attempts, by radius and path
     if turn.track_following:
-        placement = _place_for_track(mission, frame, scenario, poses_m, moves, radius, turn, waypoints, home,
-                                     lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap, end,
-                                     guidance, deadline)
+        key = (radius, moves, tuple(replay.first_sensed_depth))
+        if key not in placed:  # a margin retry that finds the same path places the same waypoints
+            placed[key] = _place_for_track(mission, frame, scenario, poses_m, moves, radius, turn, waypoints, home,
+                                           lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap,
+                                           end, guidance, deadline)
+        placement = placed[key]
         waypoints = placement.waypoints
         flown = [target_coverage(placement.track_poses, None, t, mission.sensor.length_m,
                                  mission.sensor.width_m, radius) for t in targets_m]
         chk = placement.check
         model_missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
-        strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S
+        off_heading = abs(chk.start_heading_error_deg) > START_HEADING_TOLERANCE_DEG
+        strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S or off_heading
         # another attempt only when one as long as this one still fits before the deadline
         now = time.monotonic()
         in_time = deadline is None or now + (now - t_start - prep_s) <= deadline
@@ -554,12 +560,13 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             extra = min(_extra_margin_m + max(MARGIN_RETRY_MIN_M, deficit + 1.0), MARGIN_RETRIES * MARGIN_RETRY_MIN_M)
             try:
                 pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=mode,
-                                  deadline=deadline, _retry=_retry, _extra_margin_m=extra)
+                                  deadline=deadline, _retry=_retry, _extra_margin_m=extra, _placed=placed)
             except PlanningError:
                 pm = None
             if pm is not None:
                 what = (f"missed {', '.join(model_missed)} by up to {deficit:.1f} m" if model_missed
                         else f"held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
+                        else f"met the start heading {chk.start_heading_error_deg:+.1f} deg off" if off_heading
                         else f"strayed {chk.max_offset_m:.1f} m from the planned path")
                 why = (f"turn radius {radius:.1f} m: the flight-model track {what}; planned again with the "
                        f"footprint shrunk by {pm.planning_margin_m:.1f} m a side")
@@ -568,11 +575,12 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         if bad and in_time and (mode == "tight" or _retry) and moves_given is None and _retry < TIGHT_RETRIES:
             wider = radius * TIGHT_RETRY_FACTOR
             pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=wider,
-                              deadline=deadline, _retry=_retry + 1)
+                              deadline=deadline, _retry=_retry + 1, _placed=placed)
             why = (f"tight radius {radius:.1f} m: the flight-model track strayed {chk.max_offset_m:.1f} m "
                    f"from the planned path (0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m)"
                    + (f" and held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
                       else "")
+                   + (f" and met the start heading {chk.start_heading_error_deg:+.1f} deg off" if off_heading else "")
                    + (f" and missed {', '.join(model_missed)}" if model_missed else "")
                    + f"; planned again at {wider:.1f} m")
             return replace(pm, turn=replace(pm.turn, reason=why + "; " + pm.turn.reason),
@@ -587,6 +595,9 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             notes.append(f"the flight-model track strays {chk.max_offset_m:.1f} m from the planned path, more "
                          f"than 0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m: a larger turn radius would be "
                          f"followed more closely")
+        if off_heading:
+            notes.append(f"the flight model meets the start heading {chk.start_heading_error_deg:+.1f} deg off, more "
+                         f"than {START_HEADING_TOLERANCE_DEG:g} deg: the path's first turn begins before the start")
         notes.append(f"track-following waypoints: flight-model track within {chk.max_offset_m:.1f} m of the "
                      f"planned path (RMS {chk.rms_offset_m:.1f} m, {chk.iterations} placement flights), "
                      f"heading at the start {chk.start_heading_error_deg:+.1f} deg, max roll "
@@ -634,6 +645,11 @@ MARGIN_RETRIES = 3
 #: no headroom left, and ArduPlane SITL (which turned a little wider than the model in a 10 m/s
 #: wind) looped where the model held it for 4.8 s (eight_targets, wind from 180 deg, R = 74 m).
 MAX_SATURATED_S = 3.0
+#: Track-following: largest allowed course error of the flight model at the start waypoint [deg].
+#: Issue 12 asks for 5 deg on SITL; the model's error matched SITL's within 0.1 deg on the two
+#: flights that missed it (eight_targets +5.6 and camera_survey -5.1, 10 m/s from 180 deg), and
+#: 0.5 deg is kept for the difference.
+START_HEADING_TOLERANCE_DEG = 4.5
 #: Track-following waypoints: largest allowed offset of the flight model's track from the
 #: planned path, as a fraction of the turn radius (issue 12: within 0.1 R).
 TRACK_TOLERANCE_R = 0.1

@@ -28,8 +28,10 @@ from typing import Any
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
+from lrta_mav.autopilots import ARDUPILOT_NAME
 from lrta_mav.errors import LrtaMavError
 from lrta_mav.fsutil import write_atomic
+from lrta_mav.guidance import PARAM_FIELDS
 from lrta_mav.items import MissionItem
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.sim.autopilot import Simulator
@@ -112,8 +114,23 @@ class MockFlight:
         """The model of the current (or last) flight."""
         return self._sim
 
+    def flight_config(self) -> SimConfig:
+        """The settings the next flight flies: :attr:`config` with the ArduPlane parameters a ground
+        station has written with PARAM_SET since the mock started (``upload --set-params``: NAVL1_*,
+        WP_RADIUS, ROLL_LIMIT_DEG, AIRSPEED_CRUISE, RTL_RADIUS, YAW2SRV_*; names of
+        :data:`lrta_mav.guidance.PARAM_FIELDS`), as ArduPlane applies them. Other personalities'
+        parameter names are served but do not change the flight."""
+        cfg = self.config
+        if self.mock.personality.profile.name != ARDUPILOT_NAME or not self.mock.param_sets:
+            return cfg
+        written = {k: v for k, v in self.mock.param_sets if k in PARAM_FIELDS}  # the last write wins
+        guidance = cfg.guidance.with_params(written)
+        if guidance == cfg.guidance:
+            return cfg
+        return cfg.with_guidance(guidance, None if "AIRSPEED_CRUISE" in written else cfg.aircraft.airspeed_m_s)
+
     def fly(self) -> None:
-        """Start flying the mock's stored mission now.
+        """Start flying the mock's stored mission now (with :meth:`flight_config`).
 
         Raises
         ------
@@ -123,7 +140,7 @@ class MockFlight:
         items = self.mock.mission
         if not items:
             raise LrtaMavError("the mock autopilot holds no mission to fly")
-        sim = Simulator(items, self.config, source="mock autopilot mission")
+        sim = Simulator(items, self.flight_config(), source="mock autopilot mission")
         with self._lock:
             self._last_flown = items
             self._sim = sim

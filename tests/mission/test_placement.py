@@ -106,3 +106,82 @@ def test_no_placement_flight_nor_planning_attempt_past_the_deadline(monkeypatch:
     else:
         assert any("time budget" in n for n in pm.notes)
     assert len(flights) == 1
+
+
+def _scripted_placement(monkeypatch: pytest.MonkeyPatch, offsets: list[float]) -> tuple[int, float]:
+    """Run :func:`place_waypoints` on a straight path where the flight model's largest offsets
+    are ``offsets`` in turn; return the flights flown and the best offset kept."""
+    from lrta_mav.mission import placement as P
+    from lrta_mav.sim.config import SimConfig
+    from lrta_mav.waypoints import Waypoint
+
+    script = iter(offsets)
+    flights: list[int] = []
+    st = np.linspace(0.0, 300.0, 31)
+
+    def check(*_a, **_k):  # type: ignore[no-untyped-def]
+        m = next(script)
+        return P.TrackCheck(m, m, 0.0, 20.0, 0.0, 300.0, st.size, len(flights)), st, np.full(st.size, 1.0)
+
+    monkeypatch.setattr(P, "simulate", lambda *_a, **_k: flights.append(1))
+    monkeypatch.setattr(P, "check_track", check)
+    monkeypatch.setattr(P, "window_poses", lambda *_a, **_k: np.zeros((0, 3)))
+    geom = P.PathGeometry.from_polyline(np.array([[0.0, 0.0], [0.0, 300.0]]))
+    wps = [Waypoint(0.0, y, "arc", None) for y in (0.0, 100.0, 200.0, 300.0)]
+    res = P.place_waypoints(wps, [0.0, 100.0, 200.0, 300.0], geom, lambda ws: ((), tuple(range(len(ws)))),
+                            SimConfig(), start_heading_rad=0.0, l1_m=50.0, acceptance_cap_m=20.0,
+                            tolerance_m=1.0, max_iterations=25)
+    return len(flights), res.check.max_offset_m
+
+
+def test_a_placement_that_alternates_between_two_tracks_gives_up(monkeypatch: pytest.MonkeyPatch) -> None:
+    # camera_survey's first tight attempt flew all 26 flights alternating between 8.5 and 41.7 m
+    # (a moved waypoint made the autopilot loop); most of its planning time was such attempts
+    from lrta_mav.mission.placement import STALL_FLIGHTS
+
+    n, best = _scripted_placement(monkeypatch, [16.4, 11.0] + [8.5, 41.7] * 20)
+    assert best == 8.5 and n <= 2 * STALL_FLIGHTS < 26
+
+
+def test_a_slowly_converging_placement_is_not_cut_short(monkeypatch: pytest.MonkeyPatch) -> None:
+    # eight_targets in a 10 m/s wind from 90 deg: 68 m down by about 1 m a flight before it converged
+    n, best = _scripted_placement(monkeypatch, [68.0 - 3.0 * i for i in range(22)] + [0.5] * 5)
+    assert (n, best) == (23, 0.5)
+
+
+def test_an_attempt_with_a_path_already_placed_reuses_its_placement(monkeypatch: pytest.MonkeyPatch) -> None:
+    # a margin retry that finds the same path at the same radius flies the same placement: reused
+    from lrta_mav.mission import load_mission, pipeline
+
+    placed: dict = {}  # type: ignore[type-arg]
+    first = pipeline.plan_mission(load_mission(THREE), _placed=placed)
+    assert len(placed) == 1
+
+    def no_flights(*_a, **_k):  # type: ignore[no-untyped-def]
+        raise AssertionError("placed again")
+
+    monkeypatch.setattr(pipeline, "_place_for_track", no_flights)
+    again = pipeline.plan_mission(load_mission(THREE), _placed=placed)
+    assert again.items == first.items
+
+
+def test_a_start_heading_off_by_more_than_the_tolerance_is_planned_again(monkeypatch: pytest.MonkeyPatch) -> None:
+    # the flight model met SITL's start-heading errors within 0.1 deg (eight_targets +5.6 deg and
+    # camera_survey -5.1 deg, 10 m/s from 180 deg): a plan whose model misses 5 deg is not kept
+    from lrta_mav.mission import pipeline
+
+    place = pipeline._place_for_track
+    calls: list[int] = []
+
+    def first_off_heading(*a, **k):  # type: ignore[no-untyped-def]
+        p = place(*a, **k)
+        calls.append(1)
+        if len(calls) == 1:
+            p = replace(p, check=replace(p.check, start_heading_error_deg=6.0))
+        return p
+
+    monkeypatch.setattr(pipeline, "_place_for_track", first_off_heading)
+    pm = plan_mission_file(THREE)
+    assert len(calls) >= 2 and any("start heading +6.0 deg off" in n for n in pm.notes)
+    assert pm.placement is not None
+    assert abs(pm.placement.check.start_heading_error_deg) <= pipeline.START_HEADING_TOLERANCE_DEG

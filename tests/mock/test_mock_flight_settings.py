@@ -24,6 +24,7 @@ from lrta_mav.sim.run import simulate
 from lrta_mav.sim.telemetry import write_tlog
 from lrta_mav.telemetry.tlog import read_tlog
 from lrta_mav.uplink import upload_mission
+from tests.helpers.uplink import MOCK_SCALE
 
 ROOT = Path(__file__).resolve().parents[2]
 CAMERA = ROOT / "missions" / "camera_survey.yaml"
@@ -142,3 +143,25 @@ def test_cli_flies_the_upload_with_the_mission_settings(tmp_path: Path) -> None:
     assert abs(flown.duration_s() - want.duration_s()) <= 0.2
     assert [s for _k, _t, s in flown.reached] == [s for _k, _t, s in want.reached]
     assert abs(flown.duration_s() - other.duration_s()) > 5.0
+
+
+def test_parameters_written_by_upload_take_effect_in_the_next_flight(tmp_path: Path) -> None:
+    """``upload --set-params`` writes the plan's RTL_RADIUS (and the guidance it was planned for):
+    the mock flies the next flight with them, as ArduPlane does, so it flies what ``simulate``
+    flies. Before, the mock kept its ``--mission`` settings and circled home at WP_LOITER_RAD."""
+    mock = MockAutopilot("udpin:127.0.0.1:0", time_scale=MOCK_SCALE)
+    mock.start()
+    try:
+        assert mock.address is not None
+        f = attach_flight(mock, config=flight_settings(mission_file_config(THREE)), autostart_s=1e9)
+        planned = load_sim_mission(THREE).config  # simulate's settings: the plan's RTL circle
+        assert planned.guidance.rtl_radius_m and f.flight_config() != planned
+        url = f"udpout:127.0.0.1:{mock.address[1]}"
+        assert main(["upload", str(THREE), "--connect", url, "--backup", str(tmp_path / "b.waypoints"),
+                     "--set-params", "--timeout", "0.03", "--heartbeat-timeout", "2", "-q"]) == 0
+        assert ("RTL_RADIUS", planned.guidance.rtl_radius_m) in mock.param_sets
+        assert f.flight_config() == planned
+        f.fly()
+        assert f.simulator is not None and f.simulator.config == planned
+    finally:
+        mock.stop()
