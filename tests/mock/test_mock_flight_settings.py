@@ -16,7 +16,7 @@ from lrta_mav.cli import main
 from lrta_mav.errors import InputError
 from lrta_mav.mission import load_mission, plan_mission_file
 from lrta_mav.mission.files import load_sim_mission, mission_of_planned
-from lrta_mav.mission.flightmodel import mission_file_config
+from lrta_mav.mission.flightmodel import mission_config, mission_file_config
 from lrta_mav.mock.autopilot import MockAutopilot
 from lrta_mav.mock.flight import attach_flight, flight_settings
 from lrta_mav.sim.config import SimConfig
@@ -135,7 +135,7 @@ def test_cli_flies_the_upload_with_the_mission_settings(tmp_path: Path) -> None:
         proc.wait(timeout=10)
     flown = read_tlog(record)
     ref = tmp_path / "ref.tlog"
-    write_tlog(ref, simulate(pm.items, load_sim_mission(CAMERA).config))
+    write_tlog(ref, simulate(pm.items, mission_config(pm.mission, guidance=pm.guidance)))  # as load_sim_mission
     dflt = tmp_path / "default.tlog"
     write_tlog(dflt, simulate(pm.items, SimConfig()))
     want, other = read_tlog(ref), read_tlog(dflt)
