@@ -544,6 +544,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                                  mission.sensor.width_m, radius) for t in targets_m]
         chk = placement.check
         model_missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
+        thin = [mission.targets[i].name for i, c in enumerate(flown) if c.seen and c.margin_m < MODEL_MARGIN_FLOOR_M]
         off_heading = abs(chk.start_heading_error_deg) > START_HEADING_TOLERANCE_DEG
         strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S or off_heading
         # another attempt only when one as long as this one still fits before the deadline
@@ -552,11 +553,13 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         if (model_missed or strayed) and not in_time and moves_given is None:
             notes.append("the time budget allows no further planning attempt at another footprint margin or "
                          "turn radius")
-        if (model_missed or strayed) and in_time and moves_given is None and mission.sensor.planning_margin_m is None \
+        if (model_missed or strayed or thin) and in_time and moves_given is None \
+                and mission.sensor.planning_margin_m is None \
                 and _extra_margin_m < MARGIN_RETRIES * MARGIN_RETRY_MIN_M - 1e-9:
-            # a footprint grazes a target, or the track strays on this path: plan again at the same
-            # radius with the footprint shrunk by what was missing (a little more; another path)
-            deficit = max((-c.margin_m for c in flown if not c.seen), default=0.0)
+            # a footprint misses or grazes a target, or the track strays on this path: plan again at
+            # the same radius with the footprint shrunk by what was missing (a little more; another path)
+            deficit = max((MODEL_MARGIN_FLOOR_M - c.margin_m for c in flown if c.margin_m < MODEL_MARGIN_FLOOR_M),
+                          default=0.0)
             extra = min(_extra_margin_m + max(MARGIN_RETRY_MIN_M, deficit + 1.0), MARGIN_RETRIES * MARGIN_RETRY_MIN_M)
             try:
                 pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=mode,
@@ -564,7 +567,9 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             except PlanningError:
                 pm = None
             if pm is not None:
-                what = (f"missed {', '.join(model_missed)} by up to {deficit:.1f} m" if model_missed
+                missed_by = max((-c.margin_m for c in flown if not c.seen), default=0.0)
+                what = (f"missed {', '.join(model_missed)} by up to {missed_by:.1f} m" if model_missed
+                        else f"saw {', '.join(thin)} with less than {MODEL_MARGIN_FLOOR_M:g} m of margin" if thin
                         else f"held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
                         else f"met the start heading {chk.start_heading_error_deg:+.1f} deg off" if off_heading
                         else f"strayed {chk.max_offset_m:.1f} m from the planned path")
@@ -595,6 +600,9 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             notes.append(f"the flight-model track strays {chk.max_offset_m:.1f} m from the planned path, more "
                          f"than 0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m: a larger turn radius would be "
                          f"followed more closely")
+        if thin:
+            notes.append(f"the flight model sees {', '.join(thin)} with less than {MODEL_MARGIN_FLOOR_M:g} m of "
+                         f"margin: ArduPlane SITL flew up to 5.5 m less (docs/FLIGHT_MODEL.md)")
         if off_heading:
             notes.append(f"the flight model meets the start heading {chk.start_heading_error_deg:+.1f} deg off, more "
                          f"than {START_HEADING_TOLERANCE_DEG:g} deg: the path's first turn begins before the start")
@@ -645,6 +653,11 @@ MARGIN_RETRIES = 3
 #: no headroom left, and ArduPlane SITL (which turned a little wider than the model in a 10 m/s
 #: wind) looped where the model held it for 4.8 s (eight_targets, wind from 180 deg, R = 74 m).
 MAX_SATURATED_S = 3.0
+#: Track-following: a target the flight model sees with less margin than this is planned again
+#: like a missed one (at the same radius, with the footprint shrunk) [m]. The model's margins were
+#: up to 5.5 m more optimistic than ArduPlane SITL's; camera_survey at 10 m/s from 90 deg was
+#: kept with +0.3 m in the model and SITL missed C5 by 5.2 m.
+MODEL_MARGIN_FLOOR_M = 1.0
 #: Track-following: largest allowed course error of the flight model at the start waypoint [deg].
 #: Issue 12 asks for 5 deg on SITL; the model's error matched SITL's within 0.1 deg on the two
 #: flights that missed it (eight_targets +5.6 and camera_survey -5.1, 10 m/s from 180 deg), and

@@ -185,3 +185,19 @@ def test_a_start_heading_off_by_more_than_the_tolerance_is_planned_again(monkeyp
     assert len(calls) >= 2 and any("start heading +6.0 deg off" in n for n in pm.notes)
     assert pm.placement is not None
     assert abs(pm.placement.check.start_heading_error_deg) <= pipeline.START_HEADING_TOLERANCE_DEG
+
+
+def test_a_target_seen_with_a_thin_model_margin_is_planned_again(monkeypatch: pytest.MonkeyPatch) -> None:
+    # camera_survey at 10 m/s from 90 deg was kept with C5 at +0.3 m in the flight model, and SITL
+    # missed it by 5.2 m: a margin below the floor plans again with the footprint shrunk; when
+    # the retries cannot reach it, the plan is kept and the notes say so (it is not a failure)
+    from lrta_mav.mission import pipeline
+
+    base = plan_mission_file(THREE)
+    thinnest = min(c.margin_m for c in base.flown_coverage)
+    monkeypatch.setattr(pipeline, "MODEL_MARGIN_FLOOR_M", thinnest + 0.05)
+    pm = plan_mission_file(THREE)
+    assert any("with less than" in n and "planned again with the footprint shrunk" in n for n in pm.notes)
+    assert pm.planning_margin_m > base.planning_margin_m
+    if min(c.margin_m for c in pm.flown_coverage) < thinnest + 0.05:
+        assert any("the flight model sees" in n for n in pm.notes)
