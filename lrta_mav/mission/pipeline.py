@@ -558,8 +558,9 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                 and _extra_margin_m < MARGIN_RETRIES * MARGIN_RETRY_MIN_M - 1e-9:
             # a footprint misses or grazes a target, or the track strays on this path: plan again at
             # the same radius with the footprint shrunk by what was missing (a little more; another path)
-            deficit = max((MODEL_MARGIN_FLOOR_M - c.margin_m for c in flown if c.margin_m < MODEL_MARGIN_FLOOR_M),
-                          default=0.0)
+            deficit = (max(-c.margin_m for c in flown if not c.seen) if model_missed
+                       else max((MODEL_MARGIN_FLOOR_M - c.margin_m for c in flown if c.margin_m < MODEL_MARGIN_FLOOR_M),
+                                default=0.0))
             extra = min(_extra_margin_m + max(MARGIN_RETRY_MIN_M, deficit + 1.0), MARGIN_RETRIES * MARGIN_RETRY_MIN_M)
             try:
                 pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=mode,
@@ -567,8 +568,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
             except PlanningError:
                 pm = None
             if pm is not None:
-                missed_by = max((-c.margin_m for c in flown if not c.seen), default=0.0)
-                what = (f"missed {', '.join(model_missed)} by up to {missed_by:.1f} m" if model_missed
+                what = (f"missed {', '.join(model_missed)} by up to {deficit:.1f} m" if model_missed
                         else f"saw {', '.join(thin)} with less than {MODEL_MARGIN_FLOOR_M:g} m of margin" if thin
                         else f"held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
                         else f"met the start heading {chk.start_heading_error_deg:+.1f} deg off" if off_heading
