@@ -17,7 +17,8 @@ learning control, the "hidden turning points" idea of Silverberg & Xu 2019 done 
 4. *Move.* Each waypoint is moved along the path's normal at its station by ``-gain`` times the
    mean offset of the track near that station (``offset_window_m``).
 5. Repeat until the largest offset is within the tolerance, ``max_iterations``, or a stall
-   (``stall_flights`` flights in a row without a better track).
+   (:data:`STALL_FLIGHTS` flights in a row without a better track, or :data:`MAX_TAKEBACKS`
+   steps taken back).
 
 The result is the set of waypoints with the smallest largest offset seen, and that offset.
 """
@@ -48,11 +49,14 @@ STEER_MIN_GAP_L1 = 0.25
 
 
 #: :func:`place_waypoints` gives up after this many flights in a row without a better track, or
-#: after this many less two take-backs at half the gain: such a placement has hit a discontinuity
-#: (a moved waypoint makes the autopilot cut a corner or loop). On camera_survey these attempts
-#: flew all 26 flights, alternating between the same two tracks (8.5 and 41.7 m), and took most
-#: of the planning time; a placement that converges, even slowly, improves on every flight.
+#: after :data:`MAX_TAKEBACKS` take-backs at half the gain: such a placement has hit a
+#: discontinuity (a moved waypoint makes the autopilot cut a corner or loop). On camera_survey
+#: these attempts flew all 26 flights, alternating between the same two tracks (8.5 and 41.7 m),
+#: and took most of the planning time; a placement that converges, even slowly, improves on
+#: every flight.
 STALL_FLIGHTS = 6
+#: See :data:`STALL_FLIGHTS`.
+MAX_TAKEBACKS = 4
 
 
 @dataclass(frozen=True)
@@ -227,7 +231,7 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
                     frame: Any = None, window_shift_m: float | np.ndarray = 0.0,
                     max_slope: float = 0.6,
                     measure_to_m: float = math.inf, end_index: int | None = None,
-                    deadline: float | None = None, stall_flights: int | None = None) -> Placement:
+                    deadline: float | None = None) -> Placement:
     """Move the path's waypoints until the flight model's track follows ``geom`` (module docstring).
 
     Parameters
@@ -255,9 +259,6 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
     deadline : float, optional
         ``time.monotonic()`` after which no further flight starts (the best set so far is kept;
         the planning's overall time budget).
-    stall_flights : int, optional
-        Stop when this many flights in a row have not improved on the best, or after this many
-        half-gain take-backs (below) less two (default :data:`STALL_FLIGHTS`).
     gain : float
         Fraction of the measured offset corrected per iteration.
     offset_window_m : float, optional
@@ -322,7 +323,6 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
     best_offs = offs.copy()
     best_step = np.zeros_like(offs)
     g = gain
-    stall = STALL_FLIGHTS if stall_flights is None else stall_flights
     since = 0  # flights since the last new best
     takebacks = 0
     for it in range(max_iterations + 1):
@@ -343,8 +343,8 @@ def place_waypoints(waypoints: Sequence[Waypoint], stations_m: Sequence[float | 
             last = movable[-1] if end_index is None else end_index
             best = Placement(cur, chk, (), window_poses(log, seqs[first], seqs[last], home_shift_m))
             best_offs = offs.copy()
-        if chk.max_offset_m <= tolerance_m or it == max_iterations or st.size == 0 or since >= stall \
-                or takebacks >= stall - 2 or (deadline is not None and time.monotonic() >= deadline):
+        if chk.max_offset_m <= tolerance_m or it == max_iterations or st.size == 0 or since >= STALL_FLIGHTS \
+                or takebacks >= MAX_TAKEBACKS or (deadline is not None and time.monotonic() >= deadline):
             break
         if not improved and chk.max_offset_m > 1.2 * best.check.max_offset_m:  # type: ignore[union-attr]
             # a step too far (a waypoint now cut or looped): back to the best, half the step
