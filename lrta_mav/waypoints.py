@@ -193,7 +193,11 @@ def path_points(poses_m: np.ndarray, moves: str, turn_radius_m: float, spacing_r
     return out
 
 
-def ground_track_at(scenario: object, moves: str, scale_m: float, samples_per_move: int = 32
+#: Samples a move of :func:`ground_track_at`'s track (linear in between).
+GROUND_TRACK_SAMPLES = 32
+
+
+def ground_track_at(scenario: object, moves: str, scale_m: float, samples_per_move: int = GROUND_TRACK_SAMPLES
                     ) -> Callable[[float], tuple[float, float]]:
     """``depth -> (x_m, y_m)`` along the planner's ground track of ``moves`` (wind included),
     linear between ``samples_per_move`` samples a move, scaled from planner units by ``scale_m``."""
@@ -207,6 +211,11 @@ def ground_track_at(scenario: object, moves: str, scale_m: float, samples_per_mo
         return float(np.interp(depth, dep, gx)), float(np.interp(depth, dep, gy))
 
     return at
+
+
+#: Depth step over which :func:`build_waypoints` measures the ground course at the path's ends in
+#: wind: one sample of :func:`ground_track_at` [moves].
+COURSE_DEPTH_STEP = 1.0 / GROUND_TRACK_SAMPLES
 
 
 def _bearing(x0: float, y0: float, x1: float, y1: float) -> float:
@@ -261,9 +270,13 @@ def build_waypoints(poses_m: np.ndarray, moves: str, turn_radius_m: float, spaci
         Node depth at which each target is first sensed.
     lead_in_m : float or None
         Length of a straight lead-in leg before the start [m]; ``None`` = no lead-in waypoint.
+        It runs on the start heading, or in wind (``track_at`` given) on the ground course the
+        aircraft makes good with that heading.
     exit_m : float
         Straight continuation after the last node [m], so the autopilot's early turn towards
-        the next item happens only after the last target was sensed.
+        the next item happens only after the last target was sensed; on the last heading, or in
+        wind on the last ground course (a leg on the air heading would bend the track by the crab
+        angle at the last node, and the autopilot's turn into it would start before that node).
     l1_m : float
         L1 distance [m] (turn anticipation).
     acceptance_cap_m : float
@@ -273,12 +286,16 @@ def build_waypoints(poses_m: np.ndarray, moves: str, turn_radius_m: float, spaci
     """
     breaks = {d for d in first_sensed_depth if d is not None and d > 0}
     x0, y0, psi0 = (float(v) for v in poses_m[0])
+    xe, ye, psie = (float(v) for v in poses_m[-1])
+    if track_at is not None:  # in wind the legs before the start and after the end run on the ground course
+        k = float(len(moves))
+        psi0 = _bearing(*track_at(0.0), *track_at(COURSE_DEPTH_STEP))
+        psie = _bearing(*track_at(k - COURSE_DEPTH_STEP), *track_at(k))
     pts: list[tuple[float, float, float | None, str]] = []
     if lead_in_m is not None:
         pts.append((x0 - lead_in_m * math.sin(psi0), y0 - lead_in_m * math.cos(psi0), None, ROLE_LEAD_IN))
     pts.append((x0, y0, 0.0, ROLE_SENSE if 0 in first_sensed_depth else ROLE_START))
     pts.extend(path_points(poses_m, moves, turn_radius_m, spacing_rad, breaks, track_at))
-    xe, ye, psie = (float(v) for v in poses_m[-1])
     pts.append((xe + exit_m * math.sin(psie), ye + exit_m * math.cos(psie), None, ROLE_EXIT))
     xy = [(p[0], p[1]) for p in pts]
     acc = acceptance_radii_m(xy, l1_m, acceptance_cap_m)

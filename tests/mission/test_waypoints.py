@@ -94,3 +94,36 @@ def test_large_turns_capped_by_leg_length() -> None:
     xy = [(0.0, 0.0), (0.0, 100.0), (30.0, 100.0), (30.0, 0.0)]
     acc = acceptance_radii_m(xy, 80.0, 90.0)
     assert acc == [1.0, 15.0, 15.0, 1.0]
+
+
+@pytest.mark.parametrize("moves", ["SSRRRRSSLL", "LLLLSSSS", "RRRRRRRR"])
+def test_in_wind_the_lead_in_and_exit_run_on_the_ground_course(moves: str) -> None:
+    # 10 m/s from the north against 22 m/s airspeed: the aircraft crabs by up to about 27 deg, so the
+    # ground course at the path's ends is not the air heading of its end nodes
+    from lrta_mav.waypoints import ground_track_at
+
+    sc = Scenario(targets=((5.0, 5.0),), start=Pose(0.0, 0.0, 1.2), step=0.2, footprint=Footprint(1.2, 0.5),
+                  wind=(0.0, -10.0 / 22.0))
+    poses = replay_moves(sc, moves).poses.copy()
+    poses[:, :2] *= R
+    at = ground_track_at(sc, moves, R)
+    wps = build_waypoints(poses, moves, R, math.radians(15.0), (None,), lead_in_m=200.0, exit_m=50.0, l1_m=80.0,
+                          acceptance_cap_m=90.0, track_at=at)
+    lead, start, *_, last, exit_w = wps
+    assert (lead.role, start.role, exit_w.role) == ("lead_in", "start", "exit")
+
+    def bearing(a: tuple[float, float], b: tuple[float, float]) -> float:
+        return math.atan2(b[0] - a[0], b[1] - a[1])
+
+    k = len(moves)
+    course_start = bearing(at(0.0), at(1e-3))
+    course_end = bearing(at(k - 1e-3), at(float(k)))
+    assert abs(math.remainder(course_start - poses[0, 2], math.tau)) > math.radians(5.0)  # it crabs
+    assert abs(math.remainder(course_end - poses[-1, 2], math.tau)) > math.radians(5.0)
+    got_start = bearing((lead.x_m, lead.y_m), (start.x_m, start.y_m))
+    got_end = bearing((last.x_m, last.y_m), (exit_w.x_m, exit_w.y_m))
+    assert (last.x_m, last.y_m) == (poses[-1, 0], poses[-1, 1])
+    assert abs(math.remainder(got_start - course_start, math.tau)) < math.radians(1.0)
+    assert abs(math.remainder(got_end - course_end, math.tau)) < math.radians(1.0)
+    assert math.dist((lead.x_m, lead.y_m), (start.x_m, start.y_m)) == pytest.approx(200.0)
+    assert math.dist((last.x_m, last.y_m), (exit_w.x_m, exit_w.y_m)) == pytest.approx(50.0)
