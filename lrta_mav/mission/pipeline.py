@@ -195,10 +195,23 @@ def planning_margin_m(mission: Mission, turn: TurnRadius, extra_m: float = 0.0) 
 
 def scenario_wind(mission: Mission) -> tuple[float, float]:
     """The mission's wind as the planner's ``Scenario.wind``: the air mass's velocity (East,
-    North; the direction it blows TO) divided by the airspeed [-] (docs/PLANNER.md)."""
+    North; the direction it blows TO) divided by the true airspeed the aircraft flies [-]
+    (docs/PLANNER.md).
+
+    The true airspeed is the flight model's (``vehicle.airspeed_m_s`` is ArduPlane's
+    AIRSPEED_CRUISE; the SITL plane flies it 1.073 x faster, :attr:`lrta_mav.sim.config.AircraftParams.tas_ratio`):
+    a move of ``dS`` takes ``dS / TAS`` and drifts ``W dS / TAS``. Planned with the setting
+    instead, every move drifted 7 % too far, the ground trochoid the waypoints were placed on
+    was not the one the aircraft flies, and the flight model held its bank limit for 4.8 s
+    following it (eight_targets, 10 m/s from 180 deg, R 74 m).
+    """
+    from lrta_mav.mission.flightmodel import mission_config
+
+    if mission.wind.speed_m_s <= 0:
+        return (0.0, 0.0)
     we, wn = mission.wind.velocity_en_m_s()
-    va = mission.vehicle.airspeed_m_s
-    return (we / va, wn / va) if mission.wind.speed_m_s > 0 else (0.0, 0.0)
+    va = mission_config(mission).aircraft.airspeed_m_s
+    return (we / va, wn / va)
 
 
 def build_scenario(mission: Mission, frame: LocalFrame, radius_m: float, margin_m: float = 0.0
@@ -401,6 +414,7 @@ def mission_end(mission: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, 
 def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
                  moves: str | None = None, turn_radius: str | float | None = None,
                  deadline: float | None = None, _retry: int = 0, _extra_margin_m: float = 0.0,
+                 _tried_margins_m: tuple[float, ...] = (),
                  _placed: dict[tuple[float, str, tuple[int | None, ...]], Any] | None = None) -> PlannedMission:
     """Plan a validated mission end to end.
 
@@ -553,18 +567,19 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         if (model_missed or strayed) and not in_time and moves_given is None:
             notes.append("the time budget allows no further planning attempt at another footprint margin or "
                          "turn radius")
+        # a footprint misses or grazes a target, or the track strays on this path: plan again at
+        # the same radius with the footprint shrunk by what was missing (a little more; another path)
+        deficit = (max(-c.margin_m for c in flown if not c.seen) if model_missed
+                   else max((MODEL_MARGIN_FLOOR_M - c.margin_m for c in flown if c.margin_m < MODEL_MARGIN_FLOOR_M),
+                            default=0.0))
+        tried = (*_tried_margins_m, _extra_margin_m)
+        extra = next_margin_m(_extra_margin_m, deficit, tried)
         if (model_missed or strayed or thin) and in_time and moves_given is None \
-                and mission.sensor.planning_margin_m is None \
-                and _extra_margin_m < MARGIN_RETRIES * MARGIN_RETRY_MIN_M - 1e-9:
-            # a footprint misses or grazes a target, or the track strays on this path: plan again at
-            # the same radius with the footprint shrunk by what was missing (a little more; another path)
-            deficit = (max(-c.margin_m for c in flown if not c.seen) if model_missed
-                       else max((MODEL_MARGIN_FLOOR_M - c.margin_m for c in flown if c.margin_m < MODEL_MARGIN_FLOOR_M),
-                                default=0.0))
-            extra = min(_extra_margin_m + max(MARGIN_RETRY_MIN_M, deficit + 1.0), MARGIN_RETRIES * MARGIN_RETRY_MIN_M)
+                and mission.sensor.planning_margin_m is None and extra is not None:
             try:
                 pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=mode,
-                                  deadline=deadline, _retry=_retry, _extra_margin_m=extra, _placed=placed)
+                                  deadline=deadline, _retry=_retry, _extra_margin_m=extra, _tried_margins_m=tried,
+                                  _placed=placed)
             except PlanningError:
                 pm = None
             if pm is not None:
@@ -628,6 +643,26 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                           planned_coverage=tuple(hl_planned), flown_coverage=tuple(flown), home=home,
                           planning_margin_m=margin, notes=tuple(notes), placement=placement,
                           guidance=guidance, end=end)
+
+
+def next_margin_m(extra_m: float, deficit_m: float, tried_m: tuple[float, ...]) -> float | None:
+    """The extra footprint margin [m] of the next attempt at the same turn radius, or ``None``
+    when every one was tried.
+
+    First the deficit (what a missed or grazed target lacked) + 1 m more than ``extra_m``, at least
+    :data:`MARGIN_RETRY_MIN_M` more; then, from the largest down, the steps of
+    :data:`MARGIN_RETRY_MIN_M` up to ``MARGIN_RETRIES`` of them that were not tried. Every margin
+    gives another path, and which of them the track follows is not monotonic in the margin:
+    eight_targets at 10 m/s from 90 deg and R 74 m missed T3 by 8.4 m at 0 m, so the deficit
+    asked for 9 m, where the track strayed 8 m; the path at 6 m, never tried before, was followed
+    within 2.8 m with every target seen.
+    """
+    cap = MARGIN_RETRIES * MARGIN_RETRY_MIN_M
+    grid = [k * MARGIN_RETRY_MIN_M for k in range(MARGIN_RETRIES, 0, -1)]
+    for m in (min(extra_m + max(MARGIN_RETRY_MIN_M, deficit_m + 1.0), cap), *grid):
+        if all(abs(m - t) > 1e-6 for t in tried_m):
+            return m
+    return None
 
 
 #: Take-off: seconds past altitude / climb rate before the climb counts as done (TECS levels off).

@@ -201,3 +201,25 @@ def test_a_target_seen_with_a_thin_model_margin_is_planned_again(monkeypatch: py
     assert pm.planning_margin_m > base.planning_margin_m
     if min(c.margin_m for c in pm.flown_coverage) < thinnest + 0.05:
         assert any("the flight model sees" in n for n in pm.notes)
+
+
+def test_the_margin_ladder_tries_what_a_deficit_jump_skipped() -> None:
+    # eight_targets at 10 m/s from 90 deg, R 74 m: T3 missed by 8.4 m at 0 m asked for 9 m, where
+    # the track strayed; the path at 6 m (skipped by the jump) was the one followed
+    from lrta_mav.mission.pipeline import MARGIN_RETRIES, MARGIN_RETRY_MIN_M, next_margin_m
+
+    step, cap = MARGIN_RETRY_MIN_M, MARGIN_RETRIES * MARGIN_RETRY_MIN_M
+    seq, tried, extra, deficit = [], (0.0,), 0.0, 8.4
+    while (nxt := next_margin_m(extra, deficit, tried)) is not None:
+        seq.append(nxt)
+        tried, extra, deficit = (*tried, nxt), nxt, 0.0
+    assert seq == [cap] + [cap - k * step for k in range(1, MARGIN_RETRIES)]
+    assert len(set(seq)) == len(seq) == MARGIN_RETRIES  # no margin twice, no more attempts than before
+    # small deficits climb one step at a time, as before
+    seq, tried, extra = [], (0.0,), 0.0
+    while (nxt := next_margin_m(extra, 0.5, tried)) is not None:
+        seq.append(nxt)
+        tried, extra = (*tried, nxt), nxt
+    assert seq == [k * step for k in range(1, MARGIN_RETRIES + 1)]
+    # a deficit jump from a step already above zero, then what is left
+    assert next_margin_m(3.0, 4.5, (0.0, 3.0)) == pytest.approx(min(3.0 + 5.5, cap))

@@ -18,6 +18,7 @@ from lrta_mav.mission.loader import mission_from_dict
 from lrta_mav.mission.pipeline import scenario_wind
 from lrta_mav.mission.schema import MissionWind
 from lrta_mav.replay.analysis import distance_to_polyline
+from lrta_mav.sim.config import AircraftParams
 from lrta_mav.sim.run import simulate
 from lrta_mav.telemetry.tlog import read_tlog
 
@@ -37,9 +38,12 @@ def _with_wind(wind: object) -> dict[str, object]:
 def test_wind_field_convention_and_ranges() -> None:
     m = mission_from_dict(_with_wind({"speed_m_s": 10, "from_deg": -270}), "x.yaml")
     assert m.wind == MissionWind(10.0, 90.0)
-    # FROM the east: the air moves west; the planner gets the velocity over the airspeed
+    # FROM the east: the air moves west; the planner gets the velocity over the true airspeed the
+    # aircraft flies (the flight model's: AIRSPEED_CRUISE 22 m/s x the SITL plane's TAS ratio)
     we, wn = scenario_wind(m)
-    assert we == pytest.approx(-10.0 / 22.0) and wn == pytest.approx(0.0, abs=1e-12)
+    tas = mission_config(m).aircraft.airspeed_m_s
+    assert tas == pytest.approx(22.0 * AircraftParams().tas_ratio) and tas > 22.0
+    assert we == pytest.approx(-10.0 / tas) and wn == pytest.approx(0.0, abs=1e-12)
     for bad, field in (({"speed_m_s": -1}, "wind.speed_m_s"), ({"speed_m_s": 41}, "wind.speed_m_s"),
                        ({"speed_m_s": 5, "from_deg": 400}, "wind.from_deg"), ({"from_deg": 10}, "wind.speed_m_s"),
                        ({"speed_m_s": 5, "gust": 3}, "wind.gust")):
