@@ -53,15 +53,23 @@ def test_plan_upload_fly_record_replay_sees_every_target(tmp_path: Path) -> None
         mock.stop()
     assert flight.error is None
     plan = load_plan(MISSION)
+    reps = {}
     for log in (out, vehicle_log):  # what the ground station recorded, what the vehicle kept
         track = read_tlog(log)
         assert track.warnings == []
-        rep = replay(track, plan)
-        assert rep.targets_seen == len(pm.mission.targets) == 3
-        assert all(t.margin_m is not None and t.margin_m > 0 for t in rep.targets)
-        statuses = {w.status for w in rep.waypoints}
-        assert statuses == {"reached"}
-        assert rep.xtrack_rms_m < 30.0
+        rep = reps[log.name] = replay(track, plan)
+        assert rep.targets_seen == len(pm.mission.targets) == 3, log.name
+        assert all(t.margin_m is not None and t.margin_m > 0 for t in rep.targets), log.name
+        assert rep.xtrack_rms_m < 30.0, log.name
+    # the vehicle's own log (written, not sent) shows every waypoint reached; the ground station's
+    # came over UDP, which may drop a datagram on a machine too busy to read it in time (seen
+    # once at a load of 7.7 on 2 cores): a waypoint whose MISSION_ITEM_REACHED did not arrive
+    # reads as skipped there, never as not reached, and only where the vehicle reached it
+    assert {w.status for w in reps[vehicle_log.name].waypoints} == {"reached"}
+    gcs = reps[out.name].waypoints
+    assert {w.status for w in gcs} <= {"reached", "skipped"}
+    assert [w.seq for w in gcs] == [w.seq for w in reps[vehicle_log.name].waypoints]
+    assert sum(w.status == "skipped" for w in gcs) <= 2, [w.seq for w in gcs if w.status == "skipped"]
 
 
 def test_autostart_flies_a_newly_uploaded_mission(tmp_path: Path) -> None:
