@@ -564,7 +564,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         # another attempt only when one as long as this one still fits before the deadline
         now = time.monotonic()
         in_time = deadline is None or now + (now - t_start - prep_s) <= deadline
-        if (model_missed or strayed) and not in_time and moves_given is None:
+        if (model_missed or strayed or thin) and not in_time and moves_given is None:
             notes.append("the time budget allows no further planning attempt at another footprint margin or "
                          "turn radius")
         # a footprint misses or grazes a target, or the track strays on this path: plan again at

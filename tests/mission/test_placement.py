@@ -223,3 +223,29 @@ def test_the_margin_ladder_tries_what_a_deficit_jump_skipped() -> None:
     assert seq == [k * step for k in range(1, MARGIN_RETRIES + 1)]
     # a deficit jump from a step already above zero, then what is left
     assert next_margin_m(3.0, 4.5, (0.0, 3.0)) == pytest.approx(min(3.0 + 5.5, cap))
+
+
+def test_a_thin_margin_left_by_the_time_budget_says_so(monkeypatch: pytest.MonkeyPatch) -> None:
+    # a plan kept with a thin flight-model margin because no time was left for another attempt
+    # says that the budget stopped it, as a missed target or a strayed track does
+    import types
+
+    from lrta_mav.mission import pipeline
+
+    monkeypatch.setattr(pipeline, "MODEL_MARGIN_FLOOR_M", 1000.0)  # every target is thin
+    # the planning clock jumps past the deadline once the first placement is done (a real clock
+    # would make the outcome depend on the machine's load)
+    late = {"s": 0.0}
+    place = pipeline._place_for_track
+
+    def placed(*a, **k):  # type: ignore[no-untyped-def]
+        out = place(*a, **k)
+        late["s"] = 1e6
+        return out
+
+    monkeypatch.setattr(pipeline, "_place_for_track", placed)
+    monkeypatch.setattr(pipeline, "time", types.SimpleNamespace(monotonic=lambda: time.monotonic() + late["s"]))
+    pm = plan_mission_file(THREE, deadline=time.monotonic() + 600.0)
+    assert any("with less than 1000 m of margin" in n for n in pm.notes)
+    assert any("the time budget allows no further planning attempt" in n for n in pm.notes)
+    assert not any("planned again" in n for n in pm.notes)
