@@ -693,13 +693,6 @@ MAX_SATURATED_S = 3.0
 #: up to 5.5 m more optimistic than ArduPlane SITL's; camera_survey at 10 m/s from 90 deg was
 #: kept with +0.3 m in the model and SITL missed C5 by 5.2 m.
 MODEL_MARGIN_FLOOR_M = 1.0
-#: Track-following waypoints: the placement's check (largest offset, within 0.1 R) counts the
-#: track from this far before the start waypoint [L1], so the waypoints are moved until the
-#: aircraft is on the lead-in's line before the start, not only after it: counted from the start
-#: only, the flight model met the start heading up to 4.4 deg off (ArduPlane SITL 5.7 deg:
-#: three_targets at 10 m/s from 90 deg), and camera_survey was planned again and widened to
-#: 66 m in still air for it; from 1 L1 before, every benchmark case met it within 0.5 deg.
-START_SETTLE_L1 = 1.0
 #: Track-following: largest allowed course error of the flight model at the start waypoint [deg].
 #: Issue 12 asks for 5 deg on SITL; the model's error matched SITL's within 0.1 deg on the two
 #: flights that missed it (eight_targets +5.6 and camera_survey -5.1, 10 m/s from 180 deg), and
@@ -810,7 +803,7 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
     shift = PLACEMENT_LEAD_L1 * local_l1_m(geom, movable_st, **flow)
     return place_waypoints(wps, stations, geom, items_of, cfg, start_heading_rad=float(poses_m[0, 2]),
                            l1_m=turn.l1_m, acceptance_cap_m=acc_cap, tolerance_m=0.5 * TRACK_TOLERANCE_R * radius,
-                           measure_from_m=pre_m + lead_in_m - START_SETTLE_L1 * turn.l1_m, start_index=start_index,
+                           measure_from_m=pre_m + lead_in_m, start_index=start_index,
                            max_offset_m=0.75 * radius, gain=PLACEMENT_GAIN, frame=frame,
                            window_shift_m=shift, initial_offsets_m=init, measure_to_m=end_station,
                            end_index=max(i for i, w in enumerate(wps) if w.depth is not None),

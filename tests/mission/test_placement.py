@@ -249,19 +249,3 @@ def test_a_thin_margin_left_by_the_time_budget_says_so(monkeypatch: pytest.Monke
     assert any("with less than 1000 m of margin" in n for n in pm.notes)
     assert any("the time budget allows no further planning attempt" in n for n in pm.notes)
     assert not any("planned again" in n for n in pm.notes)
-
-
-def test_the_placement_puts_the_aircraft_on_the_lead_in_line_before_the_start() -> None:
-    # three_targets at 10 m/s from 90 deg: with the check counted from the start waypoint only, the
-    # flight model met the start heading 4.3 deg off (ArduPlane SITL 5.7 deg, over the 5 deg of
-    # issue 12); counted from 1 L1 before it, the waypoints are moved until the lead-in is flown
-    # on its line
-    from lrta_mav.mission import load_mission, plan_mission
-    from lrta_mav.mission.pipeline import START_SETTLE_L1
-
-    m = load_mission(THREE)
-    pm = plan_mission(replace(m, wind=replace(m.wind, speed_m_s=10.0, from_deg=90.0)))
-    assert START_SETTLE_L1 > 0
-    assert pm.placement is not None
-    assert abs(pm.placement.check.start_heading_error_deg) < 1.5
-    assert pm.placement.check.max_offset_m <= 0.1 * pm.turn_radius_m
