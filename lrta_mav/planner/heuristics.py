@@ -33,6 +33,7 @@ from lrta_mav.planner.hvalue import (
     FAMILY_PAPER_MAX,
     FAMILY_ZERO,
     HP_BIG,
+    TABLE_DTYPE,
     HeuristicParams,
     drift_moves,
     moves_for,
@@ -160,7 +161,7 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels 
         hp = hamiltonian_table(edge_weights(tree, rho))
     else:
         hp = np.zeros((1, 1), dtype=np.int32)
-    table = np.zeros((1, 1), dtype=np.int32)
+    table = np.zeros((1, 1), dtype=TABLE_DTYPE)
     origin, cell, cap, top = 0.0, 1.0, 0, 0
     if spec.first_table:
         from lrta_mav.planner.reach import first_sensing_table
@@ -173,8 +174,10 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels 
         cell = tab.cell * scenario.turn_radius
         cap = tab.cap
         top = max(int(table.max()), cap)
+        if top >= np.iinfo(TABLE_DTYPE).max:  # pragma: no cover - far beyond any depth budget
+            raise ValueError(f"first-sensing table values up to {top} do not fit {np.dtype(TABLE_DTYPE).name}")
     return HeuristicParams(family=FAMILY_CODES[spec.family], first_table=spec.first_table,
                            ordering=spec.ordering, rho=float(rho), width=float(scenario.footprint.width),
                            hp=np.ascontiguousarray(hp, dtype=np.int32),
-                           table=np.ascontiguousarray(table, dtype=np.int32), table_origin=float(origin),
+                           table=np.ascontiguousarray(table, dtype=TABLE_DTYPE), table_origin=float(origin),
                            table_cell=float(cell), table_cap=int(cap), table_top=int(top))

@@ -53,6 +53,10 @@ _F_PAPER = 2
 ROUND_SLACK = 1e-7
 #: Stands for "no bound" in the Hamiltonian-path table.
 HP_BIG = 1 << 29
+#: Element type of the first-sensing table as the kernels read it. Its values are moves (below the
+#: tree's depth budget, far below 2**15); half the bytes of int32 keep more of the table in the
+#: processor's cache (profiled: its loads were about 15 % of NILRTA*'s kernel time with int32).
+TABLE_DTYPE = np.int16
 
 
 class HeuristicParams(NamedTuple):
@@ -68,7 +72,7 @@ class HeuristicParams(NamedTuple):
         Footprint reach (half diagonal) and width.
     hp : numpy.ndarray of int32, shape (2**n, n)
         ``hp[U, i]``: fewest moves of a directed Hamiltonian path over ``U`` from ``i`` (ordering only; 1x1 else).
-    table : numpy.ndarray of int32, shape (m, m)
+    table : numpy.ndarray of TABLE_DTYPE (int16), shape (m, m)
         First-sensing table ``[along cell, cross cell]`` (first_table only; 1x1 else).
     table_origin, table_cell : float
         Along/cross coordinate of the table's first cell edge and the cell size.

@@ -1,7 +1,8 @@
 """The LRTA* / NILRTA* driver of the compiled kernel: the learned tree's store, growth, the clock.
 
 The trials themselves run in ``lrta_run`` (:mod:`lrta_mav.planner.kernels.source`); this module
-allocates the store, hands the kernel chunks of node visits sized to the clock, grows the store
+allocates the store (or reuses the one the last search of the process left, see
+:data:`POOL_MAX_SLOTS`), hands the kernel chunks of node visits sized to the clock, grows the store
 between trials up to the memory cap, and reads the outcome. :mod:`lrta_mav.planner.reference`
 is the plain-Python twin with identical results.
 """
@@ -9,6 +10,7 @@ is the plain-Python twin with identical results.
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +37,7 @@ from lrta_mav.planner.kernels.records import (
     BoundParams,
     LrtaControl,
     LrtaPath,
+    LrtaStore,
     grown,
     ida_scratch,
     lrta_store,
@@ -53,6 +56,49 @@ from lrta_mav.planner.tree import TreeParams, decode_moves, encode_moves, sense
 
 #: Node slots of a fresh store (grown by doubling up to the cap).
 FIRST_SLOTS = 3 * (1 << 16)
+#: The largest store kept for the next search of this process (about 32 MB): a search's fresh
+#: memory costs page faults and growth copies, measured at about a sixth of NILRTA*'s CPU time on
+#: 8 targets; larger stores (long LRTA* runs) are given back to the system.
+POOL_MAX_SLOTS = 3 * (1 << 18)
+
+_pool: list[LrtaStore] = []
+_pool_lock = threading.Lock()
+
+
+def _take_store(first: int, cap_slots: int) -> LrtaStore:
+    """A store of at least ``first`` and at most ``cap_slots`` slots holding only the root's block.
+
+    The one kept by :func:`_give_back` when it fits (the kernel writes every slot of a block when it
+    allocates it, so a used store needs only its counters and root block reset), else a fresh one.
+    """
+    with _pool_lock:
+        store = _pool.pop() if _pool else None
+    if store is not None and store.px.shape[0] > cap_slots:
+        _give_back(store)  # too large for this search's cap: keep it for another
+        store = None
+    if store is None or store.px.shape[0] < first:
+        return lrta_store(first)
+    store.ctr[:] = 0
+    for a in (store.px, store.py, store.ppsi, store.sensed, store.h, store.pflag):
+        a[:3] = 0
+    store.child[:3] = -1
+    return store
+
+
+def _give_back(store: LrtaStore) -> None:
+    """Keep ``store`` for the next search if it is no larger than :data:`POOL_MAX_SLOTS` and larger than
+    the one kept (one store at most)."""
+    n = store.px.shape[0]
+    if n <= POOL_MAX_SLOTS:
+        with _pool_lock:
+            if not _pool or _pool[0].px.shape[0] < n:
+                _pool[:] = [store]
+
+
+def release_memory() -> None:
+    """Give the kept store back to the system (the next search allocates a fresh one)."""
+    with _pool_lock:
+        _pool.clear()
 
 
 @dataclass
@@ -108,7 +154,7 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
     """LRTA* (``ni_limit == 0``) or NILRTA* from the root of ``scenario``'s tree, seeded with ``initial_moves``."""
     best = len(initial_moves)
     cap_slots = 3 * (limits.max_nodes // 3)
-    store = lrta_store(min(FIRST_SLOTS, cap_slots))
+    store = _take_store(min(FIRST_SLOTS, cap_slots), cap_slots)
     path = LrtaPath(best_moves=np.zeros(best + 2, dtype=np.int8), path_nodes=np.zeros(best + 2, dtype=np.int32),
                     path_moves=np.zeros(best + 2, dtype=np.int8), levels=np.zeros(best + 2, dtype=np.int64))
     for k, m in enumerate(encode_moves(initial_moves)):
@@ -156,8 +202,10 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
             status = why
             break
     best = int(ctr[C_BEST])
-    return LrtaOutcome(moves=decode_moves(path.best_moves[:best]), root_h=int(store.h[0]), status=status,
+    out = LrtaOutcome(moves=decode_moves(path.best_moves[:best]), root_h=int(store.h[0]), status=status,
                        node_visits=int(ctr[C_VISITS]), node_visits_to_best=int(ctr[C_V2B]),
                        trials=int(ctr[C_TRIALS]), nodes_created=int(ctr[C_CREATED]), peak_nodes=int(ctr[C_PEAK]),
                        bound_visits=int(ctr[C_PAIR_VISITS]), bound_nodes=int(ctr[C_PAIR_NODES]),
                        time_to_best_s=t_best, prunes=int(ctr[C_PRUNES]))
+    _give_back(store)
+    return out

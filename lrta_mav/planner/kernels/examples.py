@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from lrta_mav.planner.hvalue import FAMILY_BOUND, FAMILY_CODES, HeuristicParams
+from lrta_mav.planner.hvalue import FAMILY_BOUND, FAMILY_CODES, TABLE_DTYPE, HeuristicParams
 from lrta_mav.planner.kernels.records import (
     C_BEST,
     C_BLOCKS,
@@ -43,7 +43,7 @@ def example_heuristic() -> HeuristicParams:
     """The ``reach`` bound (no tables to index) in the record layout of every heuristic."""
     return HeuristicParams(family=FAMILY_CODES[FAMILY_BOUND], first_table=False, ordering=False,
                            rho=math.hypot(0.6, 0.25), width=0.5, hp=np.zeros((1, 1), dtype=np.int32),
-                           table=np.zeros((1, 1), dtype=np.int32), table_origin=0.0, table_cell=1.0,
+                           table=np.zeros((1, 1), dtype=TABLE_DTYPE), table_origin=0.0, table_cell=1.0,
                            table_cap=0, table_top=0)
 
 

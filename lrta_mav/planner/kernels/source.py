@@ -274,7 +274,7 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                         best_moves[k] = path_moves[k]
                     improved = True
                 break
-            if bounds_on and pflag[node] == 0 and ctr[C_VISITS] >= bounds.pair_after and (
+            if bounds_on and ctr[C_VISITS] >= bounds.pair_after and pflag[node] == 0 and (
                     depth <= bounds.pair_depth or (best - depth <= bounds.exact_within
                                                    and popcount(all_bits & ~sensed[node]) <= bounds.exact_left)):
                 pflag[node] = 1
