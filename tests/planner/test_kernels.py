@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -61,3 +62,28 @@ def test_warm_solve_does_not_import_numba_or_plotting(tmp_path):
     first, rest = out.stdout.split("\n", 1)
     assert first == "0 []", first
     assert json.loads(rest)["kernels"] == "aot"
+
+
+def test_aot_build_runs_from_this_package_not_the_working_directory(tmp_path, monkeypatch):
+    """``python -m`` puts the working directory first on the path: a build started inside another
+    checkout compiled that checkout's sources under this one's digest (its records then did not match:
+    a segmentation fault at the first search). The build child now runs from the package's own folder."""
+    import lrta_mav
+    import lrta_mav.planner.kernels as kernels
+
+    calls = []
+
+    def fake_run(cmd, **kw):
+        calls.append(kw)
+        return subprocess.CompletedProcess(cmd, 1, "", "refused by the test")
+
+    decoy = tmp_path / "other_checkout"
+    (decoy / "lrta_mav").mkdir(parents=True)
+    monkeypatch.chdir(decoy)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.setattr(subprocess, "run", fake_run)
+    assert kernels._build_aot("0" * 40) is None  # the fake build failed: remembered, no module
+    assert len(calls) == 1
+    root = calls[0]["cwd"]
+    assert root == kernels.package_root()
+    assert (root / "lrta_mav" / "__init__.py").resolve() == Path(lrta_mav.__file__).resolve()

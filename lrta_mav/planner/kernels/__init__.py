@@ -81,6 +81,11 @@ def cache_root() -> Path:
     return Path(base) / "lrta-mav"
 
 
+def package_root() -> Path:
+    """The folder that holds the ``lrta_mav`` package these kernels belong to."""
+    return Path(__file__).resolve().parents[3]
+
+
 @lru_cache(maxsize=1)
 def source_digest() -> str:
     """SHA-1 of the compiled sources, the Python version and the machine (names the cache folders).
@@ -156,9 +161,12 @@ def _build_aot(digest: str) -> Path | None:
                      "(about a minute; cached in %s)", folder)
         with tempfile.TemporaryDirectory(dir=folder) as tmp:
             try:
+                # run from the folder holding this very package: ``-m`` puts the working directory
+                # first on the path, and another checkout there would be compiled under this digest
                 out = subprocess.run([sys.executable, "-m", "lrta_mav.planner.kernels.aot", tmp,
                                       _module_name(digest)], capture_output=True, text=True,
-                                     timeout=BUILD_TIMEOUT_S, env=dict(os.environ, **{ENV_MODE: "jit"}))
+                                     timeout=BUILD_TIMEOUT_S, env=dict(os.environ, **{ENV_MODE: "jit"}),
+                                     cwd=package_root())
                 ok = out.returncode == 0
                 why = (out.stderr or out.stdout).strip().splitlines()[-1:] if not ok else []
             except (OSError, subprocess.TimeoutExpired) as exc:
