@@ -61,9 +61,15 @@ def score(rep: ReplayReport) -> dict[str, Any]:
             "achieved": rep.achieved}
 
 
-def start_heading_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: float) -> float | None:
+def start_heading_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: float,
+                            course_rad: float | None = None) -> float | None:
     """Vehicle heading (ATTITUDE.yaw at the sample's time) minus the planned start heading (the
-    pose's air heading) at the first sample past the start waypoint's line [deg]."""
+    pose's air heading) where the track crosses the start waypoint's line (across the planned
+    ground course ``course_rad`` there, default the heading: in wind the track runs on the
+    course, as the placement measures it) [deg]: interpolated
+    between the last sample before the line and the first past it (at 10 Hz the first sample
+    past it is up to 0.1 s late, and on a path that turns from the start the heading has moved
+    on by up to 1.8 deg at R 74 m)."""
     import numpy as np
 
     k = track.reached_index().get(start_seq)
@@ -73,11 +79,27 @@ def start_heading_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: 
 
     lt = local_track(track, plan.frame)
     w = next(w for w in plan.waypoints if w.seq == start_seq)
-    along = (lt.x_m - w.x_m) * math.sin(heading_rad) + (lt.y_m - w.y_m) * math.cos(heading_rad)
+    c = heading_rad if course_rad is None else course_rad
+    along = (lt.x_m - w.x_m) * math.sin(c) + (lt.y_m - w.y_m) * math.cos(c)
     i0 = min(track.sample_at(k), track.n_samples - 1)
     past = np.flatnonzero(along[i0:] >= 0.0)
     i = i0 + int(past[0]) if past.size else i0
-    return round(math.degrees(math.remainder(float(lt.heading_rad[i]) - heading_rad, 2 * math.pi)), 1)
+    err = math.remainder(float(lt.heading_rad[i]) - heading_rad, 2 * math.pi)
+    if past.size and i > 0 and along[i - 1] < 0.0 <= along[i]:
+        f = float(-along[i - 1] / (along[i] - along[i - 1]))
+        before = math.remainder(float(lt.heading_rad[i - 1]) - heading_rad, 2 * math.pi)
+        err = before + f * math.remainder(err - before, 2 * math.pi)
+    return round(math.degrees(err), 1)
+
+
+def start_course_rad(pm: Any) -> float:
+    """The planned ground course at the start [rad]: the air heading in still air, the ground
+    track's bearing over its first sample in wind."""
+    at = pm.track_at
+    if at is None:
+        return float(pm.poses_m[0, 2])
+    (x0, y0), (x1, y1) = at(0.0), at(1.0 / 32.0)
+    return math.atan2(x1 - x0, y1 - y0)
 
 
 def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup: float, keep: Path | None,
@@ -103,6 +125,7 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
     plan = plan_from_planned(pm, mission.stem)
     start_i = next(i for i, w in enumerate(pm.waypoints) if w.depth == 0.0)
     start_seq = pm.waypoint_seqs[start_i]
+    course0 = start_course_rad(pm)
     case: dict[str, Any] = {"mission": mission.stem, "turn_radius_mode": turn_radius,
                             "planned_length_air_m": round(pm.length_m, 1),
                             "R_m": round(pm.turn_radius_m, 1),
@@ -119,7 +142,8 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
     mlog.write_bytes(tlog_bytes(log))
     mtrack = read_tlog(mlog)
     case["model"] = score(replay(mtrack, plan))
-    case["model"]["start_heading_error_deg"] = start_heading_error_deg(mtrack, plan, start_seq, float(pm.poses_m[0, 2]))
+    case["model"]["start_heading_error_deg"] = start_heading_error_deg(mtrack, plan, start_seq, float(pm.poses_m[0, 2]),
+                                                                        course0)
     case["model"]["cpu_s"] = round(time.process_time() - t0, 2)
     if not model_only:
         slog = (keep or Path(tempfile.mkdtemp())) / f"{tag}.sitl.tlog"
@@ -127,7 +151,7 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
         strack = read_tlog(slog)
         case["sitl"] = score(replay(strack, plan))
         case["sitl"]["start_heading_error_deg"] = start_heading_error_deg(strack, plan, start_seq,
-                                                                        float(pm.poses_m[0, 2]))
+                                                                        float(pm.poses_m[0, 2]), course0)
         case["sitl"]["provenance"] = {k: v for k, v in prov.items() if k != "sitl_pid"}
         if keep:
             (keep / f"{tag}.waypoints").write_text(format_wpl(pm.items))
