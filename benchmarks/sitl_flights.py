@@ -61,15 +61,27 @@ def score(rep: ReplayReport) -> dict[str, Any]:
             "achieved": rep.achieved}
 
 
+#: :func:`start_heading_error_deg` looks for the start line's crossing from this long before the
+#: start waypoint was reached [s], within this distance of the start [m].
+START_SEARCH_BACK_S = 3.0
+START_SEARCH_RADIUS_M = 30.0
+
+
 def start_heading_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: float,
-                            course_rad: float | None = None) -> float | None:
+                            course_rad: float | None = None,
+                            start_xy: tuple[float, float] | None = None) -> float | None:
     """Vehicle heading (ATTITUDE.yaw at the sample's time) minus the planned start heading (the
     pose's air heading) where the track crosses the start waypoint's line (across the planned
     ground course ``course_rad`` there, default the heading: in wind the track runs on the
-    course, as the placement measures it) [deg]: interpolated
-    between the last sample before the line and the first past it (at 10 Hz the first sample
-    past it is up to 0.1 s late, and on a path that turns from the start the heading has moved
-    on by up to 1.8 deg at R 74 m)."""
+    course, as the placement measures it; through the planned start ``start_xy`` [m], default
+    the start waypoint, which the tight placement may have moved a few metres off it) [deg]:
+    interpolated between the last sample before the line and the first past it (at 10 Hz the
+    first sample past it is up to 0.1 s late, and on a path that turns from the start the heading
+    has moved on by up to 1.8 deg at R 74 m). The crossing is looked for from
+    :data:`START_SEARCH_BACK_S` before the start waypoint was reached, within
+    :data:`START_SEARCH_RADIUS_M` of the start: a moved start waypoint can be reached after the
+    planned start was passed (camera_survey at 10 m/s from 90 deg: 4 m later, +6.4 deg read
+    where the crossing had +3.3)."""
     import numpy as np
 
     k = track.reached_index().get(start_seq)
@@ -80,9 +92,16 @@ def start_heading_error_deg(track: Any, plan: Any, start_seq: int, heading_rad: 
     lt = local_track(track, plan.frame)
     w = next(w for w in plan.waypoints if w.seq == start_seq)
     c = heading_rad if course_rad is None else course_rad
-    along = (lt.x_m - w.x_m) * math.sin(c) + (lt.y_m - w.y_m) * math.cos(c)
+    sx, sy = (w.x_m, w.y_m) if start_xy is None else start_xy
+    along = (lt.x_m - sx) * math.sin(c) + (lt.y_m - sy) * math.cos(c)
     i0 = min(track.sample_at(k), track.n_samples - 1)
-    past = np.flatnonzero(along[i0:] >= 0.0)
+    t = np.asarray(lt.t_s)
+    i0 = int(np.searchsorted(t, t[i0] - START_SEARCH_BACK_S))
+    near = np.hypot(lt.x_m - sx, lt.y_m - sy) <= START_SEARCH_RADIUS_M
+    prev = np.concatenate([[False], along[:-1] < 0.0])
+    past = np.flatnonzero((along[i0:] >= 0.0) & prev[i0:] & near[i0:])
+    if not past.size:
+        past = np.flatnonzero(along[i0:] >= 0.0)
     i = i0 + int(past[0]) if past.size else i0
     err = math.remainder(float(lt.heading_rad[i]) - heading_rad, 2 * math.pi)
     if past.size and i > 0 and along[i - 1] < 0.0 <= along[i]:
@@ -126,6 +145,7 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
     start_i = next(i for i, w in enumerate(pm.waypoints) if w.depth == 0.0)
     start_seq = pm.waypoint_seqs[start_i]
     course0 = start_course_rad(pm)
+    start_xy = (float(pm.poses_m[0, 0]), float(pm.poses_m[0, 1]))
     case: dict[str, Any] = {"mission": mission.stem, "turn_radius_mode": turn_radius,
                             "planned_length_air_m": round(pm.length_m, 1),
                             "R_m": round(pm.turn_radius_m, 1),
@@ -143,7 +163,7 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
     mtrack = read_tlog(mlog)
     case["model"] = score(replay(mtrack, plan))
     case["model"]["start_heading_error_deg"] = start_heading_error_deg(mtrack, plan, start_seq, float(pm.poses_m[0, 2]),
-                                                                        course0)
+                                                                        course0, start_xy)
     case["model"]["cpu_s"] = round(time.process_time() - t0, 2)
     if not model_only:
         slog = (keep or Path(tempfile.mkdtemp())) / f"{tag}.sitl.tlog"
@@ -151,7 +171,7 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
         strack = read_tlog(slog)
         case["sitl"] = score(replay(strack, plan))
         case["sitl"]["start_heading_error_deg"] = start_heading_error_deg(strack, plan, start_seq,
-                                                                        float(pm.poses_m[0, 2]), course0)
+                                                                        float(pm.poses_m[0, 2]), course0, start_xy)
         case["sitl"]["provenance"] = {k: v for k, v in prov.items() if k != "sitl_pid"}
         if keep:
             (keep / f"{tag}.waypoints").write_text(format_wpl(pm.items))
