@@ -15,6 +15,10 @@ from lrta_mav.fsutil import MAX_NAME_BYTES
 NAME = "plan"
 #: Default overall time budget of ``plan`` [s].
 DEFAULT_TIME_BUDGET_S = 60.0
+#: Part of ``--time-budget`` kept for building and writing the outputs after planning [s] (the
+#: planning gets the budget less this): measured 1.2-1.3 s on eight_targets on an idle core, most of
+#: it matplotlib's import (0.5 s) and the PNG map (0.8 s).
+OUTPUTS_RESERVE_S = 1.5
 HELP = "plan a mission file: search the path, make the waypoint mission, write .waypoints/.plan/maps"
 DESCRIPTION = (
     "Load and validate a mission file (docs/MISSIONS.md), choose the turn radius ArduPlane really "
@@ -78,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
                          "bytes); rename the mission file", source=args.mission)
     try:
         pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit,
-                               turn_radius=turn_radius, deadline=t_start + args.time_budget)
+                               turn_radius=turn_radius,
+                               deadline=t_start + args.time_budget - OUTPUTS_RESERVE_S)
     except InputError as exc:
         if exc.field == "turn_radius":
             raise InputError(exc.message, field="--turn-radius", value=args.turn_radius) from None

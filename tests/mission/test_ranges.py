@@ -172,7 +172,11 @@ def test_time_budget_is_honoured(tmp_path: Path) -> None:
     # search take longer in wall time by the share of the core it did not get (wall / CPU)
     slowdown = max(1.0, wall / max(cpu, 1e-3))
     assert float(m.group(1)) <= 6 + 2.0 * slowdown, (r.stdout, wall, cpu)
-    assert wall < 6 + 30  # the process as a whole, with a wide margin for a loaded machine
+    prep = re.search(r"and ([0-9.]+) s of one-off planner preparation", r.stdout)
+    assert prep, r.stdout
+    # the process as a whole, with a wide margin for a loaded machine; a cold cache's one-off
+    # kernel build (about 30 s, reported apart) comes on top of the budget
+    assert wall - float(prep.group(1)) < 6 + 30, (r.stdout, wall)
     summary = json.loads((out / "eight_targets.summary.json").read_text())
     assert summary["planner"]["status"] in ("stopped:deadline", "converged")
 
