@@ -179,6 +179,10 @@ def h_value(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: floa
 NO_CUT = 1 << 30
 
 
+#: Largest tie-break value (:func:`h_and_tie`; the store keeps it as int16).
+TIE_MAX = (1 << 15) - 1
+
+
 def h_bounded(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: float, c: float,
               unsensed: int, cut: int) -> int:
     """:func:`h_value` where only values up to ``cut`` need to be exact.
@@ -186,8 +190,19 @@ def h_bounded(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: fl
     Returns ``h`` when ``h <= cut``, else some value in ``(cut, h]`` (the first part found to exceed
     ``cut``): still a lower bound, and enough for a search that only compares ``h`` with ``cut``.
     """
+    return h_and_tie(tree, heur, x, y, s, c, unsensed, cut)[0]
+
+
+def h_and_tie(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: float, c: float,
+              unsensed: int, cut: int) -> tuple[int, int]:
+    """:func:`h_bounded` and NILRTA*'s tie-break value: the first legs ``F_i`` summed over ``unsensed``.
+
+    Of two children with the same ``h``, the one with the smaller sum is nearer to the targets left
+    as a whole. The sum is exact (capped at :data:`TIE_MAX`) whenever ``h <= cut``; above the cut it
+    is a partial sum, which never matters (such a child is culled). 0 for the paper's families.
+    """
     if unsensed == 0 or heur.family == _F_ZERO:
-        return 0
+        return 0, 0
     tx = tree.tx
     ty = tree.ty
     n = tx.shape[0]
@@ -214,24 +229,27 @@ def h_bounded(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: fl
                         far = d
             v = dmin + far - 1.5 * heur.width - 3.0 * tree.ds
         if v <= 0.0:
-            return 0
-        return int(math.ceil(v / tree.ds - ROUND_SLACK))
+            return 0, 0
+        return int(math.ceil(v / tree.ds - ROUND_SLACK)), 0
     best_max = 0
     best_path = 1 << 30
+    total = 0
     for i in range(n):
         if (unsensed >> i) & 1:
             f = first_leg(tree, heur, tx[i] - x, ty[i] - y, s, c)
             if f > cut:
-                return f
+                return f, min(total + f, TIE_MAX)
+            total += f
             if f > best_max:
                 best_max = f
             if heur.ordering:
                 v = f + heur.hp[unsensed, i]
                 if v < best_path:
                     best_path = v
+    total = min(total, TIE_MAX)
     if heur.ordering and best_path > best_max:
-        return best_path
-    return best_max
+        return best_path, total
+    return best_max, total
 
 
 def evaluate(tree: TreeParams, heur: HeuristicParams, x: float, y: float, psi: float, unsensed: int) -> int:

@@ -151,7 +151,11 @@ def root_h(tree: TreeParams, heur: HeuristicParams, x: float, y: float, psi: flo
 def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: HeuristicParams,
                   initial_moves: str, limits: Limits, clock: SearchClock, ni_limit: int,
                   pairs: PairBounds) -> LrtaOutcome:
-    """LRTA* (``ni_limit == 0``) or NILRTA* from the root of ``scenario``'s tree, seeded with ``initial_moves``."""
+    """LRTA* (``ni_limit == 0``) or NILRTA* from the root of ``scenario``'s tree, seeded with ``initial_moves``.
+
+    NILRTA* breaks ties between children of equal ``h`` by their summed first legs
+    (:func:`~lrta_mav.planner.hvalue.h_and_tie`), LRTA* by the order L, S, R.
+    """
     best = len(initial_moves)
     cap_slots = 3 * (limits.max_nodes // 3)
     store = _take_store(min(FIRST_SLOTS, cap_slots), cap_slots)
@@ -176,7 +180,7 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
         control = LrtaControl(visit_budget=clock.chunk(int(ctr[C_VISITS])), ni_limit=int(ni_limit),
                               trial_limit=int(limits.trials or 0),
                               can_grow=bool(store.px.shape[0] < cap_slots),
-                              prune=limits.on_max_nodes == "prune")
+                              prune=limits.on_max_nodes == "prune", tie_break=ni_limit > 0)
         code = kernels.lrta_run(store, path, tree, heur, bounds, control, scratch, memo)
         if ctr[C_IMPROVED]:
             ctr[C_IMPROVED] = 0

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from lrta_mav.planner.clock import SearchClock
-from lrta_mav.planner.hvalue import HeuristicParams, h_value
+from lrta_mav.planner.hvalue import NO_CUT, HeuristicParams, h_and_tie, h_value
 from lrta_mav.planner.kernels.records import INF, NodeState
 from lrta_mav.planner.lrta import LrtaOutcome, root_h
 from lrta_mav.planner.result import (
@@ -31,20 +31,22 @@ from lrta_mav.planner.tree import TreeParams, child_pose, decode_moves, next_sin
 class Node:
     """A tree node: pose, targets sensed on the way (bit mask), learned ``h`` [moves], children."""
 
-    __slots__ = ("x", "y", "psi", "sensed", "h", "children", "paired")
+    __slots__ = ("x", "y", "psi", "sensed", "h", "tie", "children", "paired")
 
-    def __init__(self, x: float, y: float, psi: float, sensed: int, h: int) -> None:
-        self.x, self.y, self.psi, self.sensed, self.h = x, y, psi, sensed, h
+    def __init__(self, x: float, y: float, psi: float, sensed: int, h: int, tie: int = 0) -> None:
+        self.x, self.y, self.psi, self.sensed, self.h, self.tie = x, y, psi, sensed, h, tie
         self.paired = False  # h already raised to an exact bound
         self.children: list[Node | None] | None = None  # None: not expanded; slot None: not allowed
 
 
-def _fmin(node: Node) -> tuple[int, int]:
-    best, arg = INF, 0
+def _fmin(node: Node, tie_break: bool = False) -> tuple[int, int]:
+    """The smallest ``h + 1`` over the children and the move to it: ties by ``tie`` when ``tie_break``
+    (NILRTA*), then by the order L, S, R."""
+    best, arg, tmin = INF, 0, 0
     assert node.children is not None
     for m, c in enumerate(node.children):
-        if c is not None and c.h < INF and c.h + 1 < best:
-            best, arg = c.h + 1, m
+        if c is not None and c.h < INF and (c.h + 1 < best or (tie_break and c.h + 1 == best and c.tie < tmin)):
+            best, arg, tmin = c.h + 1, m, c.tie
     return best, arg
 
 
@@ -177,6 +179,7 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
     root = Node(s0.x, s0.y, s0.heading, root_sensed, root_h(tree, heur, s0.x, s0.y, s0.heading, root_sensed))
     all_bits = tree.all_bits
     lookback = tree.lookback
+    tie_break = ni_limit > 0  # NILRTA*'s tie-break (the kernel's LrtaControl.tie_break)
     best = len(initial_moves)
     best_moves = initial_moves
     visits = trials = created = noimp = 0
@@ -242,8 +245,9 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
                     x2, y2, p2 = child_pose(node.x, node.y, node.psi, m, tree)
                     s2, c2 = math.sin(p2), math.cos(p2)
                     sb = node.sensed | sense(tree, x2, y2, s2, c2)
-                    h = 0 if sb == all_bits else h_value(tree, heur, x2, y2, s2, c2, all_bits & ~sb)
-                    kids.append(Node(x2, y2, p2, sb, h))
+                    h, tie = (0, 0) if sb == all_bits else h_and_tie(tree, heur, x2, y2, s2, c2, all_bits & ~sb,
+                                                                     NO_CUT)
+                    kids.append(Node(x2, y2, p2, sb, h, tie))
                     created += 1
                 node.children = kids
                 held += 3
@@ -252,7 +256,7 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
                 for c in node.children:  # pathmax downwards: a child needs one move less at least
                     if c is not None and c.h < node.h - 1:
                         c.h = node.h - 1
-            fmin, arg = _fmin(node)
+            fmin, arg = _fmin(node, tie_break)
             node.h = max(node.h, fmin)
             if node.h >= INF or depth + node.h >= best:
                 break

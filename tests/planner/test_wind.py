@@ -2,7 +2,8 @@
 
 - Still air gives bit-identical results to the planner before wind existed
   (``data/still_air_snapshot.json``, written by the code of commit 54b3256 with
-  ``Limits(node_visits=200_000, max_nodes=196608)``: paths, every counter, and a SHA-1 of the pose array).
+  ``Limits(node_visits=200_000, max_nodes=196608)``: paths, every counter, and a SHA-1 of the pose array;
+  its NILRTA* rows re-recorded when NILRTA*'s tie-break changed, still air as before).
 - Ground drift per move is ``dS * w``; the sensing test uses the air heading (crab), not the course.
 - The drift bound of the heuristics is the smallest move count the geometry allows.
 - Both engines agree in wind, LRTA* and IDA* find the same optimum, the initial path is feasible

@@ -75,8 +75,9 @@ class LrtaStore(NamedTuple):
 
     ``px, py, ppsi`` pose, ``sensed`` cumulative sensed set, ``h`` learned value [moves], ``child``
     first slot of the children's block (-1: not expanded), ``pflag`` 1 once the node got an exact
-    bound, ``freelist`` / ``stack`` block indices (free blocks; scratch for freeing subtrees),
-    ``ctr`` the ``C_*`` counters. Slot 0 is the root.
+    bound, ``tie`` the tie-break value of :func:`lrta_mav.planner.hvalue.h_and_tie` (written only
+    when the search breaks ties by it), ``freelist`` / ``stack`` block indices (free blocks; scratch
+    for freeing subtrees), ``ctr`` the ``C_*`` counters. Slot 0 is the root.
     """
 
     px: np.ndarray
@@ -86,6 +87,7 @@ class LrtaStore(NamedTuple):
     h: np.ndarray
     child: np.ndarray
     pflag: np.ndarray
+    tie: np.ndarray
     freelist: np.ndarray
     stack: np.ndarray
     ctr: np.ndarray
@@ -120,7 +122,8 @@ class LrtaControl(NamedTuple):
     is not started unless the store has room for a whole trial (``R_GROW`` instead). At the cap,
     ``prune``: free the deep part of the learned tree (memory-bounded LRTA*, see ``lrta_run``) and
     go on; else (or if that does not make room) a trial that finds the store full stops there
-    (``R_GROW`` too: memory is full).
+    (``R_GROW`` too: memory is full). ``tie_break``: of children with the same ``h``, a trial moves to
+    the one with the smallest ``tie`` (NILRTA*'s rule); else to the first in the order L, S, R.
     """
 
     visit_budget: int
@@ -128,6 +131,7 @@ class LrtaControl(NamedTuple):
     trial_limit: int
     can_grow: bool
     prune: bool
+    tie_break: bool
 
 
 class IdaStack(NamedTuple):
@@ -203,6 +207,7 @@ def lrta_store(slots: int) -> LrtaStore:
     return LrtaStore(px=np.zeros(slots), py=np.zeros(slots), ppsi=np.zeros(slots),
                      sensed=np.zeros(slots, dtype=np.int64), h=np.zeros(slots, dtype=np.int32),
                      child=np.full(slots, -1, dtype=np.int32), pflag=np.zeros(slots, dtype=np.int8),
+                     tie=np.zeros(slots, dtype=np.int16),
                      freelist=np.zeros(slots // 3, dtype=np.int32), stack=np.zeros(slots // 3, dtype=np.int32),
                      ctr=np.zeros(N_COUNTERS, dtype=np.int64))
 
@@ -214,5 +219,6 @@ def grown(store: LrtaStore, slots: int) -> LrtaStore:
     return LrtaStore(px=np.resize(store.px, slots), py=np.resize(store.py, slots),
                      ppsi=np.resize(store.ppsi, slots), sensed=np.resize(store.sensed, slots),
                      h=np.resize(store.h, slots), child=child, pflag=np.resize(store.pflag, slots),
+                     tie=np.resize(store.tie, slots),
                      freelist=np.resize(store.freelist, slots // 3), stack=np.resize(store.stack, slots // 3),
                      ctr=store.ctr)

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from lrta_mav.planner.hvalue import HeuristicParams, h_bounded, h_value
+from lrta_mav.planner.hvalue import HeuristicParams, h_and_tie, h_bounded, h_value
 from lrta_mav.planner.kernels.records import (
     C_BACKUPS,
     C_BEST,
@@ -229,6 +229,8 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
     h = store.h
     child = store.child
     pflag = store.pflag
+    tie = store.tie
+    tie_break = control.tie_break
     ctr = store.ctr
     best_moves = path.best_moves
     path_nodes = path.path_nodes
@@ -320,6 +322,11 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                     sensed[c] = sb
                     if sb == all_bits:
                         h[c] = 0
+                        tie[c] = 0
+                    elif tie_break:
+                        hv, tv = h_and_tie(tree, heur, x2, y2, s2, c2, all_bits & ~sb, best - depth - 2)
+                        h[c] = hv
+                        tie[c] = tv
                     else:
                         # exact only where it matters: a child needing more than best - depth - 2
                         # moves is culled whatever its value (see docs in lrta_run)
@@ -338,11 +345,20 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                         h[first + m] = hp1
             fmin = INF
             arg = 0
-            for m in range(3):
-                hc = h[first + m]
-                if hc < INF and hc + 1 < fmin:
-                    fmin = hc + 1
-                    arg = m
+            if tie_break:
+                tmin = 0
+                for m in range(3):
+                    hc = h[first + m]
+                    if hc < INF and (hc + 1 < fmin or (hc + 1 == fmin and tie[first + m] < tmin)):
+                        fmin = hc + 1
+                        arg = m
+                        tmin = tie[first + m]
+            else:
+                for m in range(3):
+                    hc = h[first + m]
+                    if hc < INF and hc + 1 < fmin:
+                        fmin = hc + 1
+                        arg = m
             if fmin > h[node]:
                 h[node] = fmin
             if h[node] >= INF or depth + h[node] >= best:
@@ -775,6 +791,6 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
     from lrta_mav.planner import hvalue, tree
 
     return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
-            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, hvalue.h_value, hvalue.h_bounded,
+            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, hvalue.h_value, hvalue.h_bounded, hvalue.h_and_tie,
             hvalue.first_leg, hvalue.table_value, hvalue.drift_moves, sincos, _alloc_block,
             _free_subtree, prune_deep, popcount, ida_run, subset_bound, pair_bound)
