@@ -47,6 +47,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "bank-limited radius, waypoints placed so the flight model's track follows the "
                              "arcs), guidance (the conservative calibrated L1 rule, waypoints on the arcs) or "
                              "a radius in metres flown the tight way; overrides planner.turn_radius")
+    parser.add_argument("--wind-margin", metavar="DEG[,M_S]",
+                        help="the wind is known only roughly: it may blow from the file's wind.from_deg +- DEG "
+                             "at its speed +- M_S (default 0); the plan is flown in the flight model across "
+                             "that range (every 15 deg) and planned again where a target would be missed; "
+                             "overrides wind.direction_margin_deg and wind.speed_margin_m_s")
     parser.add_argument("--json", action="store_true", help="print the summary JSON instead of the report")
 
 
@@ -73,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
             if not (math.isfinite(turn_radius) and turn_radius > 0):
                 raise InputError("must be guidance, tight or a positive radius in metres",
                                  field="--turn-radius", value=args.turn_radius)
+    wind_margin = None if args.wind_margin is None else parse_wind_margin(args.wind_margin)
     stem = Path(args.mission).stem
     out = check_output(args.output or f"{stem}_plan", folder=True, option="--out")
     assert out is not None
@@ -83,10 +89,12 @@ def run(args: argparse.Namespace) -> int:
     try:
         pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit,
                                turn_radius=turn_radius,
-                               deadline=t_start + args.time_budget - OUTPUTS_RESERVE_S)
+                               deadline=t_start + args.time_budget - OUTPUTS_RESERVE_S, wind_margin=wind_margin)
     except InputError as exc:
         if exc.field == "turn_radius":
             raise InputError(exc.message, field="--turn-radius", value=args.turn_radius) from None
+        if wind_margin is not None and exc.source is None and (exc.field or "").startswith("wind."):
+            raise InputError(f"{exc.field}: {exc.message}", field="--wind-margin", value=args.wind_margin) from None
         raise
     files = output_files(pm, stem)
     from lrta_mav.fsutil import write_file_set
@@ -109,6 +117,22 @@ def run(args: argparse.Namespace) -> int:
         print(f"note: {out} is the current folder, a mount point or holds sub-folders: its files were "
               f"replaced one by one (each atomically), not as one set")
     return 0
+
+
+def parse_wind_margin(text: str) -> tuple[float, float]:
+    """``DEG`` or ``DEG,M_S`` -> ``(direction_margin_deg, speed_margin_m_s)`` (ranges checked by the planner)."""
+    from lrta_mav.errors import InputError
+
+    parts = text.split(",")
+    try:
+        if len(parts) > 2:
+            raise ValueError(text)
+        deg = float(parts[0])
+        m_s = float(parts[1]) if len(parts) == 2 else 0.0
+    except ValueError:
+        raise InputError("must be DEG or DEG,M_S (degrees either side of the wind's direction, m/s either "
+                         "side of its speed)", field="--wind-margin", value=text) from None
+    return deg, m_s
 
 
 def output_files(pm: object, stem: str) -> dict[str, str | bytes]:

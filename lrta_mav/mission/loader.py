@@ -314,10 +314,12 @@ def _turn_radius(p: _Node, default: str | float) -> str | float:
 
 
 def _wind(root: _Node) -> MissionWind:
-    w = root.child("wind", {"speed_m_s", "from_deg"}, required=False)
+    w = root.child("wind", {"speed_m_s", "from_deg", "direction_margin_deg", "speed_margin_m_s"}, required=False)
     if w is None:
         return MissionWind()
-    return MissionWind(speed_m_s=w.num("speed_m_s"), from_deg=w.num("from_deg", 0.0) % 360.0)
+    return MissionWind(speed_m_s=w.num("speed_m_s"), from_deg=w.num("from_deg", 0.0) % 360.0,
+                       direction_margin_deg=w.num("direction_margin_deg", 0.0),
+                       speed_margin_m_s=w.num("speed_margin_m_s", 0.0))
 
 
 def _waypoint_options(root: _Node) -> WaypointOptions:

@@ -106,6 +106,13 @@ def summary_dict(pm: PlannedMission) -> dict[str, Any]:
         "waypoints": wps,
         "items": len(pm.items),
         "planner": planner,
+        "wind": {"speed_m_s": m.wind.speed_m_s, "from_deg": m.wind.from_deg,
+                 "direction_margin_deg": m.wind.direction_margin_deg,
+                 "speed_margin_m_s": m.wind.speed_margin_m_s,
+                 # flight-model flights across the range, the nominal wind left out (mission/windrange.py)
+                 "range_flights": [{"speed_m_s": c.speed_m_s, "from_deg": c.from_deg,
+                                    "margins_m": {m.targets[i].name: _r(v, 2) for i, v in enumerate(c.margins_m)}}
+                                   for c in pm.wind_range]},
         "notes": list(pm.notes),
     }
 

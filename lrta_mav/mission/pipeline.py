@@ -38,6 +38,8 @@ from lrta_mav.mission.turnradius import (
     planning_turn_radius,
     tight_turn_radius,
 )
+from lrta_mav.mission.windrange import WindCase, fly_range, has_range, range_winds
+from lrta_mav.mission.windrange import describe as describe_range
 from lrta_mav.planner.result import Limits, SearchResult
 from lrta_mav.planner.scenario import Footprint, Pose, Scenario
 from lrta_mav.planner.tree import replay_moves
@@ -114,6 +116,9 @@ class PlannedMission:
         AIRSPEED_CRUISE so far; YAW2SRV_* and RTL_RADIUS are not checked, docs/MISSIONS.md).
     end : MissionEnd
         The return waypoints and the circle after the exit.
+    wind_range : tuple of WindCase
+        The flight-model flights across the mission's wind range, the nominal wind left out
+        (:mod:`lrta_mav.mission.windrange`; empty when the wind is known).
     """
 
     mission: Mission
@@ -138,6 +143,7 @@ class PlannedMission:
     placement: Any = None
     guidance: Any = None
     end: Any = None
+    wind_range: tuple[WindCase, ...] = ()
 
     @property
     def turn_radius_m(self) -> float:
@@ -545,6 +551,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     if mission.mission.end == "rtl" and end.waypoints and mission.guidance.rtl_radius_m is None:
         guidance = replace(guidance, rtl_radius_m=end.command_radius_m)
     placement = None
+    wind_cases: tuple[WindCase, ...] = ()
     placed = {} if _placed is None else _placed  # placements of this call's attempts, by radius and path
     if turn.track_following:
         key = (radius, moves, tuple(replay.first_sensed_depth))
@@ -559,22 +566,31 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         chk = placement.check
         model_missed = [mission.targets[i].name for i, c in enumerate(flown) if not c.seen]
         thin = [mission.targets[i].name for i, c in enumerate(flown) if c.seen and c.margin_m < MODEL_MARGIN_FLOOR_M]
+        worst_m = [c.margin_m for c in flown]  # the smallest margin of each target in every wind flown
+        range_missed: list[str] = []
+        if has_range(mission.wind):
+            wind_cases = _fly_wind_range(mission, frame, waypoints, home, radius, end, guidance, targets_m)
+            worst_m = [min(w, *(c.margins_m[i] for c in wind_cases)) for i, w in enumerate(worst_m)]
+            names = [t.name for t in mission.targets]
+            range_missed = [names[i] for i, w in enumerate(worst_m) if w < 0.0 and names[i] not in model_missed]
+            thin += [names[i] for i, w in enumerate(worst_m)
+                     if 0.0 <= w < MODEL_MARGIN_FLOOR_M and names[i] not in thin and names[i] not in model_missed]
         off_heading = abs(chk.start_heading_error_deg) > START_HEADING_TOLERANCE_DEG
         strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S or off_heading
         # another attempt only when one as long as this one still fits before the deadline
         now = time.monotonic()
         in_time = deadline is None or now + (now - t_start - prep_s) <= deadline
-        if (model_missed or strayed or thin) and not in_time and moves_given is None:
+        if (model_missed or range_missed or strayed or thin) and not in_time and moves_given is None:
             notes.append("the time budget allows no further planning attempt at another footprint margin or "
                          "turn radius")
-        # a footprint misses or grazes a target, or the track strays on this path: plan again at
-        # the same radius with the footprint shrunk by what was missing (a little more; another path)
-        deficit = (max(-c.margin_m for c in flown if not c.seen) if model_missed
-                   else max((MODEL_MARGIN_FLOOR_M - c.margin_m for c in flown if c.margin_m < MODEL_MARGIN_FLOOR_M),
-                            default=0.0))
+        # a footprint misses or grazes a target (in the planned wind, or in one of its range), or
+        # the track strays on this path: plan again at the same radius with the footprint shrunk by
+        # what was missing (a little more; another path)
+        deficit = (max(-w for w in worst_m if w < 0.0) if model_missed or range_missed
+                   else max((MODEL_MARGIN_FLOOR_M - w for w in worst_m if w < MODEL_MARGIN_FLOOR_M), default=0.0))
         tried = (*_tried_margins_m, _extra_margin_m)
         extra = next_margin_m(_extra_margin_m, deficit, tried)
-        if (model_missed or strayed or thin) and in_time and moves_given is None \
+        if (model_missed or range_missed or strayed or thin) and in_time and moves_given is None \
                 and mission.sensor.planning_margin_m is None and extra is not None:
             try:
                 pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=mode,
@@ -584,6 +600,8 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                 pm = None
             if pm is not None:
                 what = (f"missed {', '.join(model_missed)} by up to {deficit:.1f} m" if model_missed
+                        else f"missed {', '.join(range_missed)} in the wind range by up to {deficit:.1f} m"
+                        if range_missed
                         else f"saw {', '.join(thin)} with less than {MODEL_MARGIN_FLOOR_M:g} m of margin" if thin
                         else f"held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
                         else f"met the start heading {chk.start_heading_error_deg:+.1f} deg off" if off_heading
@@ -617,7 +635,10 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                          f"followed more closely")
         if thin:
             notes.append(f"the flight model sees {', '.join(thin)} with less than {MODEL_MARGIN_FLOOR_M:g} m of "
-                         f"margin: ArduPlane SITL flew up to 5.5 m less (docs/FLIGHT_MODEL.md)")
+                         f"margin{' in some wind of the range' if wind_cases else ''}: ArduPlane SITL flew up to "
+                         f"5.5 m less (docs/FLIGHT_MODEL.md)")
+        if wind_cases:
+            notes.append(describe_range(mission.wind, wind_cases, [t.name for t in mission.targets]))
         if off_heading:
             notes.append(f"the flight model meets the start heading {chk.start_heading_error_deg:+.1f} deg off, more "
                          f"than {START_HEADING_TOLERANCE_DEG:g} deg: the path's first turn begins before the start")
@@ -642,7 +663,22 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                           waypoint_seqs=seqs,
                           planned_coverage=tuple(hl_planned), flown_coverage=tuple(flown), home=home,
                           planning_margin_m=margin, notes=tuple(notes), placement=placement,
-                          guidance=guidance, end=end)
+                          guidance=guidance, end=end, wind_range=wind_cases)
+
+
+def _fly_wind_range(mission: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...],
+                    home: tuple[float, float, float], radius: float, end: MissionEnd, guidance: Any,
+                    targets_m: tuple[tuple[float, float], ...]) -> tuple[WindCase, ...]:
+    """The placed mission flown in the flight model across the mission's wind range
+    (:mod:`lrta_mav.mission.windrange`), with the settings the placement flew it with."""
+    from lrta_mav.mission.flightmodel import mission_config
+
+    items, seqs = _mission_items(mission, frame, waypoints, home, radius, end)
+    first = next(i for i, w in enumerate(waypoints) if w.depth == 0.0)
+    last = max(i for i, w in enumerate(waypoints) if w.depth is not None)
+    cfg = replace(mission_config(mission, guidance=guidance), start_heading_deg=mission.start.heading_deg)
+    return fly_range(items, cfg, frame, (seqs[first], seqs[last]), targets_m, mission.sensor.length_m,
+                     mission.sensor.width_m, radius, range_winds(mission.wind))
 
 
 def next_margin_m(extra_m: float, deficit_m: float, tried_m: tuple[float, ...]) -> float | None:
@@ -812,15 +848,30 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
 
 def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = None,
                       time_limit_s: float | None = None, moves: str | None = None,
-                      turn_radius: str | float | None = None, deadline: float | None = None) -> PlannedMission:
+                      turn_radius: str | float | None = None, deadline: float | None = None,
+                      wind_margin: tuple[float, float] | None = None) -> PlannedMission:
     """Load, validate and plan a mission file (see :func:`plan_mission`).
+
+    ``wind_margin`` = ``(direction_margin_deg, speed_margin_m_s)`` replaces the file's
+    ``wind.direction_margin_deg`` and ``wind.speed_margin_m_s`` (checked against their ranges).
 
     Raises
     ------
     InputError
-        The file is bad (names file, field and value).
+        The file is bad (names file, field and value), or ``wind_margin`` is out of range
+        (field ``wind.direction_margin_deg`` or ``wind.speed_margin_m_s``).
     PlanningError
         See :func:`plan_mission`.
     """
-    return plan_mission(load_mission(path), algorithm=algorithm, time_limit_s=time_limit_s, moves=moves,
+    mission = load_mission(path)
+    if wind_margin is not None:
+        from lrta_mav.mission.schema import RANGES
+
+        for name, v in zip(("direction_margin_deg", "speed_margin_m_s"), wind_margin, strict=True):
+            rng = RANGES[f"wind.{name}"]
+            if not (math.isfinite(v) and rng.contains(v)):
+                raise InputError(f"must be in {rng.text()}", field=f"wind.{name}", value=v)
+        mission = replace(mission, wind=replace(mission.wind, direction_margin_deg=float(wind_margin[0]),
+                                                speed_margin_m_s=float(wind_margin[1])))
+    return plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, moves=moves,
                         turn_radius=turn_radius, deadline=deadline)

@@ -84,6 +84,8 @@ RANGES: dict[str, FieldRange] = {
     "planner.turn_radius": FieldRange(1.0, 100_000.0, "m (or guidance / tight)"),
     "wind.speed_m_s": FieldRange(0.0, 40.0, "m/s"),
     "wind.from_deg": FieldRange(-360.0, 360.0, "deg (the direction it blows FROM)"),
+    "wind.direction_margin_deg": FieldRange(0.0, 180.0, "deg (either side of from_deg)"),
+    "wind.speed_margin_m_s": FieldRange(0.0, 20.0, "m/s (either side of speed_m_s)"),
     "waypoints.acceptance_radius_m": FieldRange(1.0, 255.0, "m"),
     "waypoints.cross_track_tolerance_m": FieldRange(0.5, 1000.0, "m"),
     "waypoints.max_spacing_deg": FieldRange(1.0, 45.0, "deg"),
@@ -299,10 +301,16 @@ class MissionWind:
     from_deg : float
         Direction the wind blows FROM, degrees clockwise from true North (meteorological; the
         convention of ArduPilot's SIM_WIND_DIR and WIND message), kept in [0, 360).
+    direction_margin_deg, speed_margin_m_s : float
+        How roughly the wind is known: it may blow from ``from_deg +- direction_margin_deg`` at
+        ``speed_m_s +- speed_margin_m_s`` [deg, m/s]; the plan is checked in the flight model across
+        that range (:mod:`lrta_mav.mission.windrange`). 0: the wind is known.
     """
 
     speed_m_s: float = 0.0
     from_deg: float = 0.0
+    direction_margin_deg: float = 0.0
+    speed_margin_m_s: float = 0.0
 
     def velocity_en_m_s(self) -> tuple[float, float]:
         """The air mass's velocity, East and North [m/s] (the direction it blows TO)."""
