@@ -13,7 +13,7 @@ import pytest
 
 from lrta_mav.cli import main
 from lrta_mav.errors import InputError
-from lrta_mav.mission import load_mission, plan_mission
+from lrta_mav.mission import PlannedMission, load_mission, plan_mission
 from lrta_mav.mission import pipeline as pipeline_mod
 from lrta_mav.mission.loader import mission_from_dict
 from lrta_mav.mission.schema import MissionWind
@@ -63,7 +63,8 @@ def test_the_file_fields_and_their_ranges() -> None:
             mission_from_dict(_windy_dict(**bad), "x.yaml")
 
 
-def test_a_target_missed_in_the_range_is_planned_again(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_target_missed_in_the_range_is_planned_again(monkeypatch: pytest.MonkeyPatch,
+                                                       planned_examples: dict[str, PlannedMission]) -> None:
     """The first attempt's range flights miss T1 by 2 m: the plan is made again with the footprint
     shrunk by more than that, as for a target the nominal flight misses."""
     calls: list[int] = []
@@ -76,7 +77,8 @@ def test_a_target_missed_in_the_range_is_planned_again(monkeypatch: pytest.Monke
     monkeypatch.setattr(pipeline_mod, "fly_range", fake_fly_range)
     m = load_mission(WINDY)
     m = replace(m, wind=replace(m.wind, direction_margin_deg=20.0))
-    base = plan_mission(replace(m, wind=replace(m.wind, direction_margin_deg=0.0)))
+    base = planned_examples[WINDY.name]  # the same file planned for its nominal wind only
+    assert base.mission.wind.direction_margin_deg == 0.0 and not base.wind_range
     pm = plan_mission(m)
     assert len(calls) >= 2
     assert any("missed T1 in the wind range by up to 2.0 m" in n for n in pm.notes), pm.notes
