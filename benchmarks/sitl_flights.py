@@ -122,13 +122,17 @@ def start_course_rad(pm: Any) -> float:
 
 
 def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup: float, keep: Path | None,
-             model_only: bool) -> dict[str, Any]:
+             model_only: bool, plan_wind: tuple[float, float] | None = None,
+             wind_margin: tuple[float, float] = (0.0, 0.0)) -> dict[str, Any]:
+    """Plan ``mission`` for ``plan_wind`` (default: the wind it flies in, ``wind``) with the wind
+    margins ``wind_margin`` (deg, m/s), and fly it in ``wind`` in the model and on SITL."""
     from lrta_mav.mission import load_mission, plan_mission
     from lrta_mav.mission.schema import MissionWind
     from lrta_mav.replay.plan import plan_from_planned
 
     m0 = load_mission(mission)
-    m0 = replace(m0, wind=MissionWind(wind[0], wind[1] % 360.0))  # planned for the wind it flies in
+    pw = wind if plan_wind is None else plan_wind
+    m0 = replace(m0, wind=MissionWind(pw[0], pw[1] % 360.0, *wind_margin))
     pm = plan_mission(m0, turn_radius=None if turn_radius == "file" else turn_radius)
     g = pm.guidance  # the file's settings with the RTL_RADIUS the plan chose
     params = dict(g.params())
@@ -141,6 +145,8 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
         home = (m.start.lat_deg, m.start.lon_deg, 584.0, m.start.heading_deg)
     end_seq = pm.items[-1].seq
     tag = f"{mission.stem}_{turn_radius}_w{wind[0]:g}_{wind[1]:g}"
+    if plan_wind is not None or any(wind_margin):
+        tag += f"_plan{pw[0]:g}_{pw[1]:g}_m{wind_margin[0]:g}_{wind_margin[1]:g}"
     plan = plan_from_planned(pm, mission.stem)
     start_i = next(i for i, w in enumerate(pm.waypoints) if w.depth == 0.0)
     start_seq = pm.waypoint_seqs[start_i]
@@ -151,6 +157,12 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
                             "R_m": round(pm.turn_radius_m, 1),
                             "bank_limited_radius_m": round(pm.turn.bank_radius_m or math.nan, 1),
                             "wind": {"speed_m_s": wind[0], "from_deg": wind[1]}, "items": len(pm.items),
+                            "planned_wind": {"speed_m_s": pw[0], "from_deg": pw[1],
+                                             "direction_margin_deg": wind_margin[0],
+                                             "speed_margin_m_s": wind_margin[1]},
+                            "planning_margin_m": round(pm.planning_margin_m, 2),
+                            "model_range_smallest_margin_m": round(min(c.smallest_margin_m for c in pm.wind_range), 2)
+                            if pm.wind_range else None,
                             "placement_max_offset_m": None if pm.placement is None
                             else round(pm.placement.check.max_offset_m, 2)}
     # flight model
@@ -222,7 +234,17 @@ def main() -> int:
     ap.add_argument("--keep", type=Path)
     ap.add_argument("--out", type=Path)
     ap.add_argument("--markdown", type=Path)
+    ap.add_argument("--plan-wind", metavar="SPEED@FROM_DEG",
+                    help="plan every case for this wind (default: each for the wind it flies in)")
+    ap.add_argument("--wind-margin", metavar="DEG[,M_S]", default="0",
+                    help="the plan's wind.direction_margin_deg and speed_margin_m_s (default 0)")
     args = ap.parse_args()
+    plan_wind = None
+    if args.plan_wind:
+        ps, _, pd = args.plan_wind.partition("@")
+        plan_wind = (float(ps), float(pd or 0.0))
+    wm_deg, _, wm_ms = args.wind_margin.partition(",")
+    wind_margin = (float(wm_deg), float(wm_ms or 0.0))
     if args.keep:
         args.keep.mkdir(parents=True, exist_ok=True)
     cases = []
@@ -232,7 +254,7 @@ def main() -> int:
             sp, _, dr = w.partition("@")
             try:
                 c = run_case(mission, (float(sp), float(dr or 0.0)), args.turn_radius, args.speedup, args.keep,
-                             args.model_only)
+                             args.model_only, plan_wind, wind_margin)
             except Exception as exc:  # noqa: BLE001 - one failed case must not lose the others
                 c = {"mission": mission.stem, "wind": {"speed_m_s": float(sp), "from_deg": float(dr or 0.0)},
                      "error": f"{type(exc).__name__}: {exc}"}
