@@ -62,6 +62,9 @@ class HeuristicSpec:
         Bound family: ``F_i`` also from the first-sensing table.
     ordering : bool
         Bound family: add the ordering part ``min_i [F_i + HP(U, i)]``.
+    pair : bool
+        Bound family: add the heading-aware pair part (:mod:`lrta_mav.planner.pairedge`; still air
+        only, in wind the entry is its other parts).
     summary : str
         One line for help texts.
     """
@@ -71,6 +74,7 @@ class HeuristicSpec:
     family: str
     first_table: bool = False
     ordering: bool = False
+    pair: bool = False
     summary: str = ""
 
 
@@ -86,6 +90,8 @@ REGISTRY: dict[str, HeuristicSpec] = {s.name: s for s in (
                   summary="reach plus the ordering bound (minimum Hamiltonian path)"),
     HeuristicSpec("mhp-reach", True, FAMILY_BOUND, first_table=True, ordering=True,
                   summary="mhp with the tree's first-sensing table (the default)"),
+    HeuristicSpec("mhp-pair", True, FAMILY_BOUND, first_table=True, ordering=True, pair=True,
+                  summary="mhp-reach with heading-aware pair bounds between targets (still air)"),
 )}
 HEURISTICS = tuple(REGISTRY)
 ADMISSIBLE = tuple(n for n, s in REGISTRY.items() if s.admissible)
@@ -176,8 +182,16 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels 
         top = max(int(table.max()), cap)
         if top >= np.iinfo(TABLE_DTYPE).max:  # pragma: no cover - far beyond any depth budget
             raise ValueError(f"first-sensing table values up to {top} do not fit {np.dtype(TABLE_DTYPE).name}")
-    return HeuristicParams(family=FAMILY_CODES[spec.family], first_table=spec.first_table,
+    heur = HeuristicParams(family=FAMILY_CODES[spec.family], first_table=spec.first_table,
                            ordering=spec.ordering, rho=float(rho), width=float(scenario.footprint.width),
                            hp=np.ascontiguousarray(hp, dtype=np.int32),
                            table=np.ascontiguousarray(table, dtype=TABLE_DTYPE), table_origin=float(origin),
                            table_cell=float(cell), table_cap=int(cap), table_top=int(top))
+    if spec.pair and spec.first_table and tree.drift_x == 0.0 and tree.drift_y == 0.0 and tree.tx.shape[0] >= 2:
+        from lrta_mav.planner.pairedge import pair_tables
+
+        pt, nb, fc = pair_tables(tree.tx, tree.ty, tree.dpsi, tree.ds, float(rho), table, origin, cell, cap,
+                                 tree.half_length, tree.half_width)
+        heur = heur._replace(pair=True, pair_table=pt, pair_bins=int(nb), pair_fcap=int(fc),
+                             fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64))
+    return heur

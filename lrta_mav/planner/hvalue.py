@@ -80,6 +80,15 @@ class HeuristicParams(NamedTuple):
         The value of every point outside the table (``K + 1``).
     table_top : int
         No table value exceeds it (``max(table.max(), cap)``).
+    pair : bool
+        The heading-aware pair part (:mod:`lrta_mav.planner.pairedge`; still air only).
+    pair_table : numpy.ndarray of int16, shape (n, n, pair_bins, pair_fcap + 1)
+        ``P[i, j, beta0, f]``: fewest moves until ``j`` can be sensed after ``i`` is sensed first, from
+        a node of heading bin ``beta0`` whose first leg to ``i`` is ``f`` (pair only; 1x1x1x1 else).
+    pair_bins, pair_fcap : int
+        Heading bins of ``[0, 2 pi)`` and the last first leg tabulated (beyond it ``P`` grows by one a move).
+    fbuf : numpy.ndarray of int64, shape (n,)
+        Scratch: the first legs of the node being evaluated (pair only).
     """
 
     family: int
@@ -93,7 +102,11 @@ class HeuristicParams(NamedTuple):
     table_cell: float
     table_cap: int
     table_top: int
-
+    pair: bool = False
+    pair_table: np.ndarray = np.zeros((1, 1, 1, 1), dtype=np.int16)
+    pair_bins: int = 1
+    pair_fcap: int = 0
+    fbuf: np.ndarray = np.zeros(1, dtype=np.int64)
 
 
 def moves_for(length: float, ds: float) -> int:
@@ -234,12 +247,17 @@ def h_and_tie(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: fl
     best_max = 0
     best_path = 1 << 30
     total = 0
+    count = 0
+    fbuf = heur.fbuf
     for i in range(n):
         if (unsensed >> i) & 1:
             f = first_leg(tree, heur, tx[i] - x, ty[i] - y, s, c)
             if f > cut:
                 return f, min(total + f, TIE_MAX)
             total += f
+            count += 1
+            if heur.pair:
+                fbuf[i] = f
             if f > best_max:
                 best_max = f
             if heur.ordering:
@@ -247,9 +265,62 @@ def h_and_tie(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: fl
                 if v < best_path:
                     best_path = v
     total = min(total, TIE_MAX)
-    if heur.ordering and best_path > best_max:
-        return best_path, total
-    return best_max, total
+    best = best_max
+    if heur.ordering and best_path > best:
+        best = best_path
+    if heur.pair and count >= 2 and best <= cut:
+        v = pair_part(heur, s, c, unsensed, n, cut)
+        if v > best:
+            best = v
+    return best, total
+
+
+def pair_value(heur: HeuristicParams, i: int, j: int, b0: int, f: int) -> int:
+    """``P[i, j, b0, f]`` (:mod:`lrta_mav.planner.pairedge`), extended by one a move beyond ``pair_fcap``."""
+    if f <= heur.pair_fcap:
+        return int(heur.pair_table[i, j, b0, f])
+    return int(heur.pair_table[i, j, b0, heur.pair_fcap]) + f - heur.pair_fcap
+
+
+def pair_part(heur: HeuristicParams, s: float, c: float, unsensed: int, n: int, cut: int) -> int:
+    """The heading-aware pair part: the hardest pair of ``unsensed`` (:mod:`lrta_mav.planner.pairedge`).
+
+    Reads the first legs of ``unsensed`` from ``heur.fbuf`` (written by :func:`h_and_tie`). ``j``
+    sensed after ``i`` is sensed no earlier than ``max(P_ij, F_j)``; a pair needs the smaller of
+    that over both orders. Returns as soon as a pair exceeds ``cut`` (a value in ``(cut, h]``, as
+    :func:`h_bounded` allows). (Using ``P_ij`` as the first edge of the ordering bound as well,
+    ``min over i != j of [P_ij + HP(U - i, j)]``, never decided the value at 600 random 8-target
+    nodes and doubled the part's cost, so it is not done.)
+    """
+    a = math.atan2(s, c)
+    if a < 0.0:
+        a += 2.0 * math.pi
+    nb = heur.pair_bins
+    b0 = int(a * nb / (2.0 * math.pi))
+    if b0 >= nb:
+        b0 = nb - 1
+    fbuf = heur.fbuf
+    pm = 0
+    for i in range(n):
+        if (unsensed >> i) & 1:
+            fi = fbuf[i]
+            for j in range(i + 1, n):
+                if (unsensed >> j) & 1:
+                    fj = fbuf[j]
+                    pij = pair_value(heur, i, j, b0, fi)
+                    if pij < fj:
+                        pij = fj
+                    if pij <= pm:
+                        continue  # the pair's value, min(pij, pji), cannot exceed pm
+                    pji = pair_value(heur, j, i, b0, fj)
+                    if pji < fi:
+                        pji = fi
+                    v = pij if pij < pji else pji
+                    if v > pm:
+                        pm = v
+                        if pm > cut:
+                            return pm
+    return pm
 
 
 def evaluate(tree: TreeParams, heur: HeuristicParams, x: float, y: float, psi: float, unsensed: int) -> int:

@@ -31,7 +31,7 @@ def test_compiled_and_python_agree(seed, n, step, algorithm):
         assert sa.peak_nodes == sb.peak_nodes
 
 
-@pytest.mark.parametrize("heuristic", ["paper", "paper-max", "reach", "mhp"])
+@pytest.mark.parametrize("heuristic", ["paper", "paper-max", "reach", "mhp", "mhp-pair"])
 def test_engines_agree_for_every_heuristic(heuristic):
     scn = paper_scenario(77, 3, 0.5)
     a = solve(scn, "lrta", heuristic=heuristic, limits=Limits(node_visits=100_000))

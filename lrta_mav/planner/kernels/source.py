@@ -792,5 +792,5 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
 
     return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
             tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, hvalue.h_value, hvalue.h_bounded, hvalue.h_and_tie,
-            hvalue.first_leg, hvalue.table_value, hvalue.drift_moves, sincos, _alloc_block,
-            _free_subtree, prune_deep, popcount, ida_run, subset_bound, pair_bound)
+            hvalue.first_leg, hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.drift_moves, sincos,
+            _alloc_block, _free_subtree, prune_deep, popcount, ida_run, subset_bound, pair_bound)
