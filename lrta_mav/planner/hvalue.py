@@ -20,6 +20,9 @@ Parts (``U`` the unsensed targets; docs/PLANNER.md, "Heuristics"):
     still-air frame of a vehicle with no turn history): a lower bound on the moves any branch
     needs before its footprint can contain a point of the target's cell. In wind, the smallest
     ``k >= F_i`` at which the table allows the target's air-frame position after ``k`` moves.
+*pair* (``mhp-pair``, still air)
+    The hardest pair's heading-aware bound ``min(max(P_ij, F_j), max(P_ji, F_i))``, ``P`` tabulated
+    per ordered pair, heading bin and first leg by :mod:`lrta_mav.planner.pairedge` (:func:`pair_part`).
 *ordering*
     ``min_i [F_i + HP(U, i)]`` where ``HP(U, i)`` is a minimum Hamiltonian path over ``U`` from
     ``i`` with directed edge weights: the fewest moves ``m`` between sensing ``i`` and sensing
@@ -88,7 +91,9 @@ class HeuristicParams(NamedTuple):
     pair_bins, pair_fcap : int
         Heading bins of ``[0, 2 pi)`` and the last first leg tabulated (beyond it ``P`` grows by one a move).
     fbuf : numpy.ndarray of int64, shape (n,)
-        Scratch: the first legs of the node being evaluated (pair only).
+        Scratch: the first legs of the node being evaluated (pair only). Written by every
+        evaluation, so one prepared record serves one search at a time (``prepare`` makes a new
+        one per call; the kernels hold the GIL).
     """
 
     family: int
