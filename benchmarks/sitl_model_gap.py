@@ -12,8 +12,8 @@ window, at the same distance flown from the window's start:
   scoring SITL's positions with the model's heading at the same distance: ``heading part`` is that
   score minus SITL's margin, ``position part`` the model's margin minus that score.
 
-Margins are the replay's (the largest ``m`` for which the footprint shrunk by ``m`` on every side
-still holds the target at some sample of the window).
+Margins are those of ``lrta_mav.mission.coverage.target_coverage`` (the largest ``m`` for which the
+footprint shrunk by ``m`` on every side still holds the target at some sample of the window).
 
     python benchmarks/sitl_model_gap.py KEEP_DIR [--markdown benchmarks/results/sitl_model_gap.md]
 """
@@ -34,6 +34,7 @@ sys.path.insert(0, str(ROOT))
 
 from lrta_mav.formats.wpl import format_wpl  # noqa: E402
 from lrta_mav.mission import load_mission, plan_mission  # noqa: E402
+from lrta_mav.mission.coverage import target_coverage  # noqa: E402
 from lrta_mav.mission.schema import MissionWind  # noqa: E402
 from lrta_mav.replay.analysis import path_cross_track  # noqa: E402
 from lrta_mav.replay.plan import plan_from_planned  # noqa: E402
@@ -61,12 +62,12 @@ def window(track: Any, plan: Any) -> dict[str, np.ndarray]:
             "course": np.unwrap(np.arctan2(np.gradient(x), np.gradient(y)))}
 
 
-def best_margin(x: np.ndarray, y: np.ndarray, psi: np.ndarray, tx: float, ty: float, hl: float, hw: float) -> float:
-    """The target's margin over the samples [m] (replay's definition)."""
-    dx, dy = tx - x, ty - y
-    along = dx * np.sin(psi) + dy * np.cos(psi)
-    cross = dx * np.cos(psi) - dy * np.sin(psi)
-    return float(np.max(np.minimum(hl - np.abs(along), hw - np.abs(cross))))
+def best_margin(w: dict[str, np.ndarray], t: Any, plan: Any) -> float:
+    """Target ``t``'s margin over the window's samples ``w`` with their headings ``w["psi"]`` [m]
+    (:func:`lrta_mav.mission.coverage.target_coverage`, the planner's sensing test)."""
+    poses = np.column_stack([w["x"], w["y"], w["psi"]])
+    return float(target_coverage(poses, None, (t.x_m, t.y_m), plan.footprint_length_m, plan.footprint_width_m,
+                                 plan.turn_radius_m).margin_m)
 
 
 def compare(keep: Path, mission: str, wind: tuple[float, float]) -> dict[str, Any] | None:
@@ -83,12 +84,10 @@ def compare(keep: Path, mission: str, wind: tuple[float, float]) -> dict[str, An
     m_psi = np.interp(at, M["s"], np.unwrap(M["psi"]))
     m_course = np.interp(at, M["s"], M["course"])
     m_x, m_y = np.interp(at, M["s"], M["x"]), np.interp(at, M["s"], M["y"])
-    hl, hw = plan.footprint_length_m / 2.0, plan.footprint_width_m / 2.0
     targets = []
     for t in plan.targets:
-        sitl = best_margin(S["x"], S["y"], S["psi"], t.x_m, t.y_m, hl, hw)
-        model = best_margin(M["x"], M["y"], M["psi"], t.x_m, t.y_m, hl, hw)
-        mixed = best_margin(S["x"], S["y"], m_psi, t.x_m, t.y_m, hl, hw)
+        sitl, model = best_margin(S, t, plan), best_margin(M, t, plan)
+        mixed = best_margin({**S, "psi": m_psi}, t, plan)  # SITL's positions, the model's heading
         targets.append({"name": t.name, "gap_m": model - sitl, "heading_part_m": mixed - sitl,
                         "position_part_m": model - mixed})
     return {"tag": tag, "same_waypoints": same, "roll_deg": S["roll_deg"],

@@ -55,6 +55,12 @@ def has_range(wind: MissionWind) -> bool:
     return wind.direction_margin_deg > 0.0 or wind.speed_margin_m_s > 0.0
 
 
+def direction_margin_deg(wind: MissionWind) -> float:
+    """Degrees either side of ``from_deg`` the range covers: the file's margin (at most 180), or
+    180 when the nominal speed is 0 (still air has no direction, so it is unknown)."""
+    return 180.0 if wind.speed_m_s <= 0.0 else min(wind.direction_margin_deg, 180.0)
+
+
 def range_winds(wind: MissionWind) -> tuple[tuple[float, float], ...]:
     """The winds flown for ``wind``'s margins: ``(speed_m_s, from_deg)``, the nominal wind left out.
 
@@ -66,7 +72,7 @@ def range_winds(wind: MissionWind) -> tuple[tuple[float, float], ...]:
     if not has_range(wind):
         return ()
     s, d = wind.speed_m_s, wind.from_deg
-    margin = 180.0 if s <= 0.0 else min(wind.direction_margin_deg, 180.0)
+    margin = direction_margin_deg(wind)
     n = max(1, math.ceil(margin / DIRECTION_STEP_DEG - 1e-9)) if margin > 0.0 else 0
     dirs: list[float] = []
     for k in range(-n, n + 1):
@@ -114,9 +120,7 @@ def fly_range(items: Sequence[MissionItem], config: SimConfig, frame: LocalFrame
     for speed, from_deg in winds:
         log = simulate(items, replace(config, wind=Wind(speed, from_deg)), source="wind range")
         hx, hy = frame.to_local(log.home.lat_deg, log.home.lon_deg)
-        poses = window_poses(log, window[0], window[1], (float(hx), float(hy)))
-        if poses.shape[0] == 0:
-            poses = np.zeros((1, 3)) + np.array([[math.inf, math.inf, 0.0]])
+        poses = window_poses(log, window[0], window[1], (float(hx), float(hy)))  # empty: every target missed
         margins = tuple(float(target_coverage(poses, None, t, length_m, width_m, radius_m).margin_m)
                         for t in targets_m)
         cases.append(WindCase(speed, from_deg, margins))
@@ -131,7 +135,7 @@ def describe(wind: MissionWind, cases: Sequence[WindCase], names: Sequence[str])
     i = int(np.argmin(worst.margins_m))
     missed = sorted({names[k] for c in cases for k, m in enumerate(c.margins_m) if m < 0.0})
     head = (f"wind range {wind.speed_m_s:g} +- {wind.speed_margin_m_s:g} m/s from {wind.from_deg:g} +- "
-            f"{wind.direction_margin_deg if wind.speed_m_s > 0 else 180.0:g} deg: {len(cases)} more flight-model "
+            f"{direction_margin_deg(wind):g} deg: {len(cases)} more flight-model "
             f"flights")
     if missed:
         return (f"{head}; {', '.join(missed)} missed in some (worst {names[i]} by {-worst.margins_m[i]:.1f} m at "
