@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from types import ModuleType
@@ -101,8 +102,19 @@ def _subparser(parser: argparse.ArgumentParser, name: str | None) -> argparse.Ar
     return None
 
 
+#: Environment set for the command line's own process before numpy is imported (a user's value
+#: wins): numpy's OpenBLAS starts one worker thread per core at import, which the tool never uses
+#: (the planner runs in numba kernels, the rest on small arrays) and which cost about 0.1 CPU s
+#: of a 0.3 s ``solve`` (docs/BENCHMARKS.md). Set by the entry point only: the library leaves a
+#: host program's thread pools alone.
+CLI_ENVIRONMENT = {"OPENBLAS_NUM_THREADS": "1"}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``lrta-mav`` and ``python -m lrta_mav``; returns the exit code."""
+    if "numpy" not in sys.modules:
+        for key, value in CLI_ENVIRONMENT.items():
+            os.environ.setdefault(key, value)
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(only=_command_module(argv))
     args, extra = parser.parse_known_args(argv)

@@ -119,3 +119,25 @@ def test_help_still_lists_every_command() -> None:
     text = cli.build_parser().format_help()
     for name in cli.COMMAND_MODULES:
         assert name.replace("_", "-") in text
+
+
+_THREADS_CODE = """
+import os, sys
+from lrta_mav.cli import main
+rc = main(["solve", sys.argv[1], "--json"])
+import numpy  # already imported by solve
+print(os.environ.get("OPENBLAS_NUM_THREADS"), rc)
+"""
+
+
+def test_the_command_line_caps_openblas_to_one_thread_unless_the_user_set_it() -> None:
+    scenario = str(Path(__file__).resolve().parents[2] / "scenarios" / "three_targets.yaml")
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    r = subprocess.run([sys.executable, "-c", _THREADS_CODE, scenario], capture_output=True, text=True,
+                       timeout=300, env=env)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "1 0"
+    r = subprocess.run([sys.executable, "-c", _THREADS_CODE, scenario], capture_output=True, text=True,
+                       timeout=300, env={**env, "OPENBLAS_NUM_THREADS": "2"})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "2 0"
