@@ -29,6 +29,7 @@ change of the current item a ``current`` event (-> ``MISSION_CURRENT``).
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -181,6 +182,8 @@ class Simulator:
         self.roll = 0.0
         self.roll_rate = 0.0
         self.yaw_rate = 0.0
+        self._roll_delay_steps = max(0, round(ac.roll_delay_s / self.config.dt_s))
+        self._roll_dem: deque[float] = deque()
         self.vz = 0.0
         self.lat_acc = 0.0
         self.target_alt = 0.0
@@ -408,13 +411,23 @@ class Simulator:
         self._steps += 1
         lim = math.radians(cfg.guidance.roll_limit_deg)
         roll_dem = max(-lim, min(lim, math.atan(self.lat_acc / GRAVITY_M_S2)))
-        rate = (roll_dem - self.roll) / max(ac.roll_time_constant_s, dt)
+        self._roll_dem.append(roll_dem)
+        if len(self._roll_dem) > self._roll_delay_steps:
+            roll_dem = self._roll_dem.popleft()
+        else:
+            roll_dem = 0.0
         rmax = math.radians(ac.roll_rate_limit_deg_s)
-        rate = max(-rmax, min(rmax, rate))
+        if ac.roll_natural_freq_rad_s > 0:
+            w = ac.roll_natural_freq_rad_s
+            acc = w * w * (roll_dem - self.roll) - 2.0 * ac.roll_damping * w * self.roll_rate
+            rate = max(-rmax, min(rmax, self.roll_rate + acc * dt))
+        else:
+            rate = max(-rmax, min(rmax, (roll_dem - self.roll) / max(ac.roll_time_constant_s, dt)))
         self.roll += rate * dt
         self.roll_rate = rate
         self.v_air = ac.airspeed_m_s * (1.0 + ac.turn_speed_gain * (1.0 / math.cos(self.roll) - 1.0))
-        self.yaw_rate = self._eta * GRAVITY_M_S2 * math.tan(self.roll) / max(self.v_air, 1.0)
+        side = ac.turn_rate_scale_right if self.roll > 0 else ac.turn_rate_scale_left
+        self.yaw_rate = self._eta * side * GRAVITY_M_S2 * math.tan(self.roll) / max(self.v_air, 1.0)
         self.yaw = (self.yaw + self.yaw_rate * dt) % (2 * math.pi)
         vn, ve = self._ground_velocity()
         self.n += vn * dt

@@ -36,6 +36,27 @@ class AircraftParams:
         First-order lag of the achieved bank angle behind the demanded one [s]. 0.2 s fits the
         ArduPlane SITL plane's ATTITUDE.roll against its NAV_CONTROLLER_OUTPUT.nav_roll (eight_targets
         at R = 74 m: RMS 2.7 deg; 5.4 deg with 0.5 s; docs/FLIGHT_MODEL.md).
+    roll_natural_freq_rad_s : float
+        When > 0, the bank follows its demand as a second-order system instead of the first-order
+        lag: ``p' = w^2 (phi_dem - phi) - 2 zeta w p`` with this natural frequency ``w`` [rad/s]
+        (and the roll rate ``p`` limited by :attr:`roll_rate_limit_deg_s`). 0 (the default) keeps
+        the first-order lag. Fitted on the 15 tight SITL flights of
+        ``benchmarks/results/sitl_flights_tight.md`` (``benchmarks/sitl_dynamics.py``): w = 6 rad/s,
+        zeta = 0.4, 0.2 s delay, 80 deg/s, roll RMS 0.7 deg against 3.7 deg for the default
+        first-order law driven by the same recorded demands; it overshoots a 45 deg demand to about
+        50 deg as SITL does. It is not the default: flown in closed loop it did not bring the
+        model's target margins closer to SITL's (``benchmarks/results/sitl_dynamics.md``).
+    roll_damping : float
+        Damping ratio ``zeta`` of the second-order bank response [-] (used when
+        :attr:`roll_natural_freq_rad_s` > 0).
+    roll_delay_s : float
+        Dead time between the navigation's bank demand and the bank response [s] (rounded to
+        whole integration steps; 0 = none).
+    turn_rate_scale_left, turn_rate_scale_right : float
+        Extra factors on the turn rate in left (bank < 0) and right (bank > 0) turns [-], on top
+        of :attr:`turn_efficiency` / :attr:`turn_efficiency_coordinated`; 1 = symmetric. The SITL
+        plane's air-relative course rate was 0.955 (left) and 0.883 (right) of ``g tan(phi) / V``
+        inside the tight missions (``benchmarks/results/sitl_dynamics.md``).
     climb_rate_m_s : float
         Largest climb rate (``TECS_CLMB_MAX``) [m/s].
     sink_rate_m_s : float
@@ -76,6 +97,11 @@ class AircraftParams:
     airspeed_m_s: float = 22.0
     roll_rate_limit_deg_s: float = 60.0
     roll_time_constant_s: float = 0.2
+    roll_natural_freq_rad_s: float = 0.0
+    roll_damping: float = 0.4
+    roll_delay_s: float = 0.0
+    turn_rate_scale_left: float = 1.0
+    turn_rate_scale_right: float = 1.0
     climb_rate_m_s: float = 5.0
     sink_rate_m_s: float = 5.0
     turn_efficiency: float = 0.8
