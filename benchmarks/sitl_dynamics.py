@@ -193,6 +193,28 @@ def turn_rate(logs: list[tuple[dict[str, np.ndarray], tuple[float, float]]]) -> 
     return out
 
 
+def course_drift(logs: list[tuple[dict[str, np.ndarray], tuple[float, float]]], left: float, right: float,
+                 horizon: int = 50) -> tuple[float, float]:
+    """Mean and RMS [deg] of the air course predicted ``horizon`` samples (10 Hz) ahead by the
+    turn law ``scale * g tan(phi) / V`` driven by SITL's own bank and airspeed, minus SITL's air
+    course, from every 20th sample inside the mission."""
+    errs = []
+    for d, (w_spd, w_from) in logs:
+        wn, we = Wind(w_spd, w_from).velocity_ne()
+        an, ae = d["vn"] - wn, d["ve"] - we
+        va = np.maximum(np.hypot(an, ae), 1.0)
+        chi = np.unwrap(np.arctan2(ae, an))
+        t = d["t"]
+        rate = np.where(d["roll"] < 0, left, right) * GRAVITY_M_S2 * np.tan(d["roll"]) / va
+        k = (d["alt"] > AIRBORNE_M) & (d["seq"] >= 2) & (d["seq"] < d["seq"].max())
+        for s0 in np.where(k)[0][::20]:
+            s1 = s0 + horizon
+            if s1 < len(t) and k[s1]:
+                errs.append(math.degrees(chi[s0] + float(np.sum(rate[s0:s1] * np.diff(t[s0:s1 + 1]))) - chi[s1]))
+    e = np.array(errs)
+    return float(e.mean()), _rms(e)
+
+
 # ------------------------------------------------------------------ 4. closed loop
 def plan_cases(keep: Path) -> list[dict[str, Any]]:
     """Plan every kept case with this checkout; SITL's window and margins."""
@@ -312,6 +334,13 @@ def main() -> int:
               f"Nose outside the turn per degree of bank: left {tr['slip_left']:.3f}, right "
               f"{tr['slip_right']:.3f} (model {AircraftParams().sideslip_per_roll:g}). "
               f"{int(tr['samples'])} samples.", ""]
+    tl = [(d, c["wind"]) for d, c in zip(logs, cases, strict=True)]
+    eta = AircraftParams().turn_efficiency_coordinated
+    d_model, d_fit = course_drift(tl, eta, eta), course_drift(tl, tr["rate_left"], tr["rate_right"])
+    lines += [f"The turn law driven by SITL's own bank and airspeed, integrated 5 s ahead from SITL's air course: "
+              f"off by {d_model[0]:+.2f} deg mean, {d_model[1]:.2f} deg RMS with the model's factor, "
+              f"{d_fit[0]:+.2f} / {d_fit[1]:.2f} deg with the fitted left/right factors (a first-order lag of "
+              "the turn rate behind the bank makes it worse: docs/FLIGHT_MODEL.md).", ""]
     print("\n".join(lines[-9:]), flush=True)
     fitted = {"roll_natural_freq_rad_s": s2["wn"], "roll_damping": s2["zeta"], "roll_delay_s": s2["delay_s"],
               "roll_rate_limit_deg_s": s2["rate_deg_s"]}
