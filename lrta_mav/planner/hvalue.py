@@ -141,14 +141,37 @@ def drift_moves(dx: float, dy: float, vx: float, vy: float, ds: float, reach: fl
     return int(math.ceil(k - ROUND_SLACK))
 
 
+def quotient(a: float, b: float) -> float:
+    """``a / b`` (``b != 0``; here ``dS`` and the table's cell, both positive).
+
+    The compiled kernels take it as numpy's ``true_divide`` (:mod:`lrta_mav.planner.kernels.jit`):
+    the same correctly rounded quotient, without the test of the divisor that numba's ``/`` makes
+    to raise ``ZeroDivisionError`` (three tests per target in the heuristic's inner loop).
+    """
+    return a / b
+
+
 def table_value(heur: HeuristicParams, along: float, cross: float) -> int:
     """The first-sensing table at vehicle-frame offset ``(along, cross)`` (``table_cap`` outside it)."""
-    ia = int(math.floor((along - heur.table_origin) / heur.table_cell))
-    ic = int(math.floor((cross - heur.table_origin) / heur.table_cell))
+    ia = int(math.floor(quotient(along - heur.table_origin, heur.table_cell)))
+    ic = int(math.floor(quotient(cross - heur.table_origin, heur.table_cell)))
     n = heur.table.shape[0]
     if 0 <= ia < n and 0 <= ic < n:
         return int(heur.table[ia, ic])
     return heur.table_cap
+
+
+def first_leg_still(tree: TreeParams, heur: HeuristicParams, dx: float, dy: float, s: float, c: float) -> int:
+    """:func:`first_leg` in still air (``tree.drift_x == tree.drift_y == 0``)."""
+    d = math.sqrt(dx * dx + dy * dy)
+    f = 0
+    if d > heur.rho:
+        f = int(math.ceil(quotient(d - heur.rho, tree.ds) - ROUND_SLACK))
+    if heur.first_table:
+        t = table_value(heur, dx * s + dy * c, dx * c - dy * s)
+        if t > f:
+            f = t
+    return f
 
 
 def first_leg(tree: TreeParams, heur: HeuristicParams, dx: float, dy: float, s: float, c: float) -> int:
@@ -161,15 +184,7 @@ def first_leg(tree: TreeParams, heur: HeuristicParams, dx: float, dy: float, s: 
     vx = tree.drift_x
     vy = tree.drift_y
     if vx == 0.0 and vy == 0.0:
-        d = math.sqrt(dx * dx + dy * dy)
-        f = 0
-        if d > rho:
-            f = int(math.ceil((d - rho) / ds - ROUND_SLACK))
-        if heur.first_table:
-            t = table_value(heur, dx * s + dy * c, dx * c - dy * s)
-            if t > f:
-                f = t
-        return f
+        return first_leg_still(tree, heur, dx, dy, s, c)
     f = drift_moves(dx, dy, vx, vy, ds, rho)
     if heur.first_table:
         # the target's position in the air mass's frame after k moves is d - k v; a branch that
@@ -254,9 +269,13 @@ def h_and_tie(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: fl
     total = 0
     count = 0
     fbuf = heur.fbuf
+    still = tree.drift_x == 0.0 and tree.drift_y == 0.0
     for i in range(n):
         if (unsensed >> i) & 1:
-            f = first_leg(tree, heur, tx[i] - x, ty[i] - y, s, c)
+            if still:
+                f = first_leg_still(tree, heur, tx[i] - x, ty[i] - y, s, c)
+            else:
+                f = first_leg(tree, heur, tx[i] - x, ty[i] - y, s, c)
             if f > cut:
                 return f, min(total + f, TIE_MAX)
             total += f

@@ -168,6 +168,26 @@ def sense_new(tree: TreeParams, x: float, y: float, s: float, c: float, known: i
     return sensed_mask(x, y, s, c, tree.tx, tree.ty, tree.half_length, tree.half_width, tree.eps, known)
 
 
+def senses_all(tree: TreeParams, x: float, y: float, s: float, c: float, need: int) -> bool:
+    """Whether every target of ``need`` is inside the footprint (``sense(...) & need == need``).
+
+    The sensing test of :func:`sensed_mask`, stopping at the first target of ``need`` outside.
+    """
+    hl = tree.half_length + tree.eps
+    hw = tree.half_width + tree.eps
+    tx = tree.tx
+    ty = tree.ty
+    for i in range(tx.shape[0]):
+        if (need >> i) & 1:
+            dx = tx[i] - x
+            dy = ty[i] - y
+            along = dx * s + dy * c
+            cross = dx * c - dy * s
+            if not (abs(along) <= hl and abs(cross) <= hw):
+                return False
+    return True
+
+
 def turn_allowed(move: int, since_left: int, since_right: int, lookback: int) -> bool:
     """Look-back rule: a turn is allowed only if none of the last ``lookback`` moves turned the other way.
 

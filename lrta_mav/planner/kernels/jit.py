@@ -15,14 +15,28 @@ from pathlib import Path
 from typing import Any
 
 import numba
-from numba.extending import register_jitable
+import numpy as np
+from numba.extending import overload, register_jitable
 
+from lrta_mav.planner import hvalue
 from lrta_mav.planner.kernels import source
 from lrta_mav.planner.kernels.records import ENTRY_POINTS
 
 for _fn in source.jitable_functions():
+    if _fn is hvalue.quotient:
+        continue
     # inlined by LLVM: a call passing the records flattened costs dozens of arguments
     register_jitable(forceinline=True)(_fn)
+
+
+@overload(hvalue.quotient)
+def _quotient(a: Any, b: Any) -> Callable[[Any, Any], Any]:
+    # numpy's division: IEEE a / b, as Python's, without the divisor test of numba's ``/``
+    # (numba wants the implementation's parameters annotated as the overload's)
+    def impl(a: Any, b: Any) -> Any:
+        return np.true_divide(a, b)
+
+    return impl
 
 
 def compile_entry_points(cache_dir: Path | None) -> dict[str, Callable[..., object]]:

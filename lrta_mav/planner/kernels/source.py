@@ -64,6 +64,7 @@ from lrta_mav.planner.tree import (
     move_angle,
     next_since,
     sense_new,
+    senses_all,
     turn_allowed,
 )
 
@@ -419,11 +420,18 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
     snext = stack.snext
     smove = stack.smove
     lookback = tree.lookback
-    stop_visits = ctr[I_VISITS] + visit_budget
+    # the counters live in locals (registers) inside the loop and go back to ``ctr`` on every return
+    visits = ctr[I_VISITS]
+    created = ctr[I_CREATED]
+    nxt = ctr[I_NEXT]
+    stop_visits = visits + visit_budget
     bound = ctr[I_BOUND]
     d = ctr[I_DEPTH]
     while d >= 0:
-        if ctr[I_VISITS] >= stop_visits:
+        if visits >= stop_visits:
+            ctr[I_VISITS] = visits
+            ctr[I_CREATED] = created
+            ctr[I_NEXT] = nxt
             ctr[I_DEPTH] = d
             return IDA_BUDGET
         m = snext[d]
@@ -440,33 +448,47 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
             s2, c2 = sa, ca
         else:
             s2, c2 = sincos(memo, p2)
-        sb = ssensed[d] | sense_new(tree, x2, y2, s2, c2, ssensed[d] | ~goal)
-        ctr[I_CREATED] += 1
+        created += 1
         g = d + 1
+        if g >= bound:
+            # at the bound only "is it a goal" matters: the sensing test stops at the first target
+            # of the goal left outside the footprint
+            if senses_all(tree, x2, y2, s2, c2, goal & ~ssensed[d]):
+                if g > bound:
+                    if g < nxt:
+                        nxt = g
+                    continue
+                smove[d] = m
+                visits += 1
+                ctr[I_VISITS] = visits
+                ctr[I_CREATED] = created
+                ctr[I_NEXT] = nxt
+                ctr[I_FOUND] = g
+                ctr[I_DEPTH] = -1
+                return IDA_FOUND
+            # not a goal at the bound: at least one more move, and at least its heuristic
+            f = g + 1
+            if f < nxt:
+                nxt = f
+            continue
+        sb = ssensed[d] | sense_new(tree, x2, y2, s2, c2, ssensed[d] | ~goal)
         if sb == goal:
-            if g > bound:
-                if g < ctr[I_NEXT]:
-                    ctr[I_NEXT] = g
-                continue
             smove[d] = m
-            ctr[I_VISITS] += 1
+            visits += 1
+            ctr[I_VISITS] = visits
+            ctr[I_CREATED] = created
+            ctr[I_NEXT] = nxt
             ctr[I_FOUND] = g
             ctr[I_DEPTH] = -1
             return IDA_FOUND
-        if g >= bound:
-            # not a goal at the bound: at least one more move, and at least its heuristic
-            f = g + 1
-            if f < ctr[I_NEXT]:
-                ctr[I_NEXT] = f
-            continue
         # exact only below the smallest pruned f so far: a larger value changes neither the pruning
         # nor the next iteration's bound
-        hv = h_bounded(tree, heur, x2, y2, s2, c2, goal & ~sb, ctr[I_NEXT] - g - 1)
+        hv = h_bounded(tree, heur, x2, y2, s2, c2, goal & ~sb, nxt - g - 1)
         if g + hv > bound:
-            if g + hv < ctr[I_NEXT]:
-                ctr[I_NEXT] = g + hv
+            if g + hv < nxt:
+                nxt = g + hv
             continue
-        ctr[I_VISITS] += 1
+        visits += 1
         smove[d] = m
         sl2, sr2 = next_since(m, ssl[d], ssr[d], lookback)
         d = g
@@ -477,6 +499,9 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
         ssl[d] = sl2
         ssr[d] = sr2
         snext[d] = 0
+    ctr[I_VISITS] = visits
+    ctr[I_CREATED] = created
+    ctr[I_NEXT] = nxt
     ctr[I_DEPTH] = -1
     return IDA_EXHAUSTED
 
@@ -791,6 +816,7 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
     from lrta_mav.planner import hvalue, tree
 
     return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
-            tree.sensed_bits_sc, tree.turn_allowed, tree.next_since, hvalue.h_value, hvalue.h_bounded, hvalue.h_and_tie,
-            hvalue.first_leg, hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.drift_moves, sincos,
+            tree.sensed_bits_sc, tree.senses_all, tree.turn_allowed, tree.next_since, hvalue.h_value,
+            hvalue.h_bounded, hvalue.h_and_tie, hvalue.first_leg, hvalue.first_leg_still, hvalue.quotient,
+            hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.drift_moves, sincos,
             _alloc_block, _free_subtree, prune_deep, popcount, ida_run, subset_bound, pair_bound)
