@@ -138,7 +138,7 @@ def bound_params(pairs: PairBounds) -> BoundParams:
     """The kernel record of ``pairs``."""
     return BoundParams(pair_depth=int(pairs.depth), pair_after=int(pairs.after), pair_budget=int(pairs.budget),
                        exact_within=int(pairs.exact_within), exact_budget=int(pairs.exact_budget),
-                       exact_left=int(pairs.exact_left))
+                       exact_left=int(pairs.exact_left), cull_first=bool(pairs.cull_first))
 
 
 def root_h(tree: TreeParams, heur: HeuristicParams, x: float, y: float, psi: float, sensed: int) -> int:

@@ -92,8 +92,9 @@ class _Budget(Exception):
 
 
 def subset_bound_reference(node: NodeState, mask: int, lo: int, upper: int, budget: int, tree: TreeParams,
-                           heur: HeuristicParams) -> tuple[int, int]:
-    """IDA* lower bound on the moves to sense every target of ``mask``; mirrors the ``subset_bound`` kernel."""
+                           heur: HeuristicParams, cull_first: bool = False) -> tuple[int, int]:
+    """IDA* lower bound on the moves to sense every target of ``mask``; mirrors the ``exact_bound`` kernel
+    (``subset_bound`` without ``cull_first``)."""
     s0 = node.sensed & mask
     if s0 == mask:
         return 0, 0
@@ -132,6 +133,13 @@ def subset_bound_reference(node: NodeState, mask: int, lo: int, upper: int, budg
 
     hv0 = h_value(tree, heur, node.x, node.y, math.sin(node.psi), math.cos(node.psi), mask & ~s0)
     b = max(1, lo, hv0)
+    if cull_first and b < upper - 1:  # one pass at upper - 1: can the node beat upper at all?
+        nxt = INF
+        try:
+            if not dfs(node.x, node.y, node.psi, s0, node.since_left, node.since_right, 0, upper - 1):
+                return upper, visits
+        except _Budget:
+            pass  # the loop below returns b at once, as the kernel does
     while True:
         if b >= upper:
             return upper, visits
@@ -227,7 +235,7 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
                                                   pairs.budget, tree, heur)
                 else:
                     pb, pv = subset_bound_reference(here, all_bits & ~node.sensed, node.h, best - depth,
-                                                    pairs.exact_budget, tree, heur)
+                                                    pairs.exact_budget, tree, heur, pairs.cull_first)
                 visits += pv
                 pair_visits += pv
                 node.h = max(node.h, pb)

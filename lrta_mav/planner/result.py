@@ -91,6 +91,12 @@ class PairBounds:
         IDA* node visits allowed per such node.
     exact_left : int
         Only nodes with at most this many unsensed targets get the exact remaining depth.
+    cull_first : bool
+        Before deepening such an exact bound from the node's value, one IDA* pass at the bound
+        ``best - depth - 1`` asks whether the node can beat the best path at all; when it cannot
+        (the usual answer once the best path is optimal) that proof is the bound and the shallower
+        iterations are skipped. Same bounds; fewer IDA* visits where the pass culls, more where it
+        does not.
     """
 
     depth: int = 3
@@ -99,7 +105,11 @@ class PairBounds:
     exact_within: int = 14
     exact_budget: int = 100_000
     exact_left: int = 3
+    cull_first: bool = False
 
+
+#: LRTA*'s default bounds: :class:`PairBounds` with ``cull_first`` (NILRTA*'s default is ``PairBounds()``).
+LRTA_PAIR_BOUNDS = PairBounds(cull_first=True)
 
 #: No bounds: the paper's plain LRTA* / NILRTA*.
 NO_PAIR_BOUNDS = PairBounds(depth=-1, exact_within=0)

@@ -28,6 +28,7 @@ from lrta_mav.planner.hvalue import HeuristicParams, evaluate
 from lrta_mav.planner.kernels import Kernels
 from lrta_mav.planner.kernels.records import NodeState
 from lrta_mav.planner.result import (
+    LRTA_PAIR_BOUNDS,
     NO_PAIR_BOUNDS,
     STATUS_CONVERGED,
     STATUS_PAPER_CONVERGED,
@@ -155,7 +156,10 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
     bound = heur if spec.admissible else prepare_heuristic(scenario, DEFAULT_HEURISTIC, k)
     pairs = NO_PAIR_BOUNDS
     if spec.admissible and algorithm != "astar" and pair_bounds is not False:
-        pairs = pair_bounds if isinstance(pair_bounds, PairBounds) else PairBounds()
+        if isinstance(pair_bounds, PairBounds):
+            pairs = pair_bounds
+        else:  # the defaults: LRTA* proves the best depth cheaper (cull_first); NILRTA* as before
+            pairs = LRTA_PAIR_BOUNDS if algorithm == "lrta" else PairBounds()
     return PreparedSearch(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
                           tree=tree_params(scenario), heur=heur, bound=bound, kernels=k, ni_trials=int(ni_trials),
                           pair_bounds=pairs, initial_moves=initial_moves, prepare_s=time.perf_counter() - t0)
@@ -296,8 +300,10 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         exact remaining depth. Every expanded node then also passes ``h - 1`` down to its
         children. All bounds stay lower bounds, so convergence still proves optimality. The IDA*
         visits are moves from node to node too and are **counted in** ``node_visits`` (and shown
-        apart as ``bound_visits``). ``True`` uses the :class:`PairBounds` defaults; ``False``
-        runs the paper's plain LRTA*.
+        apart as ``bound_visits``). ``True`` uses the defaults: for NILRTA* ``PairBounds()``, for
+        LRTA* ``LRTA_PAIR_BOUNDS`` (the same with ``cull_first``: an exact remaining-depth bound
+        first asks, in one IDA* pass, whether the node can beat the best depth at all);
+        ``False`` runs the paper's plain LRTA*.
     kernels : str, optional
         Mode of the compiled kernels (``auto``, ``aot``, ``jit``).
 

@@ -112,6 +112,7 @@ class BoundParams(NamedTuple):
     exact_within: int
     exact_budget: int
     exact_left: int
+    cull_first: bool
 
 
 class LrtaControl(NamedTuple):

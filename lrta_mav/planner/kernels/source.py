@@ -287,8 +287,8 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
                     pb, pv = pair_bound(here, all_bits & ~sensed[node], h[node], best - depth,
                                         bounds.pair_budget, scratch, tree, heur, memo)
                 else:
-                    pb, pv = subset_bound(here, all_bits & ~sensed[node], h[node], best - depth,
-                                          bounds.exact_budget, scratch, tree, heur, memo)
+                    pb, pv = exact_bound(here, all_bits & ~sensed[node], h[node], best - depth,
+                                         bounds.exact_budget, scratch, tree, heur, memo, bounds.cull_first)
                 ctr[C_VISITS] += pv
                 ctr[C_PAIR_VISITS] += pv
                 if pb > h[node]:
@@ -508,6 +508,13 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
 
 def subset_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, scratch: IdaScratch,
                  tree: TreeParams, heur: HeuristicParams, memo: TrigMemo) -> tuple[int, int]:
+    """Lower bound on the moves, from ``node``, to sense every target of ``mask``: :func:`exact_bound`
+    without ``cull_first``."""
+    return exact_bound(node, mask, lo, upper, budget, scratch, tree, heur, memo, False)
+
+
+def exact_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, scratch: IdaScratch,
+                tree: TreeParams, heur: HeuristicParams, memo: TrigMemo, cull_first: bool) -> tuple[int, int]:
     """Lower bound on the moves, from ``node``, to sense every target of ``mask``.
 
     IDA* (:func:`ida_run` with the goal "every target of ``mask`` sensed") starting at the bound
@@ -515,6 +522,12 @@ def subset_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, s
     visits are spent. Returns ``(r, visits)`` with ``lo <= r <= max(lo, exact)`` (``r = exact`` when
     ``lo <= exact < upper`` and the budget sufficed; ``r = upper`` when no branch shallower than
     ``upper`` senses ``mask``), so ``max(lo, r)`` is a lower bound whenever ``lo`` is one.
+
+    ``cull_first``: before deepening, one depth-first pass at the bound ``upper - 1`` asks whether any
+    branch shallower than ``upper`` senses ``mask``; if none does, ``(upper, visits)`` at once (the
+    iterations below ``upper - 1`` are skipped: they could only prove less). Else (a goal, or the
+    budget ran out) the deepening runs as without it, with the budget left and the pass's visits
+    counted. The bound returned is the same either way, or ``upper``.
     """
     s0 = node.sensed & mask
     if s0 == mask:
@@ -527,6 +540,19 @@ def subset_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, s
     work = scratch.work
     iwork = scratch.iwork
     stack = IdaStack(work[0], work[1], work[2], iwork[0], iwork[1], iwork[2], iwork[3], iwork[4])
+    if cull_first and b < upper - 1:
+        ictr[I_BOUND] = upper - 1
+        ictr[I_DEPTH] = 0
+        ictr[I_NEXT] = INF
+        stack.sx[0] = node.x
+        stack.sy[0] = node.y
+        stack.spsi[0] = node.psi
+        stack.ssensed[0] = s0
+        stack.ssl[0] = node.since_left
+        stack.ssr[0] = node.since_right
+        stack.snext[0] = 0
+        if ida_run(stack, ictr, tree, heur, mask, budget, memo) == IDA_EXHAUSTED:
+            return upper, int(ictr[I_VISITS])
     while True:
         if b >= upper:
             return upper, int(ictr[I_VISITS])
@@ -819,4 +845,4 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
             tree.sensed_bits_sc, tree.senses_all, tree.turn_allowed, tree.next_since, hvalue.h_value,
             hvalue.h_bounded, hvalue.h_and_tie, hvalue.first_leg, hvalue.first_leg_still, hvalue.quotient,
             hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.drift_moves, sincos,
-            _alloc_block, _free_subtree, prune_deep, popcount, ida_run, subset_bound, pair_bound)
+            _alloc_block, _free_subtree, prune_deep, popcount, ida_run, subset_bound, exact_bound, pair_bound)
