@@ -53,7 +53,9 @@ from lrta_mav.planner.kernels.records import NodeState, ida_scratch, trig_memo  
 from lrta_mav.planner.tree import tree_params  # noqa: E402
 from tests.helpers.planner import random_node  # noqa: E402
 
-#: ``PairBounds`` settings tried (the first is the default).
+#: ``PairBounds`` settings tried; "default" is ``PairBounds()``: NILRTA*'s default, and LRTA*'s before
+#: ``LRTA_PAIR_BOUNDS`` (``cull_first``: same bounds, fewer visits) became LRTA*'s
+#: (benchmarks/results/lrta_series_a.md).
 POLICIES = {
     "default": PairBounds(),
     "pairs from the first visit": PairBounds(after=0),
