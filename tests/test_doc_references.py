@@ -23,7 +23,8 @@ _OUTPUT_OPTION = re.compile(r"(?:(?:--out|--output|-o|--markdown|--plot|--record
 #: Named before they were written, by work still under way; may only shrink.
 KNOWN_MISSING: set[str] = set()
 _LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
-_SKIP_DIRS = {".git", ".venv", "venv", "node_modules", ".hypothesis", ".xdg-cache", "build", "dist"}
+_SKIP_DIRS = {".git", ".venv", "venv", "node_modules", ".hypothesis", ".xdg-cache", "build", "dist",
+              ".pytest_cache", ".mypy_cache", ".ruff_cache"}  # tool caches: not the repository's documents
 
 
 def _files(pattern: str) -> list[Path]:
