@@ -269,19 +269,20 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
             "gap_max": float(np.max(np.abs(gaps))), "margins": margins}
 
 
-def bank_speed(keep: Path, cases: list[dict[str, Any]]) -> list[str]:
+def bank_speed(keep: Path, cases: list[dict[str, Any]], sitl_logs: list[dict[str, np.ndarray]]) -> list[str]:
     """Mean true airspeed [m/s] (ground velocity minus the set wind) wings level (< 5 deg) and
-    beyond 40 deg of bank inside the mission, SITL against the model's kept log, per mission."""
+    beyond 40 deg of bank inside the mission, SITL (``sitl_logs``, one per case) against the
+    model's kept log, per mission."""
     rows = ["| mission | SITL level / beyond 40 deg m/s | rise | model level / beyond 40 deg m/s | rise |",
             "|---|---|---|---|---|"]
     for mission in MISSIONS:
         cells = []
         for who in ("sitl", "model"):
             lv, hb = [], []
-            for c in cases:
+            for c, sitl in zip(cases, sitl_logs, strict=True):
                 if not c["tag"].startswith(mission) or not (keep / f"{c['tag']}.{who}.tlog").exists():
                     continue
-                d = load_sitl(keep / f"{c['tag']}.{who}.tlog")
+                d = sitl if who == "sitl" else load_sitl(keep / f"{c['tag']}.model.tlog")
                 wn, we = Wind(*c["wind"]).velocity_ne()
                 va = np.hypot(d["vn"] - wn, d["ve"] - we)
                 r = np.degrees(np.abs(d["roll"]))
@@ -360,18 +361,20 @@ def main() -> int:
                                                      "turn_rate_scale_right": turn["turn_rate_scale_right"]}),
     ]
     lines += ["True airspeed in banks (the model's `turn_speed_gain` "
-              f"{AircraftParams().turn_speed_gain:g}):", "", *bank_speed(args.keep, cases), ""]
+              f"{AircraftParams().turn_speed_gain:g}):", "", *bank_speed(args.keep, cases, logs), ""]
     lines += ["## 4. Closed loop: the model flown on the same waypoints", "",
               "| model setting | smallest margin within 1 m | within 2.6 m | largest gap m | per-target gap RMS m | "
               "heading RMS deg (median) | position RMS m (median) | flights that flew another path |",
               "|---|---|---|---|---|---|---|---|"]
+    base: list[dict[str, float]] = []
     for name, kw in settings:
         r = closed_loop(cases, **kw)
+        if not kw:
+            base = r["margins"]  # the defaults' margins, for part 5
         lines.append(f"| {name} | {r['within_1m']}/{r['flights']} | {r['within_2_6m']}/{r['flights']} | "
                      f"{r['small_max']:.1f} | {r['gap_rms']:.2f} | {r['heading_rms']:.2f} | {r['position_rms']:.1f} | "
                      f"{r['diverged']} |")
         print(lines[-1], flush=True)
-    base = closed_loop(cases)["margins"]
     lines += ["", "## 5. The model against itself: how much a margin moves for a change that is not physics",
               "", "| change (defaults otherwise) | smallest margin within 1 m | largest smallest-margin change m | "
               "per-target change RMS / max m |", "|---|---|---|---|"]

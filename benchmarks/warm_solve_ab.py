@@ -8,21 +8,16 @@ Each installation gets its own fresh cache folder, is run once cold (kernels and
 then ROUNDS times (default 10) warm, in turn with the other.
 """
 import os
-import resource
 import statistics as st
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from planner_bench import _child_cpu as cpu  # noqa: E402  (series D's measure)
+
 SCENARIO = str(Path(__file__).resolve().parents[1] / "scenarios" / "three_targets.yaml")
-
-
-def cpu(cmd: list[str], env: dict[str, str]) -> float:
-    b = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run(cmd, env=env, check=True, capture_output=True)
-    a = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return a.ru_utime - b.ru_utime + a.ru_stime - b.ru_stime
 
 
 def main() -> int:

@@ -411,11 +411,9 @@ class Simulator:
         self._steps += 1
         lim = math.radians(cfg.guidance.roll_limit_deg)
         roll_dem = max(-lim, min(lim, math.atan(self.lat_acc / GRAVITY_M_S2)))
-        self._roll_dem.append(roll_dem)
-        if len(self._roll_dem) > self._roll_delay_steps:
-            roll_dem = self._roll_dem.popleft()
-        else:
-            roll_dem = 0.0
+        if self._roll_delay_steps:  # dead time: the demand of that many steps ago (none before)
+            self._roll_dem.append(roll_dem)
+            roll_dem = self._roll_dem.popleft() if len(self._roll_dem) > self._roll_delay_steps else 0.0
         rmax = math.radians(ac.roll_rate_limit_deg_s)
         if ac.roll_natural_freq_rad_s > 0:
             w = ac.roll_natural_freq_rad_s

@@ -2,9 +2,10 @@
 
 An exact remaining-depth bound with ``cull_first`` first runs one IDA* pass at ``upper - 1``; the
 bound it returns must equal the plain deepening's (or ``upper`` where that one reaches it), and
-stay below the exact remaining depth found by IDA* with the ``reach`` heuristic. LRTA* with it
-must converge to the exact ``k*``, both engines must agree visit for visit (also with budgets so
-small that passes are cut short), and only LRTA*'s default uses it.
+stay below the exact remaining depth found by IDA* with the ``reach`` heuristic. Both engines must
+agree visit for visit (also with budgets so small that passes are cut short), and only LRTA*'s
+default uses it. That LRTA* with it converges to the exact ``k*`` is checked beside the other
+``PairBounds`` settings (tests/planner/test_pair_bounds.py).
 """
 
 from __future__ import annotations
@@ -21,11 +22,7 @@ from lrta_mav.planner.reference import subset_bound_reference
 from lrta_mav.planner.result import LRTA_PAIR_BOUNDS
 from lrta_mav.planner.tree import tree_params
 from tests.helpers.planner import exact_remaining, random_node
-
-#: Exact bounds near the best depth from the first visit, culling first.
-NEAR_CULL = PairBounds(depth=-1, after=0, exact_within=12, exact_budget=5_000, cull_first=True)
-#: Pair bounds too, and budgets so small that passes stop early.
-TIGHT_CULL = PairBounds(depth=4, after=0, budget=40, exact_within=20, exact_budget=30, cull_first=True)
+from tests.planner.test_pair_bounds import NEAR_CULL, TIGHT_CULL
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -55,18 +52,6 @@ def test_cull_first_gives_the_same_bound_and_never_exceeds_the_exact_depth(seed)
                 assert cv <= pv
             checked += 1
     assert checked >= 6
-
-
-@pytest.mark.parametrize("seed", range(5))
-def test_lrta_with_cull_first_converges_to_the_exact_depth(seed):
-    scn = paper_scenario(950 + seed, 3, 0.3)
-    exact = solve(scn, "astar", limits=Limits(time_s=30))
-    assert exact.converged
-    for pairs in (NEAR_CULL, TIGHT_CULL, LRTA_PAIR_BOUNDS):
-        r = solve(scn, "lrta", limits=Limits(time_s=30), pair_bounds=pairs)
-        check_result(r)
-        assert r.converged
-        assert r.steps == exact.steps
 
 
 @pytest.mark.parametrize("seed,n,step", [(s, n, st) for s in range(4) for n, st in ((3, 0.45), (3, 0.6))])

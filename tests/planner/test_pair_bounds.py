@@ -8,6 +8,8 @@ engines must agree visit for visit, with a budget small enough that IDA* runs ar
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -18,6 +20,7 @@ from lrta_mav.planner.heuristics import prepare
 from lrta_mav.planner.kernels import load
 from lrta_mav.planner.kernels.records import ida_scratch, trig_memo
 from lrta_mav.planner.reference import pair_bound_reference
+from lrta_mav.planner.result import LRTA_PAIR_BOUNDS
 from lrta_mav.planner.tree import tree_params
 from tests.helpers.planner import exact_remaining, random_node
 
@@ -27,6 +30,9 @@ EAGER = PairBounds(depth=3, after=0, budget=300_000)
 TIGHT = PairBounds(depth=4, after=0, budget=40, exact_within=20, exact_budget=30)
 #: Only the exact remaining-depth bounds near the best depth.
 NEAR = PairBounds(depth=-1, after=0, exact_within=12, exact_budget=5_000)
+#: The same two, culling first (tests/planner/test_cull_first.py).
+NEAR_CULL = replace(NEAR, cull_first=True)
+TIGHT_CULL = replace(TIGHT, cull_first=True)
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -60,7 +66,7 @@ def test_lrta_with_pair_bounds_converges_to_the_exact_depth(seed):
     scn = paper_scenario(950 + seed, 3, 0.3)
     exact = solve(scn, "astar", limits=Limits(time_s=30))
     assert exact.converged
-    for pairs in (EAGER, TIGHT, NEAR):
+    for pairs in (EAGER, TIGHT, NEAR, NEAR_CULL, TIGHT_CULL, LRTA_PAIR_BOUNDS):
         r = solve(scn, "lrta", limits=Limits(time_s=30), pair_bounds=pairs)
         check_result(r)
         assert r.converged

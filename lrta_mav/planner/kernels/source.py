@@ -513,6 +513,23 @@ def subset_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, s
     return exact_bound(node, mask, lo, upper, budget, scratch, tree, heur, memo, False)
 
 
+def _ida_pass(stack: IdaStack, ictr: np.ndarray, node: NodeState, s0: int, bound: int, tree: TreeParams,
+              heur: HeuristicParams, mask: int, budget: int, memo: TrigMemo) -> int:
+    """One IDA* iteration from ``node`` (sensed ``s0``) at ``bound`` [moves], with what is left of
+    ``budget`` after the visits ``ictr`` has counted; returns :func:`ida_run`'s code."""
+    ictr[I_BOUND] = bound
+    ictr[I_DEPTH] = 0
+    ictr[I_NEXT] = INF
+    stack.sx[0] = node.x
+    stack.sy[0] = node.y
+    stack.spsi[0] = node.psi
+    stack.ssensed[0] = s0
+    stack.ssl[0] = node.since_left
+    stack.ssr[0] = node.since_right
+    stack.snext[0] = 0
+    return ida_run(stack, ictr, tree, heur, mask, budget - ictr[I_VISITS], memo)
+
+
 def exact_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, scratch: IdaScratch,
                 tree: TreeParams, heur: HeuristicParams, memo: TrigMemo, cull_first: bool) -> tuple[int, int]:
     """Lower bound on the moves, from ``node``, to sense every target of ``mask``.
@@ -541,32 +558,12 @@ def exact_bound(node: NodeState, mask: int, lo: int, upper: int, budget: int, sc
     iwork = scratch.iwork
     stack = IdaStack(work[0], work[1], work[2], iwork[0], iwork[1], iwork[2], iwork[3], iwork[4])
     if cull_first and b < upper - 1:
-        ictr[I_BOUND] = upper - 1
-        ictr[I_DEPTH] = 0
-        ictr[I_NEXT] = INF
-        stack.sx[0] = node.x
-        stack.sy[0] = node.y
-        stack.spsi[0] = node.psi
-        stack.ssensed[0] = s0
-        stack.ssl[0] = node.since_left
-        stack.ssr[0] = node.since_right
-        stack.snext[0] = 0
-        if ida_run(stack, ictr, tree, heur, mask, budget, memo) == IDA_EXHAUSTED:
+        if _ida_pass(stack, ictr, node, s0, upper - 1, tree, heur, mask, budget, memo) == IDA_EXHAUSTED:
             return upper, int(ictr[I_VISITS])
     while True:
         if b >= upper:
             return upper, int(ictr[I_VISITS])
-        ictr[I_BOUND] = b
-        ictr[I_DEPTH] = 0
-        ictr[I_NEXT] = INF
-        stack.sx[0] = node.x
-        stack.sy[0] = node.y
-        stack.spsi[0] = node.psi
-        stack.ssensed[0] = s0
-        stack.ssl[0] = node.since_left
-        stack.ssr[0] = node.since_right
-        stack.snext[0] = 0
-        code = ida_run(stack, ictr, tree, heur, mask, budget - ictr[I_VISITS], memo)
+        code = _ida_pass(stack, ictr, node, s0, b, tree, heur, mask, budget, memo)
         if code != IDA_EXHAUSTED:  # a goal at this bound (no shallower one), or the budget ran out
             return b, int(ictr[I_VISITS])
         b = max(b + 1, int(ictr[I_NEXT]))
@@ -845,4 +842,5 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
             tree.sensed_bits_sc, tree.senses_all, tree.turn_allowed, tree.next_since, hvalue.h_value,
             hvalue.h_bounded, hvalue.h_and_tie, hvalue.first_leg, hvalue.first_leg_still, hvalue.quotient,
             hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.drift_moves, sincos,
-            _alloc_block, _free_subtree, prune_deep, popcount, ida_run, subset_bound, exact_bound, pair_bound)
+            _alloc_block, _free_subtree, prune_deep, popcount, ida_run, _ida_pass, subset_bound, exact_bound,
+            pair_bound)
