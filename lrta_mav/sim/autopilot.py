@@ -53,6 +53,8 @@ from lrta_mav.items import (
 from lrta_mav.sim.config import SimConfig
 from lrta_mav.sim.l1 import L1Controller, past_finish_line, turn_distance
 
+_TWO_PI = 2 * math.pi
+
 _LOITERS = (MAV_CMD_NAV_LOITER_UNLIM, MAV_CMD_NAV_LOITER_TURNS, MAV_CMD_NAV_LOITER_TIME)
 _NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_CMD_NAV_LAND,
         *_LOITERS)
@@ -193,6 +195,11 @@ class Simulator:
         self._steps = 0
         self._nav_every = max(1, round(1.0 / (self.config.nav_rate_hz * self.config.dt_s)))
         self._wind = self.config.wind.velocity_ne()
+        # per-step constants of :meth:`step` (the configuration is frozen)
+        self._dt = self.config.dt_s
+        self._roll_lim = math.radians(g.roll_limit_deg)
+        self._rate_lim = math.radians(ac.roll_rate_limit_deg_s)
+        self._roll_tau = max(ac.roll_time_constant_s, self._dt)
         self._idx = -1
         self._prev = (0.0, 0.0)
         self._next = (0.0, 0.0)
@@ -397,47 +404,62 @@ class Simulator:
                 self.v_air * math.sin(self.yaw) + self._wind[1])
 
     def step(self) -> list[Event]:
-        """Advance one integration step; return the events it produced."""
+        """Advance one integration step; return the events it produced.
+
+        The hot loop of every simulated flight: constants are taken from ``__init__`` and the
+        clamps are written out, with the same arithmetic as ``max(lo, min(hi, x))``.
+        """
         if self.done:
             return []
-        n_before = len(self.events)
-        cfg = self.config
-        dt = cfg.dt_s
-        ac = cfg.aircraft
+        events = self.events
+        n_before = len(events)
+        dt = self._dt
+        ac = self.config.aircraft
         if self._steps % self._nav_every == 0:
             self._navigate(dt * self._nav_every)
             if self.done:
-                return self.events[n_before:]
+                return events[n_before:]
         self._steps += 1
-        lim = math.radians(cfg.guidance.roll_limit_deg)
-        roll_dem = max(-lim, min(lim, math.atan(self.lat_acc / GRAVITY_M_S2)))
+        lim = self._roll_lim
+        roll_dem = math.atan(self.lat_acc / GRAVITY_M_S2)
+        roll_dem = roll_dem if roll_dem < lim else lim
+        roll_dem = roll_dem if roll_dem > -lim else -lim
         if self._roll_delay_steps:  # dead time: the demand of that many steps ago (none before)
             self._roll_dem.append(roll_dem)
             roll_dem = self._roll_dem.popleft() if len(self._roll_dem) > self._roll_delay_steps else 0.0
-        rmax = math.radians(ac.roll_rate_limit_deg_s)
+        rmax = self._rate_lim
+        roll = self.roll
         if ac.roll_natural_freq_rad_s > 0:
             w = ac.roll_natural_freq_rad_s
-            acc = w * w * (roll_dem - self.roll) - 2.0 * ac.roll_damping * w * self.roll_rate
-            rate = max(-rmax, min(rmax, self.roll_rate + acc * dt))
+            acc = w * w * (roll_dem - roll) - 2.0 * ac.roll_damping * w * self.roll_rate
+            rate = self.roll_rate + acc * dt
         else:
-            rate = max(-rmax, min(rmax, (roll_dem - self.roll) / max(ac.roll_time_constant_s, dt)))
-        self.roll += rate * dt
+            rate = (roll_dem - roll) / self._roll_tau
+        rate = rate if rate < rmax else rmax
+        rate = rate if rate > -rmax else -rmax
+        roll += rate * dt
+        self.roll = roll
         self.roll_rate = rate
-        self.v_air = ac.airspeed_m_s * (1.0 + ac.turn_speed_gain * (1.0 / math.cos(self.roll) - 1.0))
-        side = ac.turn_rate_scale_right if self.roll > 0 else ac.turn_rate_scale_left
-        self.yaw_rate = self._eta * side * GRAVITY_M_S2 * math.tan(self.roll) / max(self.v_air, 1.0)
-        self.yaw = (self.yaw + self.yaw_rate * dt) % (2 * math.pi)
-        vn, ve = self._ground_velocity()
-        self.n += vn * dt
-        self.e += ve * dt
-        climb = max(-ac.sink_rate_m_s, min(ac.climb_rate_m_s, (self.target_alt - self.alt) / 2.0))
+        v_air = ac.airspeed_m_s * (1.0 + ac.turn_speed_gain * (1.0 / math.cos(roll) - 1.0))
+        self.v_air = v_air
+        side = ac.turn_rate_scale_right if roll > 0 else ac.turn_rate_scale_left
+        yaw_rate = self._eta * side * GRAVITY_M_S2 * math.tan(roll) / (1.0 if 1.0 > v_air else v_air)
+        self.yaw_rate = yaw_rate
+        yaw = (self.yaw + yaw_rate * dt) % _TWO_PI
+        self.yaw = yaw
+        wind = self._wind
+        self.n += (v_air * math.cos(yaw) + wind[0]) * dt
+        self.e += (v_air * math.sin(yaw) + wind[1]) * dt
+        climb = (self.target_alt - self.alt) / 2.0
+        climb = climb if climb < ac.climb_rate_m_s else ac.climb_rate_m_s
+        climb = climb if climb > -ac.sink_rate_m_s else -ac.sink_rate_m_s
         self.alt += climb * dt
         self.vz = -climb
         self.t_s += dt
-        if self.t_s >= cfg.max_time_s:
+        if self.t_s >= self.config.max_time_s:
             self.done = True
             self.end_reason = "max_time"
-        return self.events[n_before:]
+        return events[n_before:] if len(events) > n_before else []
 
     def state(self) -> State:
         """The current vehicle state."""
