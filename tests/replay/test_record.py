@@ -1,0 +1,125 @@
+"""``record_tlog`` speaks while it listens: a ground-station HEARTBEAT once a second, so that a UDP
+peer that forgets silent ground stations (the mock's ``udpin`` after ``PEER_TTL_S``) keeps sending."""
+
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+from pymavlink.dialects.v20 import ardupilotmega as mavlink
+
+from lrta_mav.errors import LrtaMavError
+from lrta_mav.mock import transport
+from lrta_mav.replay.record import record_tlog
+from lrta_mav.uplink.link import open_connection
+
+
+class _FakeClock:
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        return self.t
+
+
+class _SilentLink:
+    """A link that never delivers anything; every receive advances the fake clock by 0.2 s."""
+
+    def __init__(self, clock: _FakeClock) -> None:
+        self.clock = clock
+        self.sent: list[tuple[float, tuple[Any, ...]]] = []
+        self.mav = self
+
+    def heartbeat_send(self, *fields: Any) -> None:
+        self.sent.append((self.clock.t, fields))
+
+    def recv_match(self, blocking: bool, timeout: float) -> None:
+        self.clock.t += timeout
+        return None
+
+
+def test_a_heartbeat_each_second_from_the_start(tmp_path: Path) -> None:
+    clock = _FakeClock()
+    link = _SilentLink(clock)
+    with pytest.raises(LrtaMavError, match="without the end condition"):
+        record_tlog(link, tmp_path / "x.tlog", until=lambda m: True, timeout_s=5.0, clock=clock)
+    times = [t for t, _ in link.sent]
+    assert times[0] == 0.0
+    assert len(times) == 5  # at 0, 1, 2, 3, 4 s (to the 0.2 s receive step)
+    assert all(0.99 <= b - a <= 1.21 for a, b in zip(times, times[1:], strict=False)), times
+    assert {f[:2] for _, f in link.sent} == {(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID)}
+
+
+def test_none_listens_without_sending(tmp_path: Path) -> None:
+    clock = _FakeClock()
+    link = _SilentLink(clock)
+    with pytest.raises(LrtaMavError):
+        record_tlog(link, tmp_path / "x.tlog", until=lambda m: True, timeout_s=3.0, clock=clock, heartbeat_s=None)
+    assert link.sent == []
+
+
+def test_a_udp_peer_with_a_short_peer_ttl_keeps_sending_to_the_recorder(tmp_path: Path,
+                                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Real sockets on 127.0.0.1: the mock's transport forgets a silent station after PEER_TTL_S
+    (here 0.2 s); the recorder, which sends nothing but its heartbeats, still gets a stream that
+    lasts 1.5 s (over seven TTLs, and over one heartbeat period)."""
+    monkeypatch.setattr(transport, "PEER_TTL_S", 0.2)
+    vehicle = transport.UdpTransport("127.0.0.1", 0, listen=True)
+    gcs = open_connection(f"udpout:127.0.0.1:{vehicle.address[1]}")
+    stop = threading.Event()
+    mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+
+    def vehicle_side() -> None:
+        seq = 0
+        t_end = time.monotonic() + 1.5
+        while not stop.is_set():
+            vehicle.read_chunks(0.02)  # learns the station from its datagrams (heartbeats)
+            if time.monotonic() < t_end:
+                vehicle.write(mav.mission_current_encode(seq % 100).pack(mav))
+                seq += 1
+            else:
+                vehicle.write(mav.mission_current_encode(999).pack(mav))  # the end condition
+
+    th = threading.Thread(target=vehicle_side, daemon=True)
+    try:
+        th.start()
+        n = record_tlog(gcs, tmp_path / "r.tlog", timeout_s=30.0,
+                        until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == 999)
+    finally:
+        stop.set()
+        th.join(timeout=5.0)
+        gcs.close()
+        vehicle.close()
+    assert n > 20  # about 75 messages in 1.5 s at 50 Hz, then the end condition
+
+
+def test_without_heartbeats_the_same_peer_goes_silent(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The control: the same exchange with ``heartbeat_s=None`` never sees the end condition."""
+    monkeypatch.setattr(transport, "PEER_TTL_S", 0.2)
+    vehicle = transport.UdpTransport("127.0.0.1", 0, listen=True)
+    gcs = open_connection(f"udpout:127.0.0.1:{vehicle.address[1]}")
+    gcs.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)  # heard once
+    stop = threading.Event()
+    mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+
+    def vehicle_side() -> None:
+        t_end = time.monotonic() + 1.0
+        while not stop.is_set():
+            vehicle.read_chunks(0.02)
+            seq = 1 if time.monotonic() < t_end else 999
+            vehicle.write(mav.mission_current_encode(seq).pack(mav))
+
+    th = threading.Thread(target=vehicle_side, daemon=True)
+    try:
+        th.start()
+        with pytest.raises(LrtaMavError, match="without the end condition"):
+            record_tlog(gcs, tmp_path / "r.tlog", timeout_s=2.0, heartbeat_s=None,
+                        until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == 999)
+    finally:
+        stop.set()
+        th.join(timeout=5.0)
+        gcs.close()
+        vehicle.close()
