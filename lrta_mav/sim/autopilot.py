@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from lrta_mav.errors import InputError
 from lrta_mav.geo import LocalFrame
@@ -52,6 +52,7 @@ from lrta_mav.items import (
 )
 from lrta_mav.sim.config import SimConfig
 from lrta_mav.sim.l1 import L1Controller, past_finish_line, turn_distance
+from lrta_mav.sim.sitl_plane import SitlPlaneParams, SitlPlaneVehicle
 
 _LOITERS = (MAV_CMD_NAV_LOITER_UNLIM, MAV_CMD_NAV_LOITER_TURNS, MAV_CMD_NAV_LOITER_TIME)
 _NAV = (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_CMD_NAV_LAND,
@@ -216,6 +217,16 @@ class Simulator:
             tgt = next((c for c in self._cmds if c.command != MAV_CMD_NAV_TAKEOFF and c.command in _NAV
                         and math.hypot(c.n, c.e) > 1.0), None)
             self.yaw = math.atan2(tgt.e, tgt.n) if tgt else 0.0
+        self._plane: SitlPlaneVehicle | None = None
+        if ac.dynamics == "sitl_plane":
+            g = self.config.guidance
+            self._plane = SitlPlaneVehicle(
+                replace(SitlPlaneParams(), physics_rate_hz=ac.physics_rate_hz, climb_rate_m_s=ac.climb_rate_m_s,
+                        sink_rate_m_s=ac.sink_rate_m_s),
+                (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip), self.home.alt_amsl_m, self.alt, self.yaw,
+                ac.airspeed_m_s, self._wind, self.config.dt_s, tas_per_eas=ac.tas_ratio)
+        elif ac.dynamics != "point_mass":
+            raise InputError(f"unknown dynamics {ac.dynamics!r} (point_mass, sitl_plane)", source=source)
         self._start = 1 if has_home_item(items) else 0
         self._begin(self._start)
 
@@ -393,6 +404,9 @@ class Simulator:
 
     # ------------------------------------------------------------------ physics
     def _ground_velocity(self) -> tuple[float, float]:
+        if self._plane is not None:
+            v = self._plane.body.vel
+            return v[0], v[1]
         return (self.v_air * math.cos(self.yaw) + self._wind[0],
                 self.v_air * math.sin(self.yaw) + self._wind[1])
 
@@ -411,6 +425,9 @@ class Simulator:
         self._steps += 1
         lim = math.radians(cfg.guidance.roll_limit_deg)
         roll_dem = max(-lim, min(lim, math.atan(self.lat_acc / GRAVITY_M_S2)))
+        if self._plane is not None:
+            self._step_plane(roll_dem)
+            return self.events[n_before:]
         if self._roll_delay_steps:  # dead time: the demand of that many steps ago (none before)
             self._roll_dem.append(roll_dem)
             roll_dem = self._roll_dem.popleft() if len(self._roll_dem) > self._roll_delay_steps else 0.0
@@ -439,8 +456,33 @@ class Simulator:
             self.end_reason = "max_time"
         return self.events[n_before:]
 
+    def _step_plane(self, roll_dem: float) -> None:
+        """One step of the ``"sitl_plane"`` vehicle (the controllers and the rigid body)."""
+        assert self._plane is not None
+        cfg = self.config
+        pl = self._plane
+        pl.step(roll_dem, self.target_alt, cfg.aircraft.airspeed_m_s)
+        b = pl.body
+        self.n, self.e, self.alt = b.pos[0], b.pos[1], -b.pos[2]
+        self.roll, _, self.yaw = b.euler()
+        self.roll_rate = b.gyro[0]
+        self.yaw_rate = (b.gyro[1] * math.sin(self.roll) + b.gyro[2] * math.cos(self.roll)) / \
+            max(math.cos(b.euler()[1]), 0.1)
+        self.v_air = pl.true_airspeed_m_s
+        self.vz = b.vel[2]
+        self.t_s += cfg.dt_s
+        if self.t_s >= cfg.max_time_s:
+            self.done = True
+            self.end_reason = "max_time"
+
     def state(self) -> State:
         """The current vehicle state."""
+        if self._plane is not None:
+            b = self._plane.body
+            roll, pitch, yaw = b.euler()
+            return State(self.t_s, self.n, self.e, self.alt, b.vel[0], b.vel[1], b.vel[2], yaw, roll, pitch,
+                         self.roll_rate, self.yaw_rate, self.v_air, self.current_seq, self.l1.crosstrack_m,
+                         self._wp_dist, self._target_bearing)
         vn, ve = self._ground_velocity()
         pitch = math.atan2(-self.vz, max(self.v_air, 1.0))
         body_yaw = (self.yaw - self.config.aircraft.sideslip_per_roll * self.roll) % (2 * math.pi)

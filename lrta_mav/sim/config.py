@@ -82,6 +82,16 @@ class AircraftParams:
         did so by 0.087 deg per deg of bank (3.4 deg at 40 deg; ATTITUDE.yaw against the course
         over ground, interpolated to the same autopilot time, three_targets at R = 114 m, no
         wind); the footprint is body-fixed, so this turns it by that much.
+    dynamics : str
+        ``"point_mass"`` (the default): the bank lag and turn law above. ``"sitl_plane"``: fly
+        the port of ArduPilot SITL's "plane" physics under ArduPlane's roll / pitch / yaw
+        controllers instead (:mod:`lrta_mav.sim.sitl_plane`); the L1 guidance and the mission
+        logic are the same, and the roll, turn, speed-gain and sideslip terms above are not used
+        (the rigid body produces them). Results against SITL:
+        ``benchmarks/results/sitl_dynamics.md``.
+    physics_rate_hz : float
+        Integration rate of the ``"sitl_plane"`` rigid body [Hz] (SITL's is 1200), rounded to
+        whole sub-steps of :attr:`SimConfig.dt_s`.
     tas_ratio : float
         True airspeed flown per unit of the autopilot's ``AIRSPEED_CRUISE`` [-], used when the
         model is set from the autopilot's settings (:meth:`SimConfig.with_guidance`). ArduPlane
@@ -110,6 +120,8 @@ class AircraftParams:
     turn_speed_gain: float = 0.15
     sideslip_per_roll: float = 0.087
     tas_ratio: float = SITL_TAS_M_S / SITL_AIRSPEED_CRUISE_M_S
+    dynamics: str = "point_mass"
+    physics_rate_hz: float = 400.0
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,628 @@
+"""A Python port of ArduPilot SITL's fixed-wing physics and ArduPlane's attitude controllers.
+
+The opt-in alternative to the point-mass vehicle of :mod:`lrta_mav.sim.autopilot`
+(``AircraftParams.dynamics = "sitl_plane"``): instead of a bank lag and a turn law it flies the
+rigid body that ArduPlane SITL flies for its default ``--model plane`` frame, under ArduPlane's own
+roll, pitch and yaw (sideslip) controllers. The L1 guidance stays :mod:`lrta_mav.sim.l1`.
+
+Written from these ArduPilot sources (GPLv3; read as stored, commit given per file; the SITL
+binary was built from fbb785859a36e9f9bc11d22bee2af74ee146ee7c, ../shared/sitl/README.md):
+
+- ``libraries/SITL/SIM_Plane.cpp`` (05c3a9e33237ce913de44b5e96dc18b4e4590bb0): the aerodynamic
+  force and moment build-up from "last_letter" (``liftCoeff``, ``dragCoeff``, ``getForce``,
+  ``getTorque``, ``calculate_forces``), mass 2 kg, thrust scale ``m g / hover_throttle``.
+- ``libraries/SITL/SIM_Plane.h``: the coefficient set (last_letter ``skywalker_2013``),
+  ``hover_throttle`` 0.7, CG offset (-0.15, 0, -0.05) m. Read from copies of the header of
+  2020-2024 (the stored ArduPilot header is an older one); the values are the ones common to
+  every copy.
+- ``libraries/SITL/SIM_Aircraft.cpp`` (``update_dynamics``, ``filtered_idx``; stored copies of
+  2021-2024): the aerodynamic moments are added to the body rates *without* an inertia
+  (``gyro += rot_accel * dt``), then the DCM is rotated by ``gyro * dt`` and re-orthonormalised,
+  then the velocity and position are integrated (explicit Euler, default 1200 Hz); every servo
+  passes a first-order low-pass of time constant ``SIM_SERVO_SPEED`` (0.14 s default); air
+  density and EAS-to-TAS from the ISA at the altitude above sea level.
+- ``libraries/APM_Control/AP_RollController.cpp`` / ``AP_PitchController.cpp`` with ``AC_PID``
+  (``rate_pid{..., filt_T 3 Hz, filt_E 0, filt_D 12 Hz}``, ``AP_RollController.h``):
+  angle error / TCONST -> rate demand (limited by RMAX), PID on ``demand * scaler^2`` against
+  ``gyro * scaler^2`` plus feed-forward ``FF * demand * scaler / EAS2TAS``, output in
+  centidegrees within +-4500; the pitch loop adds the turn-coordination rate
+  ``cos(theta) |g / V tan(phi) sin(phi)| PTCH2SRV_RLL``.
+- ``libraries/APM_Control/AP_YawController.cpp`` (00199d110a59554727e5c2ba0dc75a0d5888873f):
+  the sideslip damper (``YAW2SRV_DAMP`` / ``INT`` / ``SLIP`` / ``RLL``), yaw rate minus
+  ``g / V sin(phi)`` through a 0.2 rad/s wash-out, integrator on lateral acceleration.
+- ``ArduPlane/Attitude.cpp``: speed scaler ``SCALING_SPEED / EAS`` (15 m/s), rudder = yaw
+  controller + ``KFF_RDDRMIX`` (0.5) x aileron.
+
+Not ported: ``AP_TECS`` (a PI of true airspeed by throttle and of height by pitch stands in for
+it: it holds the set speed and height but does not reproduce TECS's energy trade in turns),
+the EKF and sensor noise (the controllers see the true state), the 20 Hz gyro filter, the slew
+limiter of ``AC_PID``, the ground, and wind turbulence (the wind is steady and uniform). Gains
+are plane.parm's (``RLL_RATE_*``, ``PTCH_RATE_*``, ``*_TCONST`` 0.25, ``RLL2SRV_RMAX`` 90,
+``KFF_RDDRMIX`` 0.5, ``AIRSPEED_MIN`` 10); the servos' 1100-1900 us throw (``SERVOn_MIN/MAX``
+defaults) is 0.8 of the 1000-2000 us the simulator reads.
+
+Frames: earth North-East-Down, body x forward / y right / z down; angles in radians.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from lrta_mav.guidance import GRAVITY_M_S2
+
+_RHO0 = 1.225  # ISA sea-level density [kg/m^3]
+
+
+def isa_density(alt_amsl_m: float) -> float:
+    """ISA air density [kg/m^3] at ``alt_amsl_m`` [m] above sea level (troposphere)."""
+    t = 288.15 - 0.0065 * alt_amsl_m
+    p = 101325.0 * (t / 288.15) ** 5.25588
+    return p / (287.053 * t)
+
+
+@dataclass(frozen=True)
+class PlaneCoefficients:
+    """SIM_Plane's airframe: geometry [m, m^2], mass [kg] and aerodynamic coefficients [-, per rad].
+
+    Names as in ``SIM_Plane.h``; ``cg_offset_m`` is the (x, y, z) offset from the centre of
+    gravity to the centre of lift [m] that adds ``r x F`` to the moments.
+    """
+
+    mass_kg: float = 2.0
+    hover_throttle: float = 0.7
+    s: float = 0.45
+    b: float = 1.88
+    c: float = 0.24
+    c_lift_0: float = 0.56
+    c_lift_deltae: float = 0.0
+    c_lift_a: float = 6.9
+    c_lift_q: float = 0.0
+    mcoeff: float = 50.0
+    oswald: float = 0.9
+    alpha_stall: float = 0.4712
+    c_drag_q: float = 0.0
+    c_drag_deltae: float = 0.0
+    c_drag_p: float = 0.1
+    c_y_0: float = 0.0
+    c_y_b: float = -0.98
+    c_y_p: float = 0.0
+    c_y_r: float = 0.0
+    c_y_deltaa: float = 0.0
+    c_y_deltar: float = -0.2
+    c_l_0: float = 0.0
+    c_l_p: float = -1.0
+    c_l_b: float = -0.12
+    c_l_r: float = 0.14
+    c_l_deltaa: float = 0.25
+    c_l_deltar: float = -0.037
+    c_m_0: float = 0.045
+    c_m_a: float = -0.7
+    c_m_q: float = -20.0
+    c_m_deltae: float = 1.0
+    c_n_0: float = 0.0
+    c_n_b: float = 0.25
+    c_n_p: float = 0.022
+    c_n_r: float = -1.0
+    c_n_deltaa: float = 0.0
+    c_n_deltar: float = 0.1
+    cg_offset_m: tuple[float, float, float] = (-0.15, 0.0, -0.05)
+
+    @property
+    def thrust_scale_n(self) -> float:
+        """Thrust at full throttle [N] (``m g / hover_throttle``)."""
+        return self.mass_kg * GRAVITY_M_S2 / self.hover_throttle
+
+
+@dataclass(frozen=True)
+class RateLoopGains:
+    """One ArduPlane attitude axis (``RLL_RATE_*`` / ``PTCH_RATE_*`` and ``*2SRV_*``).
+
+    Attributes
+    ----------
+    tau_s : float
+        ``*2SRV_TCONST``: angle error [deg] / tau [s] = rate demand [deg/s].
+    p, i, d, ff : float
+        ``*_RATE_P/I/D/FF`` (AC_PID, in radians).
+    rmax_deg_s : float
+        ``*2SRV_RMAX``: largest rate demand [deg/s] (0 = none).
+    imax : float
+        ``*_RATE_IMAX`` [-] (AC_PID units).
+    filt_t_hz, filt_d_hz : float
+        AC_PID target and derivative filters [Hz] (``FLTT``, ``FLTD``).
+    """
+
+    tau_s: float
+    p: float
+    i: float
+    d: float
+    ff: float
+    rmax_deg_s: float = 90.0
+    imax: float = 0.666
+    filt_t_hz: float = 3.0
+    filt_d_hz: float = 12.0
+
+
+#: plane.parm's roll and pitch loops (../shared/sitl/plane.parm).
+PLANE_PARM_ROLL = RateLoopGains(0.25, 0.3, 0.25, 0.01743, 0.237212)
+PLANE_PARM_PITCH = RateLoopGains(0.25, 0.15, 0.11, 0.007265, 0.595723)
+
+
+@dataclass(frozen=True)
+class SitlPlaneParams:
+    """Everything the port needs besides the guidance and the mission.
+
+    Attributes
+    ----------
+    airframe : PlaneCoefficients
+        SIM_Plane's airframe.
+    roll, pitch : RateLoopGains
+        ArduPlane's roll and pitch loops.
+    rudder_mix : float
+        ``KFF_RDDRMIX``: rudder per aileron [-].
+    yaw_rll : float
+        ``YAW2SRV_RLL`` [-].
+    yaw_imax_cd : float
+        ``YAW2SRV_IMAX`` [centidegrees].
+    pitch_rll : float
+        ``PTCH2SRV_RLL`` [-].
+    scaling_speed_m_s : float
+        ``SCALING_SPEED`` [m/s].
+    airspeed_min_m_s : float
+        ``AIRSPEED_MIN`` [m/s].
+    servo_speed_s : float
+        ``SIM_SERVO_SPEED``: time constant of the simulated servos [s].
+    servo_throw : float
+        Servo travel at +-4500 centidegrees as a fraction of the simulator's +-1 [-].
+    physics_rate_hz : float
+        Rigid-body integration rate [Hz] (SITL: 1200); rounded to whole sub-steps of the 50 Hz loop.
+    pitch_min_deg, pitch_max_deg : float
+        ``PTCH_LIM_MIN_DEG`` / ``PTCH_LIM_MAX_DEG`` [deg].
+    climb_rate_m_s, sink_rate_m_s : float
+        Largest climb / sink rate the height hold demands [m/s] (``TECS_CLMB_MAX`` / ``TECS_SINK_MAX``).
+    height_time_constant_s : float
+        Height error [m] / this = climb-rate demand [m/s] (stand-in for TECS).
+    """
+
+    airframe: PlaneCoefficients = field(default_factory=PlaneCoefficients)
+    roll: RateLoopGains = PLANE_PARM_ROLL
+    pitch: RateLoopGains = PLANE_PARM_PITCH
+    rudder_mix: float = 0.5
+    yaw_rll: float = 1.0
+    yaw_imax_cd: float = 1500.0
+    pitch_rll: float = 1.0
+    scaling_speed_m_s: float = 15.0
+    airspeed_min_m_s: float = 10.0
+    servo_speed_s: float = 0.14
+    servo_throw: float = 0.8
+    physics_rate_hz: float = 400.0
+    pitch_min_deg: float = -20.0
+    pitch_max_deg: float = 25.0
+    climb_rate_m_s: float = 5.0
+    sink_rate_m_s: float = 5.0
+    height_time_constant_s: float = 2.0
+
+
+def _lowpass_alpha(dt: float, hz: float) -> float:
+    # ArduPilot's calc_lowpass_alpha_dt; 0 Hz = no filter
+    if hz <= 0.0:
+        return 1.0
+    rc = 1.0 / (2.0 * math.pi * hz)
+    return dt / (dt + rc)
+
+
+class _Pid:
+    """AC_PID's ``update_all`` (target / error / derivative filters, I with anti-wind-up)."""
+
+    def __init__(self, g: RateLoopGains) -> None:
+        self.g = g
+        self.target = 0.0
+        self.error = 0.0
+        self.deriv = 0.0
+        self.integ = 0.0
+        self.reset = True
+
+    def update(self, target: float, measured: float, dt: float, limit: bool) -> tuple[float, float, float]:
+        """One update; returns (P, I, D) [radian units]."""
+        g = self.g
+        if self.reset:
+            self.reset = False
+            self.target = target
+            self.error = target - measured
+            self.deriv = 0.0
+        else:
+            last = self.error
+            self.target += _lowpass_alpha(dt, g.filt_t_hz) * (target - self.target)
+            self.error = self.target - measured
+            self.deriv += _lowpass_alpha(dt, g.filt_d_hz) * ((self.error - last) / dt - self.deriv)
+        if g.i > 0.0:
+            if not limit or (self.integ > 0 > self.error) or (self.integ < 0 < self.error):
+                self.integ = max(-g.imax, min(g.imax, self.integ + self.error * g.i * dt))
+        else:
+            self.integ = 0.0
+        return self.error * g.p, self.integ, self.deriv * g.d
+
+
+class SitlPlane:
+    """SIM_Plane's rigid body with its servos (state in SI units, NED earth frame).
+
+    Parameters
+    ----------
+    params : SitlPlaneParams
+        Airframe, servo model, rates.
+    home_amsl_m : float
+        Height of the local origin above sea level [m] (air density).
+    """
+
+    def __init__(self, params: SitlPlaneParams, home_amsl_m: float) -> None:
+        self.p = params
+        self.home_amsl_m = home_amsl_m
+        self.pos = [0.0, 0.0, 0.0]      # N, E, D [m]
+        self.vel = [0.0, 0.0, 0.0]      # ground velocity N, E, D [m/s]
+        self.dcm = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]  # body -> earth, row major
+        self.gyro = [0.0, 0.0, 0.0]     # p, q, r [rad/s]
+        self.servo = [0.0, 0.0, 0.0, 0.0]  # filtered aileron, elevator, rudder (+-1), throttle (0..1)
+        self.accel_b = [0.0, 0.0, -GRAVITY_M_S2]  # specific force [m/s^2] (what the IMU reads)
+        self.airspeed = 0.0
+        self.alpha = 0.0
+        self.beta = 0.0
+
+    # -------------------------------------------------------------- aerodynamics
+    def forces(self, v_air_b: tuple[float, float, float], ail: float, elev: float, rud: float,
+               rho: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """Aerodynamic force [N] and moment (applied as angular acceleration [rad/s^2]) in body axes
+        for the body air velocity ``v_air_b`` [m/s] and surface inputs in +-1 (SIM_Plane)."""
+        k = self.p.airframe
+        u, v, w = v_air_b
+        va = math.sqrt(u * u + v * v + w * w)
+        if va < 1e-6:
+            return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+        alpha = math.atan2(w, u)
+        beta = math.atan2(v, u)
+        self.alpha, self.beta, self.airspeed = alpha, beta, va
+        p, q, r = self.gyro
+        # lift: linear below stall blended into a flat plate by a sigmoid (alpha clamped so that
+        # the exponentials stay finite, as SIM_Plane does)
+        a0, m = k.alpha_stall, k.mcoeff
+        al = min(max(alpha, a0 - 0.8), a0 + 0.8)
+        e1 = math.exp(-m * (al - a0))
+        e2 = math.exp(m * (al + a0))
+        sig = (1.0 + e1 + e2) / (1.0 + e1) / (1.0 + e2)
+        cl = (1.0 - sig) * (k.c_lift_0 + k.c_lift_a * al) + \
+            sig * 2.0 * math.copysign(1.0, al) * math.sin(al) ** 2 * math.cos(al)
+        ar = k.b * k.b / k.s
+        cd = k.c_drag_p + (k.c_lift_0 + k.c_lift_a * alpha) ** 2 / (math.pi * k.oswald * ar)
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        c_x = -cd * ca + cl * sa
+        c_xq = -k.c_drag_q * ca + k.c_lift_q * sa
+        c_z = -cd * sa - cl * ca
+        c_zq = -k.c_drag_q * sa - k.c_lift_q * ca
+        qbar = 0.5 * rho * va * va * k.s
+        fx = qbar * (c_x + c_xq * k.c * q / (2 * va) - k.c_drag_deltae * ca * abs(elev)
+                     + k.c_lift_deltae * sa * elev)
+        fy = qbar * (k.c_y_0 + k.c_y_b * beta + k.c_y_p * k.b * p / (2 * va) + k.c_y_r * k.b * r / (2 * va)
+                     + k.c_y_deltaa * ail + k.c_y_deltar * rud)
+        fz = qbar * (c_z + c_zq * k.c * q / (2 * va) - k.c_drag_deltae * sa * abs(elev)
+                     - k.c_lift_deltae * ca * elev)
+        la = qbar * k.b * (k.c_l_0 + k.c_l_b * beta + k.c_l_p * k.b * p / (2 * va) + k.c_l_r * k.b * r / (2 * va)
+                           + k.c_l_deltaa * ail + k.c_l_deltar * rud)
+        ma = qbar * k.c * (k.c_m_0 + k.c_m_a * alpha + k.c_m_q * k.c * q / (2 * va) + k.c_m_deltae * elev)
+        na = qbar * k.b * (k.c_n_0 + k.c_n_b * beta + k.c_n_p * k.b * p / (2 * va) + k.c_n_r * k.b * r / (2 * va)
+                           + k.c_n_deltaa * ail + k.c_n_deltar * rud)
+        cx, cy, cz = k.cg_offset_m
+        la += cy * fz - cz * fy
+        ma += -cx * fz + cz * fx
+        na += -cy * fx + cx * fy
+        return (fx, fy, fz), (la, ma, na)
+
+    def air_velocity_body(self, wind_ned: tuple[float, float, float]) -> tuple[float, float, float]:
+        """Air velocity in body axes [m/s] for the air-mass velocity ``wind_ned`` [m/s]."""
+        d = self.dcm
+        an, ae, ad = self.vel[0] - wind_ned[0], self.vel[1] - wind_ned[1], self.vel[2] - wind_ned[2]
+        return (d[0] * an + d[3] * ae + d[6] * ad, d[1] * an + d[4] * ae + d[7] * ad,
+                d[2] * an + d[5] * ae + d[8] * ad)
+
+    def step(self, cmd: tuple[float, float, float, float], wind_ned: tuple[float, float, float],
+             dt: float) -> None:
+        """Advance ``dt`` [s] with the servo commands ``cmd`` = (aileron, elevator, rudder in +-1,
+        throttle in 0..1) (SIM_Plane ``update`` + SIM_Aircraft ``update_dynamics``)."""
+        a = _lowpass_alpha(dt, 1.0 / (2.0 * math.pi * self.p.servo_speed_s)) if self.p.servo_speed_s > 0 else 1.0
+        s = self.servo
+        for i in range(4):
+            s[i] += a * (cmd[i] - s[i])
+        k = self.p.airframe
+        rho = isa_density(self.home_amsl_m - self.pos[2])
+        (fx, fy, fz), (la, ma, na) = self.forces(self.air_velocity_body(wind_ned), s[0], s[1], s[2], rho)
+        thrust = s[3] * k.thrust_scale_n
+        ax, ay, az = (thrust + fx) / k.mass_kg, fy / k.mass_kg, fz / k.mass_kg
+        g = self.gyro
+        g[0] += la * dt
+        g[1] += ma * dt
+        g[2] += na * dt
+        self._rotate(g[0] * dt, g[1] * dt, g[2] * dt)
+        d = self.dcm
+        an = d[0] * ax + d[1] * ay + d[2] * az
+        ae = d[3] * ax + d[4] * ay + d[5] * az
+        ad = d[6] * ax + d[7] * ay + d[8] * az + GRAVITY_M_S2
+        self.accel_b = [ax, ay, az]
+        v = self.vel
+        v[0] += an * dt
+        v[1] += ae * dt
+        v[2] += ad * dt
+        self.pos[0] += v[0] * dt
+        self.pos[1] += v[1] * dt
+        self.pos[2] += v[2] * dt
+
+    def _rotate(self, x: float, y: float, z: float) -> None:
+        # Matrix3::rotate (R += R [w]x) then Matrix3::normalize, as SITL integrates its DCM
+        d = self.dcm
+        rows = []
+        for i in (0, 3, 6):
+            r0, r1, r2 = d[i], d[i + 1], d[i + 2]
+            rows.append([r0 + r1 * z - r2 * y, r1 + r2 * x - r0 * z, r2 + r0 * y - r1 * x])
+        ra, rb = rows[0], rows[1]
+        err = ra[0] * rb[0] + ra[1] * rb[1] + ra[2] * rb[2]
+        t0 = [ra[j] - rb[j] * 0.5 * err for j in range(3)]
+        t1 = [rb[j] - ra[j] * 0.5 * err for j in range(3)]
+        t2 = [t0[1] * t1[2] - t0[2] * t1[1], t0[2] * t1[0] - t0[0] * t1[2], t0[0] * t1[1] - t0[1] * t1[0]]
+        out = []
+        for t in (t0, t1, t2):
+            n = math.sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2])
+            out += [t[0] / n, t[1] / n, t[2] / n]
+        self.dcm = out
+
+    # -------------------------------------------------------------- state access
+    def euler(self) -> tuple[float, float, float]:
+        """Roll, pitch, yaw [rad] (yaw in [0, 2 pi))."""
+        d = self.dcm
+        pitch = -math.asin(max(-1.0, min(1.0, d[6])))
+        roll = math.atan2(d[7], d[8])
+        yaw = math.atan2(d[3], d[0]) % (2 * math.pi)
+        return roll, pitch, yaw
+
+    def set_attitude(self, roll: float, pitch: float, yaw: float) -> None:
+        """Set the DCM from Euler angles [rad] (ZYX)."""
+        cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
+                                  math.cos(yaw), math.sin(yaw))
+        self.dcm = [cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy,
+                    cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy,
+                    -sp, sr * cp, cr * cp]
+
+
+@dataclass(frozen=True)
+class Trim:
+    """Steady flight of the port (:func:`trim`).
+
+    Attributes
+    ----------
+    alpha_rad, pitch_rad : float
+        Angle of attack and pitch attitude [rad].
+    elevator, throttle : float
+        Elevator (+-1) and throttle (0..1) inputs of the simulator [-].
+    """
+
+    alpha_rad: float
+    pitch_rad: float
+    elevator: float
+    throttle: float
+
+
+def trim(airframe: PlaneCoefficients, tas_m_s: float, rho: float, climb_rate_m_s: float = 0.0) -> Trim:
+    """Wings-level steady flight at true airspeed ``tas_m_s`` [m/s], density ``rho`` [kg/m^3],
+    climbing at ``climb_rate_m_s`` [m/s]: angle of attack, elevator and throttle with the body
+    forces and the pitch moment balanced (Newton's method on SIM_Plane's force model).
+
+    Raises
+    ------
+    ValueError
+        No trim found (speed too low for the airframe).
+    """
+    gamma = math.asin(max(-0.5, min(0.5, climb_rate_m_s / tas_m_s)))
+    body = SitlPlane(SitlPlaneParams(airframe=airframe), 0.0)
+    m, gg = airframe.mass_kg, GRAVITY_M_S2
+
+    def resid(x: tuple[float, float, float]) -> tuple[float, float, float]:
+        al, de, th = x
+        theta = al + gamma
+        (fx, _, fz), (_, mm, _) = body.forces((tas_m_s * math.cos(al), 0.0, tas_m_s * math.sin(al)),
+                                              0.0, de, 0.0, rho)
+        return (fx + th * airframe.thrust_scale_n - m * gg * math.sin(theta), fz + m * gg * math.cos(theta), mm)
+
+    x = [0.0, 0.0, 0.5]
+    for _ in range(50):
+        r = resid((x[0], x[1], x[2]))
+        if max(abs(v) for v in r) < 1e-9:
+            break
+        jac = []
+        for j in range(3):
+            xp = list(x)
+            xp[j] += 1e-6
+            rp = resid((xp[0], xp[1], xp[2]))
+            jac.append([(rp[i] - r[i]) / 1e-6 for i in range(3)])
+        # solve J dx = -r (J[j][i] = d r_i / d x_j), Cramer's rule on the 3x3 system
+        a = [[jac[j][i] for j in range(3)] for i in range(3)]
+        det = _det3(a)
+        if abs(det) < 1e-12:
+            raise ValueError("no trim: singular Jacobian")
+        dx = []
+        for j in range(3):
+            aj = [row[:] for row in a]
+            for i in range(3):
+                aj[i][j] = -r[i]
+            dx.append(_det3(aj) / det)
+        x = [x[i] + dx[i] for i in range(3)]
+    r = resid((x[0], x[1], x[2]))
+    if max(abs(v) for v in r) > 1e-6 or not 0.0 <= x[2] <= 1.0:
+        raise ValueError(f"no trim at {tas_m_s:.1f} m/s (throttle {x[2]:.2f})")
+    return Trim(x[0], x[0] + gamma, x[1], x[2])
+
+
+def _det3(a: list[list[float]]) -> float:
+    return (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]))
+
+
+class ArduPlaneControl:
+    """ArduPlane's roll, pitch and yaw controllers and a TECS stand-in, run at the main-loop rate.
+
+    Parameters
+    ----------
+    params : SitlPlaneParams
+        Gains.
+    yaw_damp, yaw_int, yaw_slip : float
+        ``YAW2SRV_DAMP``, ``YAW2SRV_INT``, ``YAW2SRV_SLIP`` (0 = no yaw controller, rudder mix only).
+    trim_state : Trim
+        Level trim at the speed flown (the loops start at it).
+    tas_per_eas : float or None
+        True airspeed per unit of the airspeed the controllers read [-] (their speed scaler and
+        the yaw loop's turn rate); ``None`` = the ISA EAS-to-TAS ratio at the altitude. The
+        recorded SITL plane read 22.0 m/s at 23.5 m/s true in still air (ratio 1.068, where the
+        ISA gives 1.034 at 684 m).
+    """
+
+    def __init__(self, params: SitlPlaneParams, yaw_damp: float, yaw_int: float, yaw_slip: float,
+                 trim_state: Trim, tas_per_eas: float | None = None) -> None:
+        self.p = params
+        self.tas_per_eas = tas_per_eas
+        self.k_d, self.k_i, self.k_a = yaw_damp, yaw_int, yaw_slip
+        self.roll_pid = _Pid(params.roll)
+        self.pitch_pid = _Pid(params.pitch)
+        self.trim = trim_state
+        # start the pitch integrator at the trim elevator so that level flight holds from t = 0
+        self.pitch_pid.integ = math.radians(trim_state.elevator / params.servo_throw * 45.0)
+        self._roll_last = 0.0
+        self._pitch_last = 0.0
+        self._yaw_last = 0.0
+        self._hp_in = 0.0
+        self._hp_out = 0.0
+        self._yaw_i = 0.0
+        self._thr_i = trim_state.throttle
+        self._hgt_i = 0.0
+
+    def _axis(self, pid: _Pid, desired_deg_s: float, rate_rad_s: float, scaler: float, eas2tas: float,
+              last: float, dt: float, underspeed: bool) -> float:
+        old_i = pid.integ
+        pp, ii, dd = pid.update(math.radians(desired_deg_s) * scaler * scaler, rate_rad_s * scaler * scaler,
+                                dt, abs(last) >= 45.0 or underspeed)
+        if underspeed:
+            pid.integ = old_i
+            ii = old_i
+        ff = math.degrees(pid.target * pid.g.ff / (scaler * eas2tas))
+        return ff + math.degrees(pp + ii + dd)
+
+    def update(self, body: SitlPlane, nav_roll_rad: float, target_alt_m: float, tas_dem_m_s: float,
+               wind_ned: tuple[float, float, float], dt: float) -> tuple[float, float, float, float]:
+        """One main-loop update: servo commands (aileron, elevator, rudder in +-1, throttle 0..1)."""
+        p = self.p
+        roll, pitch, _ = body.euler()
+        vb = body.air_velocity_body(wind_ned)
+        tas = math.sqrt(vb[0] ** 2 + vb[1] ** 2 + vb[2] ** 2)
+        eas2tas = math.sqrt(_RHO0 / isa_density(body.home_amsl_m - body.pos[2]))
+        eas = tas / (self.tas_per_eas or eas2tas)
+        scaler = max(0.5, min(2.0, p.scaling_speed_m_s / max(eas, 1.0)))
+        under = eas <= p.airspeed_min_m_s
+        # roll (AP_RollController::get_servo_out)
+        rate = math.degrees(nav_roll_rad - roll) / p.roll.tau_s
+        if p.roll.rmax_deg_s:
+            rate = max(-p.roll.rmax_deg_s, min(p.roll.rmax_deg_s, rate))
+        out = self._axis(self.roll_pid, rate, body.gyro[0], scaler, eas2tas, self._roll_last, dt, under)
+        self._roll_last = out
+        ail_cd = max(-4500.0, min(4500.0, out * 100.0))
+        # TECS stand-in: climb-rate demand from the height error, pitch from it, throttle PI on TAS
+        h = -body.pos[2]
+        hdot = -body.vel[2]
+        hdot_dem = max(-p.sink_rate_m_s, min(p.climb_rate_m_s, (target_alt_m - h) / p.height_time_constant_s))
+        self._hgt_i = max(-0.15, min(0.15, self._hgt_i + 0.01 * (hdot_dem - hdot) * dt))
+        nav_pitch = self.trim.pitch_rad + math.asin(max(-0.5, min(0.5, hdot_dem / max(tas, 1.0)))) \
+            + 0.03 * (hdot_dem - hdot) + self._hgt_i
+        nav_pitch = max(math.radians(p.pitch_min_deg), min(math.radians(p.pitch_max_deg), nav_pitch))
+        verr = tas_dem_m_s - tas
+        self._thr_i = max(0.0, min(1.0, self._thr_i + 0.05 * verr * dt))
+        thr = max(0.0, min(1.0, self._thr_i + 0.1 * verr + 0.05 * hdot_dem))
+        # pitch (AP_PitchController::get_servo_out with the turn-coordination offset)
+        bank = max(-math.radians(80), min(math.radians(80), roll))
+        offset = math.cos(pitch) * abs(math.degrees(GRAVITY_M_S2 / max(tas, p.airspeed_min_m_s)
+                                                    * math.tan(bank) * math.sin(bank))) * p.pitch_rll
+        rate = math.degrees(nav_pitch - pitch) / p.pitch.tau_s + offset
+        if p.pitch.rmax_deg_s:
+            rate = max(-p.pitch.rmax_deg_s, min(p.pitch.rmax_deg_s, rate))
+        out = self._axis(self.pitch_pid, rate, body.gyro[1], scaler, eas2tas, self._pitch_last, dt, under)
+        self._pitch_last = out
+        elev_cd = max(-4500.0, min(4500.0, out * 100.0))
+        # yaw (AP_YawController::get_servo_out) + KFF_RDDRMIX
+        yaw_cd = 0.0
+        aspd = max(eas, p.airspeed_min_m_s)
+        rate_offset = GRAVITY_M_S2 / aspd * math.sin(bank) * p.yaw_rll
+        hp_in = math.degrees(body.gyro[2] - rate_offset)
+        self._hp_out = 0.9960080 * self._hp_out + hp_in - self._hp_in
+        self._hp_in = hp_in
+        if self.k_d > 0.0:
+            integ_in = -self.k_i * (self.k_a * body.accel_b[1] + self._hp_out)
+            if eas > p.airspeed_min_m_s:
+                if self._yaw_last < -45:
+                    self._yaw_i += max(integ_in * dt, 0.0)
+                elif self._yaw_last > 45:
+                    self._yaw_i += min(integ_in * dt, 0.0)
+                else:
+                    self._yaw_i += integ_in * dt
+            lim = p.yaw_imax_cd * 0.01 / (self.k_d * scaler * scaler)
+            self._yaw_i = max(-lim, min(lim, self._yaw_i))
+            self._yaw_last = self.k_d * (self._yaw_i - self._hp_out) * scaler * scaler
+            yaw_cd = max(-4500.0, min(4500.0, self._yaw_last * 100.0))
+        rud_cd = max(-4500.0, min(4500.0, yaw_cd + ail_cd * p.rudder_mix))
+        k = p.servo_throw / 4500.0
+        return ail_cd * k, elev_cd * k, rud_cd * k, thr
+
+
+class SitlPlaneVehicle:
+    """The port as the autopilot's vehicle: :class:`SitlPlane` under :class:`ArduPlaneControl`.
+
+    Parameters
+    ----------
+    params : SitlPlaneParams
+        Airframe, gains, rates.
+    guidance_yaw : tuple of float
+        (``YAW2SRV_DAMP``, ``YAW2SRV_INT``, ``YAW2SRV_SLIP``).
+    home_amsl_m : float
+        Height of the local origin above sea level [m].
+    alt_m, yaw_rad, tas_m_s : float
+        Start: height above home [m], heading [rad], true airspeed [m/s] (wings level, in trim).
+    wind_ne : tuple of float
+        Air-mass velocity (North, East) [m/s].
+    loop_dt_s : float
+        Main-loop period [s] (ArduPlane: 0.02).
+    tas_per_eas : float or None
+        See :class:`ArduPlaneControl`.
+    """
+
+    def __init__(self, params: SitlPlaneParams, guidance_yaw: tuple[float, float, float], home_amsl_m: float,
+                 alt_m: float, yaw_rad: float, tas_m_s: float, wind_ne: tuple[float, float], loop_dt_s: float,
+                 tas_per_eas: float | None = None) -> None:
+        self.params = params
+        self.body = SitlPlane(params, home_amsl_m)
+        self.wind = (wind_ne[0], wind_ne[1], 0.0)
+        tr = trim(params.airframe, tas_m_s, isa_density(home_amsl_m + alt_m))
+        self.control = ArduPlaneControl(params, *guidance_yaw, trim_state=tr, tas_per_eas=tas_per_eas)
+        b = self.body
+        b.pos = [0.0, 0.0, -alt_m]
+        b.set_attitude(0.0, tr.pitch_rad, yaw_rad)
+        vb = (tas_m_s * math.cos(tr.alpha_rad), 0.0, tas_m_s * math.sin(tr.alpha_rad))
+        d = b.dcm
+        b.vel = [d[0] * vb[0] + d[2] * vb[2] + wind_ne[0], d[3] * vb[0] + d[5] * vb[2] + wind_ne[1],
+                 d[6] * vb[0] + d[8] * vb[2]]
+        b.servo = [0.0, tr.elevator, 0.0, tr.throttle]
+        self.loop_dt_s = loop_dt_s
+        self.substeps = max(1, round(params.physics_rate_hz * loop_dt_s))
+
+    def step(self, nav_roll_rad: float, target_alt_m: float, tas_dem_m_s: float) -> None:
+        """One main-loop period: the controllers once, then the physics sub-steps."""
+        cmd = self.control.update(self.body, nav_roll_rad, target_alt_m, tas_dem_m_s, self.wind, self.loop_dt_s)
+        h = self.loop_dt_s / self.substeps
+        for _ in range(self.substeps):
+            self.body.step(cmd, self.wind, h)
+
+    @property
+    def true_airspeed_m_s(self) -> float:
+        """True airspeed [m/s]."""
+        vb = self.body.air_velocity_body(self.wind)
+        return math.sqrt(vb[0] ** 2 + vb[1] ** 2 + vb[2] ** 2)
