@@ -415,7 +415,8 @@ def trim(airframe: PlaneCoefficients, tas_m_s: float, rho: float, climb_rate_m_s
     Raises
     ------
     ValueError
-        No trim found (speed too low for the airframe).
+        No trim with the throttle in 0..1, the elevator in +-1 and the wing below the stall
+        (speed too low for the airframe).
     """
     gamma = math.asin(max(-0.5, min(0.5, climb_rate_m_s / tas_m_s)))
     body = SitlPlane(SitlPlaneParams(airframe=airframe), 0.0)
@@ -452,8 +453,9 @@ def trim(airframe: PlaneCoefficients, tas_m_s: float, rho: float, climb_rate_m_s
             dx.append(_det3(aj) / det)
         x = [x[i] + dx[i] for i in range(3)]
     r = resid((x[0], x[1], x[2]))
-    if max(abs(v) for v in r) > 1e-6 or not 0.0 <= x[2] <= 1.0:
-        raise ValueError(f"no trim at {tas_m_s:.1f} m/s (throttle {x[2]:.2f})")
+    if max(abs(v) for v in r) > 1e-6 or not 0.0 <= x[2] <= 1.0 or abs(x[1]) > 1.0 or x[0] >= airframe.alpha_stall:
+        raise ValueError(f"no trim at {tas_m_s:.1f} m/s (alpha {math.degrees(x[0]):.1f} deg, elevator {x[1]:.2f}, "
+                         f"throttle {x[2]:.2f})")
     return Trim(x[0], x[0] + gamma, x[1], x[2])
 
 

@@ -1,0 +1,117 @@
+"""The port of ArduPilot SITL's plane physics and ArduPlane's attitude loops (lrta_mav/sim/sitl_plane.py)
+and its use as the flight model's vehicle (AircraftParams.dynamics = "sitl_plane")."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import pytest
+
+from lrta_mav.errors import InputError
+from lrta_mav.guidance import GRAVITY_M_S2
+from lrta_mav.sim.autopilot import Simulator
+from lrta_mav.sim.config import AircraftParams, SimConfig
+from lrta_mav.sim.run import simulate
+from lrta_mav.sim.sitl_plane import PlaneCoefficients, SitlPlaneParams, SitlPlaneVehicle, isa_density, trim
+from tests.sim.helpers import square_mission
+
+SITE_AMSL_M = 684.0  # the recorded SITL flights: CMAC 584 m + 100 m
+TAS = 23.6
+COORDINATED = (0.5, 1.0, 2.0)  # YAW2SRV_DAMP / INT / SLIP of the recorded tight flights
+NO_YAW = (0.0, 0.0, 0.0)  # ArduPlane's defaults: rudder from KFF_RDDRMIX only
+
+
+def _vehicle(yaw: tuple[float, float, float], rate_hz: float = 400.0) -> SitlPlaneVehicle:
+    return SitlPlaneVehicle(replace(SitlPlaneParams(), physics_rate_hz=rate_hz), yaw, SITE_AMSL_M - 100.0, 100.0,
+                            0.0, TAS, (0.0, 0.0), 0.02)
+
+
+def _fly(v: SitlPlaneVehicle, seconds: float, roll_deg: float) -> list[tuple[float, float, float, float]]:
+    """(t, roll deg, heading deg unwrapped, height m) per 50 Hz step."""
+    out = []
+    last = 0.0
+    unwrapped = 0.0
+    for k in range(round(seconds / 0.02)):
+        v.step(math.radians(roll_deg), 100.0, TAS)
+        r, _, y = v.body.euler()
+        unwrapped += math.degrees(math.remainder(y - last, 2 * math.pi))
+        last = y
+        out.append(((k + 1) * 0.02, math.degrees(r), unwrapped, -v.body.pos[2]))
+    return out
+
+
+def test_level_trim_matches_the_recorded_sitl_plane() -> None:
+    # SITL's level flight in three_targets_tight_w0_0 (benchmarks/sitl_dynamics.py logs): pitch -3.44 deg,
+    # VFR_HUD throttle 48 % at 23.5 m/s true; the coefficients of SIM_Plane.h give the same attitude
+    tr = trim(PlaneCoefficients(), 23.48, isa_density(SITE_AMSL_M))
+    assert math.degrees(tr.pitch_rad) == pytest.approx(-3.44, abs=0.1)
+    assert tr.throttle == pytest.approx(0.48, abs=0.05)
+
+
+def test_trim_holds_in_level_flight() -> None:
+    v = _vehicle(COORDINATED)
+    run = _fly(v, 20.0, 0.0)
+    assert max(abs(h - 100.0) for *_, h in run) < 0.05
+    assert max(abs(r) for _, r, _, _ in run) < 0.01
+    assert v.true_airspeed_m_s == pytest.approx(TAS, abs=0.01)
+
+
+def test_no_trim_below_the_stall() -> None:
+    with pytest.raises(ValueError, match="no trim"):
+        trim(PlaneCoefficients(), 3.0, 1.225)
+
+
+def test_roll_step_response() -> None:
+    run = _fly(_vehicle(COORDINATED), 3.0, 30.0)
+    t90 = next(t for t, r, _, _ in run if r >= 27.0)
+    peak = max(r for _, r, _, _ in run)
+    assert 0.3 < t90 < 0.6  # RLL2SRV_TCONST 0.25 s behind 0.14 s servos
+    assert 30.0 < peak < 37.0  # overshoot as SITL's (45 -> 49-50 deg at the bank limit)
+    assert all(abs(r - 30.0) < 1.0 for t, r, _, _ in run if t > 2.0)
+
+
+@pytest.mark.parametrize("bank_deg", [20.0, 40.0])
+def test_steady_coordinated_turn_matches_the_trim_of_a_banked_turn(bank_deg: float) -> None:
+    # with the sideslip controller the turn settles coordinated: rate g tan(phi) / V, lift g / cos(phi)
+    v = _vehicle(COORDINATED)
+    run = _fly(v, 90.0, bank_deg)
+    (t0, _, y0, _), (t1, r1, y1, h1) = run[-501], run[-1]
+    rate = math.radians(y1 - y0) / (t1 - t0)
+    assert rate == pytest.approx(GRAVITY_M_S2 * math.tan(math.radians(bank_deg)) / TAS, rel=0.04)
+    assert r1 == pytest.approx(bank_deg, abs=0.5)
+    assert -v.body.accel_b[2] == pytest.approx(GRAVITY_M_S2 / math.cos(math.radians(bank_deg)), rel=0.02)
+    assert abs(h1 - 100.0) < 2.0
+
+
+def test_without_the_yaw_controller_the_plane_slips_out_of_the_turn() -> None:
+    # ArduPlane's defaults (YAW2SRV_DAMP 0): SITL's plane turned at about 0.8 of the coordinated rate
+    # (docs/FLIGHT_MODEL.md); the port's fuselage side force and weathercock do the same
+    run = _fly(_vehicle(NO_YAW), 40.0, 30.0)
+    (t0, _, y0, _), (t1, _, y1, _) = run[-501], run[-1]
+    ratio = math.radians(y1 - y0) / (t1 - t0) / (GRAVITY_M_S2 * math.tan(math.radians(30.0)) / TAS)
+    assert 0.65 < ratio < 0.85
+
+
+def test_sitl_rate_and_coarser_rate_agree() -> None:
+    a = _fly(_vehicle(COORDINATED, 1200.0), 5.0, 40.0)
+    b = _fly(_vehicle(COORDINATED, 400.0), 5.0, 40.0)
+    assert max(abs(x[1] - y[1]) for x, y in zip(a, b, strict=True)) < 0.3
+    assert abs(a[-1][2] - b[-1][2]) < 0.3
+
+
+def test_flies_a_mission_as_the_flight_model_vehicle() -> None:
+    items = square_mission()
+    cfg = SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS))
+    log = simulate(items, cfg)
+    assert log.end_reason == "rtl"
+    assert [s for _, s in log.reached()][:5] == [1, 2, 3, 4, 5]
+    inside = [s for s in log.samples if s.current_seq in (3, 4)]
+    assert max(abs(math.degrees(s.roll_rad)) for s in inside) <= 52.0
+    assert all(abs(s.airspeed_m_s - TAS) < 1.5 for s in inside)
+
+
+def test_point_mass_stays_the_default_and_unknown_dynamics_are_refused() -> None:
+    assert AircraftParams().dynamics == "point_mass"
+    with pytest.raises(InputError, match="unknown dynamics"):
+        Simulator(square_mission(), SimConfig(aircraft=AircraftParams(dynamics="6dof")))
