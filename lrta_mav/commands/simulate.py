@@ -37,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--roll-limit", type=float, metavar="DEG", help="ROLL_LIMIT_DEG [deg]")
     parser.add_argument("--navl1-period", type=float, metavar="S", help="NAVL1_PERIOD [s]")
     parser.add_argument("--wp-radius", type=float, metavar="M", help="WP_RADIUS [m]")
+    parser.add_argument("--dynamics", choices=("point_mass", "sitl_plane"), default="point_mass",
+                        help="vehicle model: the calibrated point mass (default) or the port of ArduPilot "
+                             "SITL's plane physics under ArduPlane's attitude loops (docs/FLIGHT_MODEL.md)")
     parser.add_argument("--max-time", type=float, default=7200.0, metavar="S",
                         help="stop the flight after this long [s] (default 7200)")
     parser.add_argument("--json", action="store_true", help="print the flight summary as JSON")
@@ -72,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
     ac, g = cfg.aircraft, cfg.guidance
     if args.airspeed is not None:
         ac = replace(ac, airspeed_m_s=args.airspeed)
+    ac = replace(ac, dynamics=args.dynamics)
     if args.roll_limit is not None:
         g = replace(g, roll_limit_deg=args.roll_limit)
     if args.navl1_period is not None:
@@ -86,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     info = {"mission": args.mission, "kind": sm.kind, "out": args.out, "bytes": nbytes,
             "duration_s": round(log.duration_s, 1), "end": log.end_reason,
             "items_reached": len(reached), "samples": len(log.samples),
-            "airspeed_m_s": ac.airspeed_m_s, "roll_limit_deg": g.roll_limit_deg,
+            "airspeed_m_s": ac.airspeed_m_s, "dynamics": ac.dynamics, "roll_limit_deg": g.roll_limit_deg,
             "navl1_period_s": g.navl1_period_s, "wp_radius_m": g.wp_radius_m,
             "wind": {"speed_m_s": wind.speed_m_s, "from_deg": wind.from_deg}}
     if args.json:

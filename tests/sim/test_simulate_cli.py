@@ -27,6 +27,18 @@ def test_simulate_waypoints_with_overrides_and_wind(tmp_path: Path) -> None:
     assert [s for _k, _t, s in tr.reached] == list(range(1, 54))
 
 
+def test_simulate_with_the_sitl_plane_port(tmp_path: Path) -> None:
+    out = tmp_path / "f.tlog"
+    r = subprocess.run([sys.executable, "-m", "lrta_mav", "simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"),
+                        "--out", str(out), "--navl1-period", "10", "--wp-radius", "30", "--roll-limit", "45",
+                        "--airspeed", "23.6", "--dynamics", "sitl_plane", "--json"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    info = json.loads(r.stdout)
+    assert info["dynamics"] == "sitl_plane" and info["end"] == "rtl"
+    assert info["items_reached"] == 53  # as ArduPlane in the recording
+
+
 def test_simulate_stops_at_max_time_with_a_warning(tmp_path: Path) -> None:
     out = tmp_path / "short.tlog"
     r = subprocess.run([sys.executable, "-m", "lrta_mav", "simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"),
