@@ -3,6 +3,7 @@
 Usage (from the repository root; the recordings sit beside the checkout)::
 
     python benchmarks/calibrate_flight_model.py ../shared/sitl_recordings [--markdown docs/FLIGHT_MODEL.md]
+        [--dynamics sitl_plane]
 
 For each recording (``flights/arc_*`` and ``calibration/{circ,turns,wind5}_*``) the mission is
 read from its ``.waypoints``, the parameters ArduPlane reported (ROLL_LIMIT_DEG, WP_RADIUS,
@@ -24,20 +25,21 @@ from pathlib import Path
 from lrta_mav.formats.wpl import read_wpl
 from lrta_mav.fsutil import write_atomic
 from lrta_mav.sim.calibration import RECORDED_TAS_M_S, ArcComparison, compare_flight
-from lrta_mav.sim.config import SimConfig
+from lrta_mav.sim.config import AircraftParams, SimConfig
 
 START = "<!-- calibration-table:start -->"
 END = "<!-- calibration-table:end -->"
 
 
-def run(root: Path) -> list[ArcComparison]:
+def run(root: Path, dynamics: str = "point_mass") -> list[ArcComparison]:
     out: list[ArcComparison] = []
+    base = SimConfig(aircraft=AircraftParams(dynamics=dynamics))
     for results, sub in (("arc_results.json", "flights"), ("calibration/calib_results.json", "calibration")):
         for ref in json.loads((root / results).read_text()):
             name = ref["flight"]
             items = read_wpl(root / sub / f"{name}.waypoints")
             meta = json.loads((root / sub / f"{name}.json").read_text())
-            out += compare_flight(items, meta, ref["arcs"], name, SimConfig())
+            out += compare_flight(items, meta, ref["arcs"], name, base)
     return out
 
 
@@ -79,9 +81,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("recordings", type=Path, help="the sitl_recordings folder")
     ap.add_argument("--markdown", type=Path, help="file whose calibration table to replace")
+    ap.add_argument("--dynamics", choices=("point_mass", "sitl_plane"), default="point_mass",
+                    help="the flight model's vehicle (AircraftParams.dynamics; the table in docs/FLIGHT_MODEL.md "
+                         "is the default's)")
     a = ap.parse_args(argv)
     t = time.perf_counter()
-    rows = run(a.recordings)
+    rows = run(a.recordings, a.dynamics)
     secs = time.perf_counter() - t
     lines = table(rows)
     summ = summary(rows, secs)
