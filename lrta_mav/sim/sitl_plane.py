@@ -5,32 +5,36 @@ The opt-in alternative to the point-mass vehicle of :mod:`lrta_mav.sim.autopilot
 rigid body that ArduPlane SITL flies for its default ``--model plane`` frame, under ArduPlane's own
 roll, pitch and yaw (sideslip) controllers. The L1 guidance stays :mod:`lrta_mav.sim.l1`.
 
-Written from these ArduPilot sources (GPLv3; read as stored, commit given per file; the SITL
-binary was built from fbb785859a36e9f9bc11d22bee2af74ee146ee7c, ../shared/sitl/README.md):
+Written from these ArduPilot sources (GPLv3; the SITL binary was built from
+fbb785859a36e9f9bc11d22bee2af74ee146ee7c, ../shared/sitl/README.md; that commit was not available
+here, so the files were read as stored at the commits named, or, where no commit is named, in
+copies of the file found by text search):
 
 - ``libraries/SITL/SIM_Plane.cpp`` (05c3a9e33237ce913de44b5e96dc18b4e4590bb0): the aerodynamic
   force and moment build-up from "last_letter" (``liftCoeff``, ``dragCoeff``, ``getForce``,
   ``getTorque``, ``calculate_forces``), mass 2 kg, thrust scale ``m g / hover_throttle``.
-- ``libraries/SITL/SIM_Plane.h``: the coefficient set (last_letter ``skywalker_2013``),
-  ``hover_throttle`` 0.7, CG offset (-0.15, 0, -0.05) m. Read from copies of the header of
-  2020-2024 (the stored ArduPilot header is an older one); the values are the ones common to
-  every copy.
-- ``libraries/SITL/SIM_Aircraft.cpp`` (``update_dynamics``, ``filtered_idx``; stored copies of
-  2021-2024): the aerodynamic moments are added to the body rates *without* an inertia
-  (``gyro += rot_accel * dt``), then the DCM is rotated by ``gyro * dt`` and re-orthonormalised,
-  then the velocity and position are integrated (explicit Euler, default 1200 Hz); every servo
-  passes a first-order low-pass of time constant ``SIM_SERVO_SPEED`` (0.14 s default); air
-  density and EAS-to-TAS from the ISA at the altitude above sea level.
-- ``libraries/APM_Control/AP_RollController.cpp`` / ``AP_PitchController.cpp`` with ``AC_PID``
-  (``rate_pid{..., filt_T 3 Hz, filt_E 0, filt_D 12 Hz}``, ``AP_RollController.h``):
-  angle error / TCONST -> rate demand (limited by RMAX), PID on ``demand * scaler^2`` against
-  ``gyro * scaler^2`` plus feed-forward ``FF * demand * scaler / EAS2TAS``, output in
-  centidegrees within +-4500; the pitch loop adds the turn-coordination rate
-  ``cos(theta) |g / V tan(phi) sin(phi)| PTCH2SRV_RLL``.
+- ``libraries/SITL/SIM_Plane.h`` (copies of 2020-2024; the stored header is an older one): the
+  coefficient set (last_letter ``skywalker_2013``), ``hover_throttle`` 0.7, CG offset
+  (-0.15, 0, -0.05) m. The level trim they give is the recorded SITL plane's (pitch -3.45 deg
+  against -3.44 deg, tests/sim/test_sitl_plane.py), with the ISA density at the altitude.
+- ``libraries/SITL/SIM_Aircraft.cpp`` (``update_dynamics``, ``filtered_idx``): the aerodynamic
+  moments are added to the body rates *without* an inertia (``gyro += rot_accel * dt``), then the
+  DCM is rotated by ``gyro * dt`` and re-orthonormalised, then velocity and position are
+  integrated (explicit Euler; SITL runs it at 1200 Hz); every servo passes a first-order low-pass
+  of time constant ``SIM_SERVO_SPEED`` (0.14 s, the parameter's default as remembered, not re-read
+  here); air density and EAS-to-TAS from the ISA at the altitude above sea level.
+- ``libraries/APM_Control/AP_RollController.cpp`` / ``AP_PitchController.cpp`` and
+  ``libraries/AC_PID/AC_PID.cpp``: ArduPlane 4.x's rate loops (angle error / TCONST -> rate
+  demand limited by RMAX; AC_PID on ``demand * scaler^2`` against ``gyro * scaler^2`` with its
+  target (3 Hz) and derivative (12 Hz) filters, ``rate_pid{...}`` of ``AP_RollController.h``;
+  feed-forward ``FF * demand * scaler / EAS2TAS``; output in centidegrees within +-4500; the pitch
+  loop adds the turn-coordination rate ``cos(theta) |g / V tan(phi) sin(phi)| PTCH2SRV_RLL``).
+  The stored ``AP_RollController.cpp`` (00199d110a59554727e5c2ba0dc75a0d5888873f) is the older
+  law before AC_PID; the AC_PID form here is written from the 4.x structure, not from a stored file.
 - ``libraries/APM_Control/AP_YawController.cpp`` (00199d110a59554727e5c2ba0dc75a0d5888873f):
   the sideslip damper (``YAW2SRV_DAMP`` / ``INT`` / ``SLIP`` / ``RLL``), yaw rate minus
   ``g / V sin(phi)`` through a 0.2 rad/s wash-out, integrator on lateral acceleration.
-- ``ArduPlane/Attitude.cpp``: speed scaler ``SCALING_SPEED / EAS`` (15 m/s), rudder = yaw
+- ``ArduPlane/Attitude.cpp``: speed scaler ``SCALING_SPEED / airspeed`` (15 m/s), rudder = yaw
   controller + ``KFF_RDDRMIX`` (0.5) x aileron.
 
 Not ported: ``AP_TECS`` (a PI of true airspeed by throttle and of height by pitch stands in for
