@@ -11,6 +11,10 @@ Reads the logs ``benchmarks/sitl_flights.py --keep DIR`` kept for the tight exam
    parameters are fitted on a grid (on every third flight; RMS reported on all).
 3. *Turn rate and sideslip*: SITL's air-relative course rate regressed on ``g tan(phi) / V`` per
    side of the turn, and its body heading minus the air course per degree of bank.
+2b. *The SITL physics port* (``AircraftParams.dynamics = "sitl_plane"``, ``lrta_mav/sim/sitl_plane.py``)
+   driven open loop by the same recorded demands: its roll against SITL's over each flight, and
+   its air course 5 s ahead from SITL's state (beside the model's bank lag + turn law driven the
+   same way).
 4. *Closed loop*: the model flown on the same waypoints with the defaults, with the fitted parts,
    and with small changes of them, scored against SITL as ``benchmarks/sitl_model_gap.py`` does
    (flights whose smallest margin agrees within 1 m, per-target margin gap RMS, heading and
@@ -51,10 +55,12 @@ from lrta_mav.replay.plan import plan_from_planned  # noqa: E402
 from lrta_mav.sim.config import AircraftParams, Wind  # noqa: E402
 from lrta_mav.sim.l1 import L1Controller  # noqa: E402
 from lrta_mav.sim.run import simulate  # noqa: E402
+from lrta_mav.sim.sitl_plane import SitlPlaneParams, SitlPlaneVehicle  # noqa: E402
 from lrta_mav.sim.telemetry import tlog_bytes  # noqa: E402
 from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
 
 AIRBORNE_M = 60.0  # samples above this height [m] count (take-off and landing left out)
+PORT = "SITL physics port (dynamics sitl_plane, 400 Hz)"
 
 
 def load_sitl(path: Path) -> dict[str, np.ndarray]:
@@ -74,7 +80,7 @@ def load_sitl(path: Path) -> dict[str, np.ndarray]:
         kind = msg.get_type()
         if kind == "ATTITUDE":
             last = msg.time_boot_ms / 1e3
-            att.append((last, msg.roll, msg.yaw))
+            att.append((last, msg.roll, msg.yaw, msg.pitch))
         elif kind == "GLOBAL_POSITION_INT":
             gpi.append((msg.time_boot_ms / 1e3, msg.lat / 1e7, msg.lon / 1e7, msg.relative_alt / 1e3,
                         msg.vx / 100.0, msg.vy / 100.0))
@@ -84,7 +90,8 @@ def load_sitl(path: Path) -> dict[str, np.ndarray]:
             cur.append((last, msg.seq))
     a, g, n, c = (np.array(x) for x in (att, gpi, nav, cur))
     t = a[:, 0]
-    out = {"t": t, "roll": a[:, 1], "yaw": np.unwrap(a[:, 2]), "nav_roll": np.interp(t, n[:, 0], n[:, 1])}
+    out = {"t": t, "roll": a[:, 1], "yaw": np.unwrap(a[:, 2]), "pitch": a[:, 3],
+           "nav_roll": np.interp(t, n[:, 0], n[:, 1])}
     for i, k in enumerate(("lat", "lon", "alt", "vn", "ve"), start=1):
         out[k] = np.interp(t, g[:, 0], g[:, i])
     out["seq"] = np.round(np.interp(t, c[:, 0], c[:, 1])).astype(int)
@@ -215,6 +222,119 @@ def course_drift(logs: list[tuple[dict[str, np.ndarray], tuple[float, float]]], 
     return float(e.mean()), _rms(e)
 
 
+# ------------------------------------------------------------------ 2b. the SITL physics port, open loop
+def _port_at(case: dict[str, Any], d: dict[str, np.ndarray], k: int) -> SitlPlaneVehicle:
+    """The port started at SITL's state of sample ``k``: attitude, ground velocity, height."""
+    cfg = case["cfg"]
+    g = cfg.guidance
+    home = mission_home(case["items"], case["tag"])
+    wn, we = Wind(*case["wind"]).velocity_ne()
+    ac = cfg.aircraft
+    veh = SitlPlaneVehicle(replace(SitlPlaneParams(), physics_rate_hz=ac.physics_rate_hz),
+                           (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip), home.alt_amsl_m, float(d["alt"][k]),
+                           float(d["yaw"][k]), ac.airspeed_m_s, (wn, we), cfg.dt_s, tas_per_eas=ac.tas_ratio)
+    b = veh.body
+    b.set_attitude(float(d["roll"][k]), float(d["pitch"][k]), float(d["yaw"][k]))
+    b.vel = [float(d["vn"][k]), float(d["ve"][k]), 0.0]
+    return veh
+
+
+def port_open_loop(case: dict[str, Any], d: dict[str, np.ndarray], horizon: int = 50,
+                   every: int = 40, warmup: int = 100) -> dict[str, np.ndarray]:
+    """The port driven by SITL's recorded bank demand (``bank_series``) and height: (a) over the
+    whole mission from its first sample, roll error [deg] at SITL's samples, with the default
+    first-order bank lag's error on the same samples; (b) from every ``every``-th sample, started
+    cold at SITL's state, the air course ``horizon`` samples (10 Hz) later minus SITL's [deg], for
+    the port and for the model's bank lag + turn law (``turn_efficiency`` of the case) driven by the
+    same demands, and for the port also started warm (``warmup`` samples earlier on the recorded
+    demands, then set to SITL's attitude, velocity and height at the start); (c) the course change
+    over ``horizon`` samples inside the continuous run of (a) minus SITL's, every 20th sample, port
+    and model."""
+    cfg = case["cfg"]
+    t, roll_deg, dem_deg, air = bank_series(d)
+    k = air & (d["seq"] >= 2) & (d["seq"] < d["seq"].max())
+    idx = np.where(k)[0]
+    dt = cfg.dt_s
+    wn, we = Wind(*case["wind"]).velocity_ne()
+
+    def fly(k0: int, k1: int, reset_at: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        veh = _port_at(case, d, k0)
+        tt = np.arange(t[k0], t[k1] + 1e-9, dt)
+        # the demand held between SITL's 10 Hz samples, as the autopilot holds it between navigations
+        dd = np.radians(dem_deg[np.clip(np.searchsorted(t, tt, side="right") - 1, 0, len(t) - 1)])
+        hh = np.interp(tt, t, d["alt"])
+        rl, ch = np.empty(len(tt)), np.empty(len(tt))
+        i_reset = int(np.searchsorted(tt, t[reset_at] - 1e-9)) if reset_at is not None else -1
+        for i in range(len(tt)):
+            if i == i_reset and reset_at is not None:
+                # warm start: SITL's attitude, velocity and height; the controllers', servos' and
+                # body rates' states stay those of the warm-up on the recorded demands
+                w = _port_at(case, d, reset_at).body
+                veh.body.dcm, veh.body.vel, veh.body.pos = w.dcm, w.vel, [veh.body.pos[0], veh.body.pos[1], w.pos[2]]
+            b = veh.body
+            rl[i] = b.euler()[0]
+            ch[i] = math.atan2(b.vel[1] - we, b.vel[0] - wn)
+            veh.step(float(dd[i]), float(hh[i]), cfg.aircraft.airspeed_m_s)
+        return np.interp(t[k0:k1 + 1], tt, np.degrees(rl)), np.interp(t[k0:k1 + 1], tt, np.unwrap(ch))
+
+    k0, k1 = int(idx[0]), int(idx[-1])
+    rl, ch_run = fly(k0, k1)
+    ac = AircraftParams()
+    lag = bank_response(t[k0:k1 + 1], dem_deg[k0:k1 + 1], 0.0, 0.0, 0.0, ac.roll_rate_limit_deg_s,
+                        ac.roll_time_constant_s)
+    sel = k[k0:k1 + 1]
+    roll_err = (rl - roll_deg[k0:k1 + 1])[sel]
+    lag_err = (lag - roll_deg[k0:k1 + 1])[sel]
+    an, ae = d["vn"] - wn, d["ve"] - we
+    chi = np.unwrap(np.arctan2(ae, an))
+    eta = cfg.turn_efficiency
+    port_c, port_w, model_c = [], [], []
+    for s0 in idx[::every]:
+        s1 = s0 + horizon
+        if s1 >= len(t) or not k[s1]:
+            continue
+        _, ch = fly(int(s0), int(s1))
+        port_c.append(math.degrees(math.remainder(ch[-1] - chi[s1], 2 * math.pi)))
+        _, ch = fly(max(k0, int(s0) - warmup), int(s1), reset_at=int(s0))
+        port_w.append(math.degrees(math.remainder(ch[-1] - chi[s1], 2 * math.pi)))
+        # the model's bank law and turn law from the same start, driven by the same demands
+        seg = _lag_from(t[s0:s1 + 1], dem_deg[s0:s1 + 1], roll_deg[s0], ac.roll_time_constant_s,
+                        ac.roll_rate_limit_deg_s, dt)
+        va = np.maximum(np.hypot(an[s0:s1 + 1], ae[s0:s1 + 1]), 1.0)
+        rate = eta * GRAVITY_M_S2 * np.tan(np.radians(seg)) / va
+        c1 = chi[s0] + float(np.sum(rate[:-1] * np.diff(t[s0:s1 + 1])))
+        model_c.append(math.degrees(c1 - chi[s1]))
+    # (c) the same 5 s course changes inside the one continuous run (controller states warmed up)
+    va_run = np.maximum(np.hypot(an, ae), 1.0)[k0:k1 + 1]
+    rate_run = eta * GRAVITY_M_S2 * np.tan(np.radians(lag)) / va_run
+    chi_model = chi[k0] + np.concatenate([[0.0], np.cumsum(rate_run[:-1] * np.diff(t[k0:k1 + 1]))])
+    run_p, run_m = [], []
+    for s0 in idx[::20]:
+        s1 = s0 + horizon
+        if s1 > k1 or not k[s1]:
+            continue
+        i0, i1 = s0 - k0, s1 - k0
+        ref = chi[s1] - chi[s0]
+        run_p.append(math.degrees(ch_run[i1] - ch_run[i0] - ref))
+        run_m.append(math.degrees(chi_model[i1] - chi_model[i0] - ref))
+    return {"roll": roll_err, "lag": lag_err, "course_port": np.array(port_c), "course_model": np.array(model_c),
+            "course_warm": np.array(port_w),
+            "run_port": np.array(run_p), "run_model": np.array(run_m)}
+
+
+def _lag_from(t: np.ndarray, dem_deg: np.ndarray, phi0_deg: float, tau_s: float, rate_deg_s: float,
+              dt: float) -> np.ndarray:
+    """The model's first-order bank lag [deg] at the times ``t`` from ``phi0_deg``, demand held."""
+    tt = np.arange(t[0], t[-1] + 1e-9, dt)
+    dd = dem_deg[np.clip(np.searchsorted(t, tt, side="right") - 1, 0, len(t) - 1)]
+    phi = phi0_deg
+    out = np.empty(len(tt))
+    for i in range(len(tt)):
+        out[i] = phi
+        phi += max(-rate_deg_s, min(rate_deg_s, (dd[i] - phi) / max(tau_s, dt))) * dt
+    return np.interp(t, tt, out)
+
+
 # ------------------------------------------------------------------ 4. closed loop
 def plan_cases(keep: Path) -> list[dict[str, Any]]:
     """Plan every kept case with this checkout; SITL's window and margins."""
@@ -237,11 +357,26 @@ def plan_cases(keep: Path) -> list[dict[str, Any]]:
     return out
 
 
+def track_distance(px: np.ndarray, py: np.ndarray, qx: np.ndarray, qy: np.ndarray) -> np.ndarray:
+    """Distance [m] of every point (px, py) to the polyline (qx, qy): the cross-track of one track
+    against another, whatever the along-track timing."""
+    ax, ay, bx, by = qx[:-1], qy[:-1], qx[1:], qy[1:]
+    dx, dy = bx - ax, by - ay
+    ll = np.maximum(dx * dx + dy * dy, 1e-12)
+    out = np.empty(len(px))
+    for i in range(len(px)):
+        u = np.clip(((px[i] - ax) * dx + (py[i] - ay) * dy) / ll, 0.0, 1.0)
+        out[i] = float(np.min(np.hypot(ax + u * dx - px[i], ay + u * dy - py[i])))
+    return out
+
+
 def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = None,
-                against: list[dict[str, float]] | None = None, **aircraft: float) -> dict[str, Any]:
+                against: list[dict[str, float]] | None = None, **aircraft: float | str) -> dict[str, Any]:
     """Fly every case in the model with ``aircraft`` (and SimConfig ``config``) overrides;
     agreement with SITL's margins, or with ``against`` (per case, another model run's margins)."""
-    small, gaps, hd, pos, diverged, margins = [], [], [], [], 0, []
+    small, gaps, hd, pos, diverged, margins, other = [], [], [], [], 0, [], []
+    same_path: list[float] = []
+    xt: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
         for i, c in enumerate(cases):
             cfg = replace(c["cfg"], aircraft=replace(c["cfg"].aircraft, **aircraft), **(config or {}))
@@ -252,21 +387,28 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
             margins.append(mm)
             ref = c["sitl"] if against is None else against[i]
             gaps += [mm[k] - ref[k] for k in mm]
+            case_gaps = [mm[k] - ref[k] for k in mm]
             small.append(min(mm.values()) - min(ref.values()))
             s_win = c["S"]
             at = s_win["s"]
             if abs(m_win["s"][-1] - at[-1]) > 0.1 * at[-1]:
                 diverged += 1
+                other.append(f"{c['tag']} ({m_win['s'][-1]:.0f} m flown in the window, SITL {at[-1]:.0f} m)")
+            else:
+                same_path += case_gaps
             psi = np.interp(at, m_win["s"], np.unwrap(m_win["psi"]))
             dpsi = np.degrees(np.remainder(s_win["psi"] - psi + np.pi, 2 * np.pi) - np.pi)
             hd.append(_rms(dpsi))
             pos.append(_rms(np.hypot(s_win["x"] - np.interp(at, m_win["s"], m_win["x"]),
                                      s_win["y"] - np.interp(at, m_win["s"], m_win["y"]))))
+            xt.append(_rms(track_distance(s_win["x"], s_win["y"], m_win["x"], m_win["y"])))
     sm = np.array(small)
     return {"within_1m": int(np.sum(np.abs(sm) <= 1.0)), "within_2_6m": int(np.sum(np.abs(sm) <= 2.6)),
             "flights": len(sm), "small_max": float(np.max(np.abs(sm))), "gap_rms": _rms(np.array(gaps)),
             "heading_rms": float(np.median(hd)), "position_rms": float(np.median(pos)), "diverged": diverged,
-            "gap_max": float(np.max(np.abs(gaps))), "margins": margins}
+            "gap_max": float(np.max(np.abs(gaps))), "margins": margins, "other": other,
+            "gap_rms_same_path": _rms(np.array(same_path)), "xtrack_rms": float(np.median(xt)),
+            "small": [float(x) for x in sm]}
 
 
 def bank_speed(keep: Path, cases: list[dict[str, Any]], sitl_logs: list[dict[str, np.ndarray]]) -> list[str]:
@@ -328,6 +470,27 @@ def main() -> int:
               f"- second order w = {s2['wn']:g} rad/s, zeta = {s2['zeta']:g}, dead time {s2['delay_s']:g} s, "
               f"{s2['rate_deg_s']:g} deg/s: {b['second_rms']:.2f} deg",
               f"(fitted on {b['fit_flights']} flights, RMS on all {len(logs)}, airborne samples)", ""]
+    print("\n".join(lines[-8:]), flush=True)
+    ol = [port_open_loop(c, d) for c, d in zip(cases, logs, strict=True)]
+    cat = {key: np.concatenate([o[key] for o in ol]) for key in ol[0]}
+    lines += ["## 2b. The SITL physics port driven by SITL's recorded demands (open loop)", "",
+              "`AircraftParams(dynamics=\"sitl_plane\")` (lrta_mav/sim/sitl_plane.py: SIM_Plane's forces and moments, "
+              "ArduPlane's roll / pitch / yaw loops with plane.parm's gains and the flights' YAW2SRV_*, "
+              f"{AircraftParams().physics_rate_hz:g} Hz rigid body), fed the nav_roll of part 2 and SITL's height, "
+              "inside the mission (current item past the start):", "",
+              "| quantity | port | model (bank lag, turn law) driven the same way |", "|---|---|---|",
+              f"| roll RMS deg, one continuous run per flight | {_rms(cat['roll']):.2f} | {_rms(cat['lag']):.2f} |",
+              f"| air course 5 s ahead RMS deg, started cold at SITL's state ({len(cat['course_port'])} starts) | "
+              f"{_rms(cat['course_port']):.2f} (mean {np.mean(cat['course_port']):+.2f}) | "
+              f"{_rms(cat['course_model']):.2f} (mean {np.mean(cat['course_model']):+.2f}) |",
+              f"| the same, the port started warm (10 s on the recorded demands, then set to SITL's attitude, "
+              f"velocity and height) | {_rms(cat['course_warm']):.2f} (mean {np.mean(cat['course_warm']):+.2f}) | |",
+              f"| course change over 5 s inside the continuous run, RMS deg ({len(cat['run_port'])} windows) | "
+              f"{_rms(cat['run_port']):.2f} (mean {np.mean(cat['run_port']):+.2f}) | "
+              f"{_rms(cat['run_model']):.2f} (mean {np.mean(cat['run_model']):+.2f}) |", "",
+              "Started cold, the port's integrators (the yaw loop's holds the rudder in a turn), servo positions and "
+              "body rates are at their level-flight values, not SITL's; the continuous run has them warmed up.", ""]
+    print("\n".join(lines[-13:]), flush=True)
     tr = turn_rate([(d, c["wind"]) for d, c in zip(logs, cases, strict=True)])
     lines += ["## 3. Turn rate and sideslip", "",
               f"Air-relative course rate / (g tan(phi) / V): left turns {tr['rate_left']:.3f}, right turns "
@@ -342,7 +505,7 @@ def main() -> int:
               f"off by {d_model[0]:+.2f} deg mean, {d_model[1]:.2f} deg RMS with the model's factor, "
               f"{d_fit[0]:+.2f} / {d_fit[1]:.2f} deg with the fitted left/right factors (a first-order lag of "
               "the turn rate behind the bank makes it worse: docs/FLIGHT_MODEL.md).", ""]
-    print("\n".join(lines[-9:]), flush=True)
+    print("\n".join(lines[-6:]), flush=True)
     fitted = {"roll_natural_freq_rad_s": s2["wn"], "roll_damping": s2["zeta"], "roll_delay_s": s2["delay_s"],
               "roll_rate_limit_deg_s": s2["rate_deg_s"]}
     turn = {"turn_rate_scale_left": round(tr["rate_left"], 3), "turn_rate_scale_right": round(tr["rate_right"], 3),
@@ -359,28 +522,45 @@ def main() -> int:
         ("turn speed gain 0.03 + fitted turn rate", {"turn_speed_gain": 0.03,
                                                      "turn_rate_scale_left": turn["turn_rate_scale_left"],
                                                      "turn_rate_scale_right": turn["turn_rate_scale_right"]}),
+        (PORT, {"dynamics": "sitl_plane"}),
     ]
     lines += ["True airspeed in banks (the model's `turn_speed_gain` "
               f"{AircraftParams().turn_speed_gain:g}):", "", *bank_speed(args.keep, cases, logs), ""]
     lines += ["## 4. Closed loop: the model flown on the same waypoints", "",
               "| model setting | smallest margin within 1 m | within 2.6 m | largest gap m | per-target gap RMS m | "
-              "heading RMS deg (median) | position RMS m (median) | flights that flew another path |",
-              "|---|---|---|---|---|---|---|---|"]
+              "the same without the flights on another path | "
+              "heading RMS deg (median) | position RMS m (median) | cross-track to SITL's track RMS m (median) | "
+              "flights that flew another path |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     base: list[dict[str, float]] = []
+    port: list[dict[str, float]] = []
+    notes = []
     for name, kw in settings:
+        t1 = time.process_time()
         r = closed_loop(cases, **kw)
         if not kw:
             base = r["margins"]  # the defaults' margins, for part 5
+        if name == PORT:
+            port = r["margins"]
+            notes.append(f"{PORT}: {time.process_time() - t1:.0f} CPU s for the {len(cases)} flights; smallest-margin "
+                         "gaps m: " + ", ".join(f"{c['tag']} {x:+.1f}" for c, x in zip(cases, r["small"], strict=True)))
+        if r["other"]:
+            notes.append(f"{name}: another path in " + "; ".join(r["other"]))
         lines.append(f"| {name} | {r['within_1m']}/{r['flights']} | {r['within_2_6m']}/{r['flights']} | "
-                     f"{r['small_max']:.1f} | {r['gap_rms']:.2f} | {r['heading_rms']:.2f} | {r['position_rms']:.1f} | "
+                     f"{r['small_max']:.1f} | {r['gap_rms']:.2f} | {r['gap_rms_same_path']:.2f} | "
+                     f"{r['heading_rms']:.2f} | {r['position_rms']:.1f} | {r['xtrack_rms']:.2f} | "
                      f"{r['diverged']} |")
         print(lines[-1], flush=True)
+    lines += ["", *[f"- {n}" for n in notes]]
     lines += ["", "## 5. The model against itself: how much a margin moves for a change that is not physics",
               "", "| change (defaults otherwise) | smallest margin within 1 m | largest smallest-margin change m | "
               "per-target change RMS / max m |", "|---|---|---|---|"]
-    for name, cfg in (("integration step 0.01 s instead of 0.02 s", {"dt_s": 0.01}),
-                      ("telemetry (the scored samples) at 50 Hz instead of 10 Hz", {"telemetry_rate_hz": 50.0})):
-        r = closed_loop(cases, config=cfg, against=base)
+    for name, cfg, ac_kw, ref in (
+            ("integration step 0.01 s instead of 0.02 s", {"dt_s": 0.01}, {}, base),
+            ("telemetry (the scored samples) at 50 Hz instead of 10 Hz", {"telemetry_rate_hz": 50.0}, {}, base),
+            ("SITL physics port: rigid body at 1200 Hz (SITL's rate) instead of 400 Hz", {},
+             {"dynamics": "sitl_plane", "physics_rate_hz": 1200.0}, port)):
+        r = closed_loop(cases, config=cfg, against=ref, **ac_kw)
         lines.append(f"| {name} | {r['within_1m']}/{r['flights']} | {r['small_max']:.1f} | "
                      f"{r['gap_rms']:.2f} / {r['gap_max']:.1f} |")
         print(lines[-1], flush=True)
