@@ -6,7 +6,7 @@ rigid body that ArduPlane SITL flies for its default ``--model plane`` frame, un
 roll, pitch and yaw (sideslip) controllers. The L1 guidance stays :mod:`lrta_mav.sim.l1`.
 
 Written from these ArduPilot sources (GPLv3; the SITL binary was built from
-fbb785859a36e9f9bc11d22bee2af74ee146ee7c, ../shared/sitl/README.md; that commit was not available
+fbb785859a36e9f9bc11d22bee2af74ee146ee7c, as its README says; that commit was not available
 here, so the files were read as stored at the commits named, or, where no commit is named, in
 copies of the file found by text search):
 
@@ -147,7 +147,7 @@ class RateLoopGains:
     filt_d_hz: float = 12.0
 
 
-#: plane.parm's roll and pitch loops (../shared/sitl/plane.parm).
+#: The roll and pitch loops of plane.parm (ArduPilot Tools/autotest/models/plane.parm, the defaults file SITL ran with).
 PLANE_PARM_ROLL = RateLoopGains(0.25, 0.3, 0.25, 0.01743, 0.237212)
 PLANE_PARM_PITCH = RateLoopGains(0.25, 0.15, 0.11, 0.007265, 0.595723)
 
