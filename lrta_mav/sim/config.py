@@ -86,9 +86,11 @@ class AircraftParams:
         ``"point_mass"`` (the default): the bank lag and turn law above. ``"sitl_plane"``: fly
         the port of ArduPilot SITL's "plane" physics under ArduPlane's roll / pitch / yaw
         controllers instead (:mod:`lrta_mav.sim.sitl_plane`); the L1 guidance and the mission
-        logic are the same, and the roll, turn, speed-gain and sideslip terms above are not used
-        (the rigid body produces them). Results against SITL:
-        ``benchmarks/results/sitl_dynamics.md``.
+        logic are the same. The ``roll_*``, ``turn_*`` and ``sideslip_per_roll`` terms above are
+        not used (the rigid body produces them); :attr:`airspeed_m_s` is the true airspeed held,
+        :attr:`climb_rate_m_s` / :attr:`sink_rate_m_s` limit the height hold, :attr:`tas_ratio`
+        relates the airspeed the controllers read to the true one, :attr:`loiter_radius_scale`
+        stays the guidance's. Results against SITL: ``benchmarks/results/sitl_dynamics.md``.
     physics_rate_hz : float
         Integration rate of the ``"sitl_plane"`` rigid body [Hz] (SITL's is 1200), rounded to
         whole sub-steps of :attr:`SimConfig.dt_s`.
