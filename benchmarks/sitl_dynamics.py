@@ -523,6 +523,9 @@ def main() -> int:
                                                      "turn_rate_scale_left": turn["turn_rate_scale_left"],
                                                      "turn_rate_scale_right": turn["turn_rate_scale_right"]}),
         (PORT, {"dynamics": "sitl_plane"}),
+        # the airspeed the port's controllers read (speed scaler, yaw loop) from the ISA EAS-to-TAS
+        # ratio at the site (1.034) instead of the 1.073 the SITL autopilot read: a sensitivity check
+        ("SITL physics port, controllers reading the ISA airspeed", {"dynamics": "sitl_plane", "tas_ratio": 1.0337}),
     ]
     lines += ["True airspeed in banks (the model's `turn_speed_gain` "
               f"{AircraftParams().turn_speed_gain:g}):", "", *bank_speed(args.keep, cases, logs), ""]
