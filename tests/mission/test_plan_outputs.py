@@ -46,8 +46,8 @@ def _set_version(out: Path, refs: dict[str, Path]) -> str:
 @pytest.mark.slow
 def test_sigkill_while_writing_never_leaves_a_mix(tmp_path: Path) -> None:
     """Plan B into a folder that holds plan A; SIGKILL 0.1-300 ms (log-uniform) after the first
-    temporary appears, 4 times; every time the folder holds A or B whole, and the next run leaves
-    no temporary behind."""
+    temporary appears, 3 times; every time the folder holds A or B whole, and the next run leaves
+    no temporary behind (the writer's own kill test, tests/fsutil/test_file_set.py, kills more often)."""
     a = tmp_path / "a" / "m.yaml"
     b = tmp_path / "b" / "m.yaml"
     a.parent.mkdir()
@@ -64,7 +64,7 @@ def test_sigkill_while_writing_never_leaves_a_mix(tmp_path: Path) -> None:
     out = work / "out"
     rng = random.Random(7)
     outcomes = []
-    for _ in range(4):
+    for _ in range(3):
         if out.exists():
             shutil.rmtree(out)
         shutil.copytree(refs["A"], out)

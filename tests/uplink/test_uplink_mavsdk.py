@@ -58,10 +58,14 @@ def test_mavsdk_ground_station_against_the_mock(make_mock, personality: str) -> 
 
 
 def test_lossy_link_to_mavsdk_vehicle_never_false_success() -> None:
-    """20 % loss both ways through a relay, default timing: verified or a clean, true failure."""
+    """20 % loss both ways through a relay, default timing: verified or a clean, true failure.
+
+    One seeded run (about 20 s, bound by the vehicle's own timers); the 40-run measurement of the
+    same exchange is ``benchmarks/lossy_link.py --vehicle mavsdk`` (benchmarks/results/lossy_link.md).
+    """
     outcomes = []
     old, new = _mission(30, 100.0), _mission(40, 150.0)
-    for seed in range(2):
+    for seed in range(1):
         with MavsdkVehicle() as vehicle:
             gcs_upload(vehicle.url, old)
             with UdpRelay(vehicle.port, loss_up=0.2, loss_down=0.2, seed=seed) as relay:
@@ -79,4 +83,4 @@ def test_lossy_link_to_mavsdk_vehicle_never_false_success() -> None:
                     assert [it.alt_m for it in vehicle.held()] == [150.0] * 40  # never a false success
                     outcomes.append("verified")
     print(f"\nMAVSDK vehicle, 20 % loss both ways, 40 items: {outcomes}")
-    assert len(outcomes) == 2
+    assert len(outcomes) == 1
