@@ -110,6 +110,13 @@ def _get(d: Any, path: str, src: str) -> Any:
     return cur
 
 
+def _list(d: Any, path: str, src: str) -> list[Any]:
+    v = _get(d, path, src)
+    if not isinstance(v, list):
+        raise InputError("must be a list", source=src, field=path, value=v)
+    return v
+
+
 def _f(d: Any, path: str, src: str) -> float:
     v = _get(d, path, src)
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
@@ -134,16 +141,19 @@ def parse_summary(data: Any, source: str = "<summary>") -> MissionSummary:
     try:
         targets = tuple(SummaryTarget(str(t["name"]), float(t["lat_deg"]), float(t["lon_deg"]),
                                       float(t["x_m"]), float(t["y_m"]), float(t["seen_at_s"]),
-                                      float(t["margin_flown_m"])) for t in _get(data, "targets", source))
+                                      float(t["margin_flown_m"])) for t in _list(data, "targets", source))
         wps = tuple(SummaryWaypoint(None if w["seq"] is None else int(w["seq"]), str(w["role"]),
                                     float(w["lat_deg"]), float(w["lon_deg"]), float(w["x_m"]),
                                     float(w["y_m"]), float(w["alt_m"]), float(w["acceptance_radius_m"]))
-                    for w in _get(data, "waypoints", source))
-        local = np.array(_get(data, "path.local_m", source), dtype=np.float64).reshape(-1, 3)
-        latlon = np.array(_get(data, "path.latlon_deg", source), dtype=np.float64).reshape(-1, 2)
+                    for w in _list(data, "waypoints", source))
+        local = np.array(_list(data, "path.local_m", source), dtype=np.float64).reshape(-1, 3)
+        latlon = np.array(_list(data, "path.latlon_deg", source), dtype=np.float64).reshape(-1, 2)
     except (KeyError, TypeError, ValueError) as exc:
         raise InputError(f"malformed targets, waypoints or path ({type(exc).__name__}: {exc})",
                          source=source) from None
+    order = _list(data, "order", source)
+    if not all(isinstance(n, str) for n in order):
+        raise InputError("must be a list of target names", source=source, field="order", value=order)
     return MissionSummary(
         name=str(_get(data, "mission.name", source)),
         origin_lat_deg=_f(data, "origin.lat_deg", source), origin_lon_deg=_f(data, "origin.lon_deg", source),
@@ -152,7 +162,7 @@ def parse_summary(data: Any, source: str = "<summary>") -> MissionSummary:
         footprint_length_m=_f(data, "footprint.length_m", source),
         footprint_width_m=_f(data, "footprint.width_m", source),
         length_m=_f(data, "length_m", source), flight_time_s=_f(data, "flight_time_s", source),
-        order=tuple(str(n) for n in _get(data, "order", source)), targets=targets, waypoints=wps,
+        order=tuple(order), targets=targets, waypoints=wps,
         path_local_m=local, path_latlon_deg=latlon, raw=dict(data), items_digest=_digest(data, source))
 
 

@@ -108,3 +108,24 @@ def test_kml(planned_three: PlannedMission, tmp_path: Path) -> None:
 def test_png_map(planned_three: PlannedMission) -> None:
     png = render_map_png(planned_three, dpi=60)
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+
+
+@pytest.mark.parametrize(("field", "value"), [("order", 0), ("order", "T1"), ("order", [1, 2]),
+                                              ("targets", 7), ("waypoints", {"seq": 1}),
+                                              ("path.local_m", 3.5), ("path.latlon_deg", None)])
+def test_a_summary_field_of_the_wrong_kind_is_named(planned_three: PlannedMission, tmp_path: Path,
+                                                   field: str, value: object) -> None:
+    """Found by the fuzz suite: ``"order": 0`` raised a TypeError (a traceback from ``replay``)."""
+    good = tmp_path / "good.summary.json"
+    write_summary(good, summary_dict(planned_three))
+    d = json.loads(good.read_text())
+    *parents, last = field.split(".")
+    node = d
+    for part in parents:
+        node = node[part]
+    node[last] = value
+    bad = tmp_path / "bad.summary.json"
+    bad.write_text(json.dumps(d))
+    with pytest.raises(InputError) as err:
+        read_summary(bad)
+    assert field in str(err.value) and "bad.summary.json" in str(err.value)
