@@ -25,7 +25,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="lrta: LRTA* to convergence (default); nilrta: stop after --ni-trials trials "
                         "without improvement; astar: exact IDA*")
     p.add_argument("--heuristic", default=None, metavar="NAME",
-                   help="initial heuristic: mhp-reach (default), mhp, reach, zero, paper, paper-max "
+                   help="initial heuristic: mhp-turn (default of lrta and astar), mhp-reach (default of nilrta), "
+                        "mhp-pair, mhp, reach, zero, paper, paper-max "
                         "(the paper's two are not admissible: their LRTA* stop is reported as paper_converged)")
     p.add_argument("--engine", default="compiled", metavar="{compiled,python}",
                    help="compiled kernels (default) or the plain-Python reference")

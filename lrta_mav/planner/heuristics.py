@@ -65,6 +65,9 @@ class HeuristicSpec:
     pair : bool
         Bound family: add the heading-aware pair part (:mod:`lrta_mav.planner.pairedge`; still air
         only, in wind the entry is its other parts).
+    turn : bool
+        Bound family: add the turn-pair part (:func:`lrta_mav.planner.hvalue.turn_part`; still air
+        only) at nodes with 2 to :data:`TURN_LEFT` targets left.
     summary : str
         One line for help texts.
     """
@@ -75,6 +78,7 @@ class HeuristicSpec:
     first_table: bool = False
     ordering: bool = False
     pair: bool = False
+    turn: bool = False
     summary: str = ""
 
 
@@ -92,10 +96,26 @@ REGISTRY: dict[str, HeuristicSpec] = {s.name: s for s in (
                   summary="mhp with the tree's first-sensing table (the default)"),
     HeuristicSpec("mhp-pair", True, FAMILY_BOUND, first_table=True, ordering=True, pair=True,
                   summary="mhp-reach with heading-aware pair bounds between targets (still air)"),
+    HeuristicSpec("mhp-turn", True, FAMILY_BOUND, first_table=True, ordering=True, turn=True,
+                  summary="mhp-reach with pair bounds by net turn at nodes with few targets left "
+                          "(still air; LRTA*'s and IDA*'s default)"),
 )}
 HEURISTICS = tuple(REGISTRY)
 ADMISSIBLE = tuple(n for n, s in REGISTRY.items() if s.admissible)
 DEFAULT_HEURISTIC = "mhp-reach"
+#: The default of the searches that prove ``k*`` (LRTA* and the exact IDA*): a stronger bound whose cost
+#: per node pays where a proof is the work; NILRTA* (and so ``plan``) keeps :data:`DEFAULT_HEURISTIC`.
+PROOF_HEURISTIC = "mhp-turn"
+#: The turn-pair part is evaluated at nodes with 2 to this many targets left.
+TURN_LEFT = 3
+#: Net turns the turn-pair part tries at most (``|m|`` below it; larger ones are bounded by ``|m|``).
+TURN_STEPS = 256
+
+
+def default_heuristic(algorithm: str) -> str:
+    """The heuristic an algorithm uses unless told: :data:`PROOF_HEURISTIC` for ``lrta`` and ``astar``,
+    :data:`DEFAULT_HEURISTIC` else."""
+    return PROOF_HEURISTIC if algorithm in ("lrta", "astar") else DEFAULT_HEURISTIC
 
 
 def heuristic_spec(name: str) -> HeuristicSpec:
@@ -193,5 +213,17 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels 
         pt, nb, fc = pair_tables(tree.tx, tree.ty, tree.dpsi, tree.ds, float(rho), table, origin, cell, cap,
                                  tree.half_length, tree.half_width)
         heur = heur._replace(pair=True, pair_table=pt, pair_bins=int(nb), pair_fcap=int(fc),
+                             fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64))
+    if spec.turn and spec.first_table and tree.drift_x == 0.0 and tree.drift_y == 0.0 and tree.tx.shape[0] >= 2:
+        from lrta_mav.planner.pairedge import footprint_eroded
+        from lrta_mav.planner.reach import turn_table
+
+        turns = turn_table(scenario.step, scenario.footprint.length / scenario.turn_radius,
+                           scenario.footprint.width / scenario.turn_radius, scenario.effective_lookback, kernels)
+        er, pad = footprint_eroded(table, cap, cell, tree.half_length, tree.half_width)
+        steps = np.arange(TURN_STEPS) * tree.dpsi
+        heur = heur._replace(turn=True, turn_table=turns, turn_half=(turns.shape[0] - 1) // 2, turn_erode=er,
+                             turn_erode_origin=float(origin - pad * cell), turn_cos=np.cos(steps),
+                             turn_sin=np.sin(steps), turn_left=TURN_LEFT,
                              fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64))
     return heur

@@ -60,6 +60,8 @@ HP_BIG = 1 << 29
 #: tree's depth budget, far below 2**15); half the bytes of int32 keep more of the table in the
 #: processor's cache (profiled: its loads were about 15 % of NILRTA*'s kernel time with int32).
 TABLE_DTYPE = np.int16
+#: Element type of the first-sensing table by net turn and of its footprint-eroded twin (the turn part).
+TURNS_DTYPE = np.int16
 
 
 class HeuristicParams(NamedTuple):
@@ -91,9 +93,26 @@ class HeuristicParams(NamedTuple):
     pair_bins, pair_fcap : int
         Heading bins of ``[0, 2 pi)`` and the last first leg tabulated (beyond it ``P`` grows by one a move).
     fbuf : numpy.ndarray of int64, shape (n,)
-        Scratch: the first legs of the node being evaluated (pair only). Written by every
+        Scratch: the first legs of the node being evaluated (pair and turn only). Written by every
         evaluation, so one prepared record serves one search at a time (``prepare`` makes a new
         one per call; the kernels hold the GIL).
+    turn : bool
+        The turn-pair part (:func:`turn_part`; still air only).
+    turn_table : numpy.ndarray of TURNS_DTYPE, shape (2 K + 1, m, m)
+        The first-sensing table by net turn (:attr:`lrta_mav.planner.reach.ReachTable.turns`), on the
+        grid of ``table`` (turn only; 1x1x1 else).
+    turn_half : int
+        ``K``: ``turn_table[K + j]`` is net turn ``j``.
+    turn_erode : numpy.ndarray of TURNS_DTYPE, shape (p, p)
+        The first-sensing table's minimum over a footprint placed anywhere on the cell
+        (:func:`lrta_mav.planner.pairedge.footprint_eroded`), cell ``table_cell``, first edge at
+        ``turn_erode_origin`` (turn only; 1x1 else).
+    turn_erode_origin : float
+        Along/cross coordinate of ``turn_erode``'s first cell edge.
+    turn_cos, turn_sin : numpy.ndarray of float64, shape (M,)
+        ``cos(j dpsi)``, ``sin(j dpsi)`` for ``j = 0 .. M - 1`` (turn only).
+    turn_left : int
+        The turn part is evaluated at nodes with 2 to ``turn_left`` targets left.
     """
 
     family: int
@@ -112,6 +131,14 @@ class HeuristicParams(NamedTuple):
     pair_bins: int = 1
     pair_fcap: int = 0
     fbuf: np.ndarray = np.zeros(1, dtype=np.int64)
+    turn: bool = False
+    turn_table: np.ndarray = np.zeros((1, 1, 1), dtype=TURNS_DTYPE)
+    turn_half: int = 0
+    turn_erode: np.ndarray = np.zeros((1, 1), dtype=TURNS_DTYPE)
+    turn_erode_origin: float = 0.0
+    turn_cos: np.ndarray = np.ones(1)
+    turn_sin: np.ndarray = np.zeros(1)
+    turn_left: int = 0
 
 
 def moves_for(length: float, ds: float) -> int:
@@ -280,7 +307,7 @@ def h_and_tie(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: fl
                 return f, min(total + f, TIE_MAX)
             total += f
             count += 1
-            if heur.pair:
+            if heur.pair or heur.turn:
                 fbuf[i] = f
             if f > best_max:
                 best_max = f
@@ -296,7 +323,107 @@ def h_and_tie(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: fl
         v = pair_part(heur, s, c, unsensed, n, cut)
         if v > best:
             best = v
+    if heur.turn and 2 <= count <= heur.turn_left and best <= cut:
+        v = turn_part(tree, heur, x, y, s, c, unsensed, best, cut)
+        if v > best:
+            best = v
     return best, total
+
+
+def turn_index(heur: HeuristicParams, along: float, cross: float, origin: float, n: int) -> tuple[int, int, bool]:
+    """Cell ``(ia, ic)`` of vehicle-frame offset ``(along, cross)`` on a grid of ``n`` cells a side of cell
+    ``heur.table_cell`` whose first edge is at ``origin``, and whether it lies on the grid."""
+    ia = int(math.floor(quotient(along - origin, heur.table_cell)))
+    ic = int(math.floor(quotient(cross - origin, heur.table_cell)))
+    return ia, ic, 0 <= ia < n and 0 <= ic < n
+
+
+def turn_order(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: float, c: float, a: int,
+               b: int, lo: int, cut: int) -> int:
+    """Fewest moves [lower bound] until ``b`` is sensed on a branch that senses ``a`` no later than ``b``.
+
+    ``a`` is first sensed at a node with net turn ``m`` (R moves less L moves) after at least
+    ``T_m(a)`` moves (the first-sensing table by net turn at ``a``'s offset) and at least ``F_a``;
+    that node's heading is ``psi + m dpsi`` and ``a`` lies in its footprint, so ``b`` then needs at
+    least ``E(R(-psi - m dpsi) (t_b - t_a))`` more (the table's minimum over every footprint
+    position of ``a``). The bound is ``max(F_b, min over m of [max(T_m(a), F_a) + E(...)])``; net
+    turns are tried by ``|m|`` upwards, stopping once ``|m|`` reaches the minimum so far (every term
+    is at least ``|m|``), the value falls to ``lo`` (it can no longer matter) or ``|m|`` exceeds
+    ``cut`` (the value is then above ``cut``: some value in ``(cut, bound]`` is returned).
+    """
+    tx = tree.tx
+    ty = tree.ty
+    dx = tx[a] - x
+    dy = ty[a] - y
+    t3 = heur.turn_table
+    half = heur.turn_half
+    ia, ic, inside = turn_index(heur, dx * s + dy * c, dx * c - dy * s, heur.table_origin, t3.shape[1])
+    wx = tx[b] - tx[a]
+    wy = ty[b] - ty[a]
+    al0 = wx * s + wy * c
+    cr0 = wx * c - wy * s
+    er = heur.turn_erode
+    ne = er.shape[0]
+    fa = heur.fbuf[a]
+    far = half + 1
+    v = 1 << 30
+    mmax = heur.turn_cos.shape[0]
+    am = 0
+    while am < mmax:
+        if am >= v or v <= lo:
+            break
+        if am > cut:
+            v = am  # every term left is at least am, and so is v: the bound exceeds cut
+            break
+        for sgn in range(2):
+            if am == 0 and sgn == 1:
+                break
+            j = am if sgn == 0 else -am
+            if am <= half and inside:
+                tv = int(t3[half + j, ia, ic])
+            else:
+                tv = far if am <= half else am
+            if tv < fa:
+                tv = fa
+            if tv >= v:
+                continue
+            cp = heur.turn_cos[am]
+            sp = heur.turn_sin[am] if sgn == 0 else -heur.turn_sin[am]
+            ea, ec, on = turn_index(heur, cp * al0 + sp * cr0, cp * cr0 - sp * al0, heur.turn_erode_origin, ne)
+            e = int(er[ea, ec]) if on else heur.table_cap
+            if tv + e < v:
+                v = tv + e
+        am += 1
+    if am >= mmax and mmax < v:
+        v = mmax  # net turns beyond the cosines kept: every such term is at least mmax
+    fb = heur.fbuf[b]
+    if v < fb:
+        v = fb
+    return v
+
+
+def turn_part(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: float, c: float,
+              unsensed: int, lo: int, cut: int) -> int:
+    """The turn-pair part: the hardest pair of ``unsensed``, each pair the easier of its two orders
+    (:func:`turn_order`); ``lo`` is the value of the other parts (pairs at or below it are not
+    refined). Reads the first legs from ``heur.fbuf``. Returns as soon as a pair exceeds ``cut``."""
+    n = tree.tx.shape[0]
+    pm = lo
+    for i in range(n):
+        if (unsensed >> i) & 1:
+            for j in range(i + 1, n):
+                if (unsensed >> j) & 1:
+                    v = turn_order(tree, heur, x, y, s, c, i, j, pm, cut)
+                    if v <= pm:
+                        continue
+                    w = turn_order(tree, heur, x, y, s, c, j, i, pm, cut)
+                    if w < v:
+                        v = w
+                    if v > pm:
+                        pm = v
+                        if pm > cut:
+                            return pm
+    return pm
 
 
 def pair_value(heur: HeuristicParams, i: int, j: int, b0: int, f: int) -> int:

@@ -128,3 +128,39 @@ def pair_tables(tx: np.ndarray, ty: np.ndarray, dpsi: float, ds: float, rho: flo
             v = np.maximum(fs[None, None, :], tm[:, :, None]) + g[None, :, None]  # (nb, nb, fc+1)
             pt[i, j] = v.min(axis=1)
     return np.ascontiguousarray(np.minimum(pt, np.iinfo(PAIR_DTYPE).max).astype(PAIR_DTYPE)), nb, fc
+
+
+def footprint_eroded(table: np.ndarray, cap: int, cell: float, half_length: float, half_width: float
+                     ) -> tuple[np.ndarray, int]:
+    """``(E, pad)``: the first-sensing table's minimum over every position of a point in the footprint (the
+    turn part's table, :func:`lrta_mav.planner.hvalue.turn_order`).
+
+    For a point ``d`` of cell ``c`` (grid of ``table``, padded by ``pad`` cells a side, where the table
+    is its cap) and any ``o`` in the footprint (``|along| <= half_length``, ``|cross| <= half_width``),
+    ``d + o`` lies in cell ``c + floor(o / cell) + {0, 1}`` on each axis, so ``E[c + pad]``, the
+    minimum of ``table`` over those cells, is at most ``T(d + o)`` for every such ``o``: the moves a
+    vehicle needs to sense a target at ``d + o`` of its frame, whatever the footprint position
+    ``o`` of the point it sensed. (Unlike :func:`eroded_table` it is read at one exact point, so it
+    needs no margin for a heading bin.) Lengths in the table's unit; values of TURNS_DTYPE.
+    """
+    from lrta_mav.planner.hvalue import TURNS_DTYPE
+
+    eps = 1e-9
+    a0 = int(math.floor(-(half_length + eps) / cell))
+    a1 = int(math.floor((half_length + eps) / cell)) + 1
+    c0 = int(math.floor(-(half_width + eps) / cell))
+    c1 = int(math.floor((half_width + eps) / cell)) + 1
+    reach = max(-a0, a1, -c0, c1)
+    pad = reach + 1
+    n = table.shape[0]
+    big = pad + reach
+    t = np.pad(np.asarray(table, dtype=np.int32), big, constant_values=cap)
+    m = n + 2 * pad
+    # E[e] = min over da in [a0, a1], dc in [c0, c1] of t[e + reach + da, e' + reach + dc] (t is offset by big)
+    rows = np.full((m, t.shape[1]), np.iinfo(np.int32).max, dtype=np.int32)
+    for da in range(a0, a1 + 1):
+        rows = np.minimum(rows, t[reach + da:reach + da + m, :])
+    e = np.full((m, m), np.iinfo(np.int32).max, dtype=np.int32)
+    for dc in range(c0, c1 + 1):
+        e = np.minimum(e, rows[:, reach + dc:reach + dc + m])
+    return np.ascontiguousarray(e.astype(TURNS_DTYPE)), pad

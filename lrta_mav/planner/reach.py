@@ -35,13 +35,14 @@ import logging
 import math
 import os
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from lrta_mav.planner.hvalue import TURNS_DTYPE
 from lrta_mav.planner.tree import next_since, turn_allowed, unit_tree
 
 if TYPE_CHECKING:
@@ -84,6 +85,11 @@ class ReachTable:
         ``K + 1``, the value outside the enumerated depth.
     depth : int
         ``K``, the depth enumerated.
+    turns : numpy.ndarray of TURNS_DTYPE (int16), shape (2 K + 1, n, n), or shape (0, 0, 0)
+        The table by net turn: ``turns[K + m, ia, ic]`` is a lower bound on the moves after which a
+        branch can sense a point of the cell with its net turn (R moves less L moves) equal to ``m``
+        at that moment (at least ``table``; ``|m| > K`` needs more than ``K`` moves). Empty when
+        loaded from the cache without it (:func:`turn_table` loads it).
     """
 
     table: np.ndarray
@@ -91,6 +97,7 @@ class ReachTable:
     cell: float
     cap: int
     depth: int
+    turns: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 0), dtype=TURNS_DTYPE))
 
 
 def _depth_for_budget(dpsi: float, lookback: int, budget: int) -> int:
@@ -208,10 +215,11 @@ def build_table(dpsi: float, length: float, width: float, lookback: int,
     n = int(math.ceil(2 * extent / cell))
     origin = -n * cell / 2
     cap = depth + 1
-    table = np.full((n, n), cap, dtype=np.int32)
-    k.reach_fill(table, origin, cell, depth, unit_tree(dpsi, length, width, lookback), np.zeros((3, depth + 1)),
-                 np.zeros((4, depth + 1), dtype=np.int64))
-    table = np.ascontiguousarray(np.minimum(table, table[:, ::-1]))  # add the skipped mirror images
+    turns = np.full((2 * depth + 1, n, n), cap, dtype=TURNS_DTYPE)
+    k.reach_fill(turns, origin, cell, depth, unit_tree(dpsi, length, width, lookback), np.zeros((3, depth + 1)),
+                 np.zeros((5, depth + 1), dtype=np.int64))
+    turns = np.minimum(turns, turns[::-1, :, ::-1])  # add the skipped mirror images (net turn -m, cross -c)
+    table = np.ascontiguousarray(turns.min(axis=0).astype(np.int32))
     kf = min(depth, _depth_for_level(lookback, frontier_budget))
     if passes > 0 and kf > 0:
         clusters = frontier_clusters(kf, dpsi, lookback, cell, k)
@@ -223,7 +231,9 @@ def build_table(dpsi: float, length: float, width: float, lookback: int,
                               scratch) == 0:
                 break
             table = nxt
-    return ReachTable(table=table, origin=origin, cell=cell, cap=cap, depth=depth)
+    # a branch that senses the point with net turn m is one that senses it: never below the table
+    turns = np.ascontiguousarray(np.maximum(turns, table[None, :, :]).astype(TURNS_DTYPE))
+    return ReachTable(table=table, origin=origin, cell=cell, cap=cap, depth=depth, turns=turns)
 
 
 def _depth_for_level(lookback: int, budget: int) -> int:
@@ -320,6 +330,56 @@ def first_sensing_table(dpsi: float, length: float, width: float, lookback: int,
         np.savez(tmp, version=TABLE_VERSION, key=key, builder=builder, checksum=_checksum(tab), table=tab.table,
                  origin=tab.origin, cell=tab.cell, cap=tab.cap, depth=tab.depth)
         os.replace(tmp, path)
+        _save_turns(tab, dpsi, length, width, lookback, builder)
     except OSError:
         pass  # a read-only home: the table is rebuilt next time, nothing else changes
-    return tab
+    return ReachTable(table=tab.table, origin=tab.origin, cell=tab.cell, cap=tab.cap, depth=tab.depth)
+
+
+def _turns_checksum(turns: np.ndarray, key: str) -> str:
+    h = hashlib.sha1(np.ascontiguousarray(turns, dtype=TURNS_DTYPE).tobytes())
+    h.update(f"{key}|{turns.shape}".encode())
+    return h.hexdigest()
+
+
+def _turns_path(dpsi: float, length: float, width: float, lookback: int, builder: str) -> Path:
+    return cache_path(dpsi, length, width, lookback, builder).with_suffix(".turns.npz")
+
+
+def _save_turns(tab: ReachTable, dpsi: float, length: float, width: float, lookback: int, builder: str) -> None:
+    key = table_key(dpsi, length, width, lookback)
+    path = _turns_path(dpsi, length, width, lookback, builder)
+    tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
+    np.savez(tmp, key=key, builder=builder, checksum=_turns_checksum(tab.turns, key), turns=tab.turns)
+    os.replace(tmp, path)
+
+
+@lru_cache(maxsize=8)
+def turn_table(dpsi: float, length: float, width: float, lookback: int, kernels: Kernels | None = None
+               ) -> np.ndarray:
+    """:attr:`ReachTable.turns` for these parameters (R_t units): from memory, the disk cache (a file beside
+    the first-sensing table's), or built anew with the table (both files then rewritten).
+
+    A damaged or mismatched file is rebuilt (one warning when damaged), as for :func:`first_sensing_table`.
+    """
+    key = table_key(dpsi, length, width, lookback)
+    builder = _builder_digest()
+    path = _turns_path(dpsi, length, width, lookback, builder)
+    if path.exists():
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                turns = np.ascontiguousarray(z["turns"], dtype=TURNS_DTYPE)
+                if str(z["key"]) == key and str(z["builder"]) == builder and \
+                        str(z["checksum"]) == _turns_checksum(turns, key):
+                    return turns
+                _log.warning("lrta-mav: warning: the planner's cached table %s is damaged; rebuilding it", path)
+        except (OSError, KeyError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+            _log.warning("lrta-mav: warning: the planner's cached table %s is damaged (%s); rebuilding it", path,
+                         type(exc).__name__)
+    tab = build_table(dpsi, length, width, lookback, kernels=kernels)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        _save_turns(tab, dpsi, length, width, lookback, builder)
+    except OSError:
+        pass
+    return tab.turns

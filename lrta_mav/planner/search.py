@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 from lrta_mav.errors import PlanningError
 from lrta_mav.planner.clock import SearchClock
-from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, heuristic_spec
+from lrta_mav.planner.heuristics import ADMISSIBLE, DEFAULT_HEURISTIC, default_heuristic, heuristic_spec
 from lrta_mav.planner.heuristics import prepare as prepare_heuristic
 from lrta_mav.planner.hvalue import HeuristicParams, evaluate
 from lrta_mav.planner.kernels import Kernels
@@ -137,7 +137,7 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
         raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
-    heuristic = heuristic or DEFAULT_HEURISTIC
+    heuristic = heuristic or default_heuristic(algorithm)
     spec = heuristic_spec(heuristic)
     if algorithm == "astar" and not spec.admissible:
         raise ValueError(f"the exact search needs an admissible heuristic ({', '.join(ADMISSIBLE)}), "
@@ -280,7 +280,9 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         time limit counts the search only (:func:`prepare` runs before its clock starts; the
         result's ``stats.prepare_s`` reports it).
     heuristic : str, optional
-        A name of :data:`lrta_mav.planner.heuristics.REGISTRY`; default ``mhp-reach``. ``astar``
+        A name of :data:`lrta_mav.planner.heuristics.REGISTRY`; default
+        :func:`~lrta_mav.planner.heuristics.default_heuristic` (``mhp-turn`` for ``lrta`` and
+        ``astar``, ``mhp-reach`` for ``nilrta``). ``astar``
         accepts only admissible ones. With an inadmissible one (the paper's), LRTA*'s stop is
         reported as ``paper_converged`` (not a proof) and the lower bound is the admissible
         default heuristic's value at the root.

@@ -132,10 +132,11 @@ def test_memory_bounded_lrta_prunes_and_still_proves_the_optimum(cap):
 @pytest.mark.parametrize("seed", [502, 505])
 @pytest.mark.parametrize("algorithm", ["lrta", "nilrta"])
 def test_pruning_is_the_same_in_both_engines(seed, algorithm):
+    # mhp-reach: with LRTA*'s default (mhp-turn) these scenarios converge before the store fills
     scn = paper_scenario(seed, 3, 0.45)
     lim = Limits(max_nodes=300, node_visits=100_000)
-    a = solve(scn, algorithm, limits=lim, ni_trials=300)
-    b = solve(scn, algorithm, limits=lim, ni_trials=300, engine="python")
+    a = solve(scn, algorithm, limits=lim, ni_trials=300, heuristic="mhp-reach")
+    b = solve(scn, algorithm, limits=lim, ni_trials=300, engine="python", heuristic="mhp-reach")
     assert a.stats.prunes > 0
     assert (a.status, a.moves, a.lower_bound_steps) == (b.status, b.moves, b.lower_bound_steps)
     sa, sb = a.stats, b.stats

@@ -40,7 +40,9 @@ CASES = {c["id"]: c for c in load_conformance()}
 def test_still_air_is_bit_identical_to_the_planner_before_wind(wind):
     for row in SNAPSHOT:
         scn = dataclasses.replace(scenario_from_dict(CASES[row["id"]]["scenario"]), wind=wind)
-        r = solve(scn, row["algorithm"], limits=Limits(node_visits=200_000, max_nodes=3 * 65536))
+        # recorded with mhp-reach, then every algorithm's default (LRTA* and IDA* now default to mhp-turn)
+        r = solve(scn, row["algorithm"], limits=Limits(node_visits=200_000, max_nodes=3 * 65536),
+                  heuristic="mhp-reach")
         st = r.stats
         got = {"moves": r.moves, "status": r.status, "lower_bound_steps": r.lower_bound_steps,
                "node_visits": st.node_visits, "node_visits_to_best": st.node_visits_to_best, "trials": st.trials,

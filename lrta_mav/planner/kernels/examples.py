@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from lrta_mav.planner.hvalue import FAMILY_BOUND, FAMILY_CODES, TABLE_DTYPE, HeuristicParams
+from lrta_mav.planner.hvalue import FAMILY_BOUND, FAMILY_CODES, TABLE_DTYPE, TURNS_DTYPE, HeuristicParams
 from lrta_mav.planner.kernels.records import (
     C_BEST,
     C_BLOCKS,
@@ -76,8 +76,8 @@ def example_args() -> dict[str, tuple[Any, ...]]:
         "ida_run": (stack, ictr, tree, heur, 7, 100, trig_memo(0.3)),
         "subset_bound": (node, 3, 0, 8, 100, ida_scratch(best + 2), tree, heur, trig_memo(0.3)),
         "pair_bound": (node, 7, 0, 8, 100, ida_scratch(best + 2), tree, heur, trig_memo(0.3)),
-        "reach_fill": (np.full((8, 8), 3, dtype=np.int32), -0.1, 0.025, 1, unit, np.zeros((3, 2)),
-                       np.zeros((4, 2), dtype=np.int64)),
+        "reach_fill": (np.full((3, 8, 8), 3, dtype=TURNS_DTYPE), -0.1, 0.025, 1, unit, np.zeros((3, 2)),
+                       np.zeros((5, 2), dtype=np.int64)),
         "reach_frontier": (1, unit, np.zeros((3, 3)), np.zeros((3, 2)), np.zeros((3, 2), dtype=np.int64)),
         "reach_extend": (np.full((8, 8), 3, dtype=np.int32), np.zeros((8, 8), dtype=np.int32),
                          np.ones((8, 8), dtype=np.bool_), -0.1, 0.025, 1, clusters, 0.3, 0.65, 3, 4.0,

@@ -625,15 +625,17 @@ def pair_bound(node: NodeState, unsensed: int, lo: int, upper: int, budget: int,
 # ------------------------------------------------------------------ first-sensing table builders
 def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: TreeParams, work: np.ndarray,
                iwork: np.ndarray) -> None:
-    """Mark, in ``table``, the fewest moves after which a branch's grown footprint touches each cell.
+    """Mark, in ``table[depth + m]``, the fewest moves after which a branch's grown footprint touches each
+    cell with the branch's net turn ``m`` (R moves less L moves, ``|m| <= depth``) at that moment.
 
     Enumerates the still-air tree ``tree`` (no targets) from the origin, heading 0 (+along = North,
-    the table's first axis; cross = East), to ``depth``, skipping branches whose first turn is R
-    (the mirror images of first-turn-L branches; the caller adds them). A cell is marked when its
-    centre lies in the footprint grown by half the cell's diagonal. Lengths in R_t. ``work`` (3 rows)
-    and ``iwork`` (4 rows) of zeros, at least ``depth + 1`` wide, are the DFS stack.
+    the table's second axis; cross = East, its third), to ``depth``, skipping branches whose first
+    turn is R (the mirror images of first-turn-L branches; the caller adds them). A cell is marked
+    when its centre lies in the footprint grown by half the cell's diagonal. Lengths in R_t.
+    ``table`` has ``2 depth + 1`` planes; ``work`` (3 rows) and ``iwork`` (5 rows) of zeros, at least
+    ``depth + 1`` wide, are the DFS stack. The minimum over the planes is the first-sensing table.
     """
-    n = table.shape[0]
+    n = table.shape[1]
     grow = cell * 0.7072  # half the cell diagonal, rounded up
     hl = tree.half_length + 1e-9 + grow
     hw = tree.half_width + 1e-9 + grow
@@ -645,13 +647,16 @@ def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: 
     ssr = iwork[1]
     snext = iwork[2]
     sturned = iwork[3]
+    sturn = iwork[4]
     ssl[0] = lookback
     ssr[0] = lookback
+    sturn[0] = 0
     d = 0
     mark = True
     while d >= 0:
         if mark:
             # rasterise the footprint of the node at depth d (vehicle frame: along = y, cross = x)
+            plane = table[depth + sturn[d]]
             x = sx[d]
             y = sy[d]
             psi = spsi[d]
@@ -666,7 +671,7 @@ def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: 
             for ia in range(i0, i1 + 1):
                 cy = origin + (ia + 0.5) * cell
                 for jc in range(j0, j1 + 1):
-                    if table[ia, jc] <= d:
+                    if plane[ia, jc] <= d:
                         continue
                     cx = origin + (jc + 0.5) * cell
                     dx = cx - x
@@ -674,7 +679,7 @@ def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: 
                     along = dx * s + dy * c
                     cross = dx * c - dy * s
                     if abs(along) <= hl and abs(cross) <= hw:
-                        table[ia, jc] = d
+                        plane[ia, jc] = d
             mark = False
         if d == depth or snext[d] > 2:
             d -= 1
@@ -695,6 +700,7 @@ def reach_fill(table: np.ndarray, origin: float, cell: float, depth: int, tree: 
         ssr[d] = sr2
         snext[d] = 0
         sturned[d] = 1 if (sturned[d - 1] == 1 or m != 1) else 0
+        sturn[d] = sturn[d - 1] + m - 1
         mark = True
 
 
@@ -841,6 +847,7 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
     return (tree.child_pose, tree.child_pose_sc, tree.move_angle, tree.sense, tree.sense_new, tree.sensed_mask,
             tree.sensed_bits_sc, tree.senses_all, tree.turn_allowed, tree.next_since, hvalue.h_value,
             hvalue.h_bounded, hvalue.h_and_tie, hvalue.first_leg, hvalue.first_leg_still, hvalue.quotient,
-            hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.drift_moves, sincos,
+            hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.turn_index, hvalue.turn_order,
+            hvalue.turn_part, hvalue.drift_moves, sincos,
             _alloc_block, _free_subtree, prune_deep, popcount, ida_run, _ida_pass, subset_bound, exact_bound,
             pair_bound)
