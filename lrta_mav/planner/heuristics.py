@@ -213,7 +213,8 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels 
         pt, nb, fc = pair_tables(tree.tx, tree.ty, tree.dpsi, tree.ds, float(rho), table, origin, cell, cap,
                                  tree.half_length, tree.half_width)
         heur = heur._replace(pair=True, pair_table=pt, pair_bins=int(nb), pair_fcap=int(fc),
-                             fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64))
+                             fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64),
+                             turn_last=np.zeros((tree.tx.shape[0], tree.tx.shape[0]), dtype=np.int64))
     if spec.turn and spec.first_table and tree.drift_x == 0.0 and tree.drift_y == 0.0 and tree.tx.shape[0] >= 2:
         from lrta_mav.planner.pairedge import footprint_eroded
         from lrta_mav.planner.reach import turn_table
@@ -222,8 +223,10 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels 
                            scenario.footprint.width / scenario.turn_radius, scenario.effective_lookback, kernels)
         er, pad = footprint_eroded(table, cap, cell, tree.half_length, tree.half_width)
         steps = np.arange(TURN_STEPS) * tree.dpsi
-        heur = heur._replace(turn=True, turn_table=turns, turn_half=(turns.shape[0] - 1) // 2, turn_erode=er,
+        heur = heur._replace(turn=True, turn_table=np.ascontiguousarray(turns.transpose(1, 2, 0)),
+                             turn_half=(turns.shape[0] - 1) // 2, turn_erode=er,
                              turn_erode_origin=float(origin - pad * cell), turn_cos=np.cos(steps),
                              turn_sin=np.sin(steps), turn_left=TURN_LEFT,
-                             fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64))
+                             fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64),
+                             turn_last=np.zeros((tree.tx.shape[0], tree.tx.shape[0]), dtype=np.int64))
     return heur

@@ -98,9 +98,10 @@ class HeuristicParams(NamedTuple):
         one per call; the kernels hold the GIL).
     turn : bool
         The turn-pair part (:func:`turn_part`; still air only).
-    turn_table : numpy.ndarray of TURNS_DTYPE, shape (2 K + 1, m, m)
+    turn_table : numpy.ndarray of TURNS_DTYPE, shape (m, m, 2 K + 1)
         The first-sensing table by net turn (:attr:`lrta_mav.planner.reach.ReachTable.turns`), on the
-        grid of ``table`` (turn only; 1x1x1 else).
+        grid of ``table``, indexed ``[along cell, cross cell, K + net turn]`` (the net turns of a cell
+        side by side in memory: the part reads them in a row; turn only; 1x1x1 else).
     turn_half : int
         ``K``: ``turn_table[K + j]`` is net turn ``j``.
     turn_erode : numpy.ndarray of TURNS_DTYPE, shape (p, p)
@@ -113,6 +114,10 @@ class HeuristicParams(NamedTuple):
         ``cos(j dpsi)``, ``sin(j dpsi)`` for ``j = 0 .. M - 1`` (turn only).
     turn_left : int
         The turn part is evaluated at nodes with 2 to ``turn_left`` targets left.
+    turn_last : numpy.ndarray of int64, shape (n, n)
+        Scratch: per ordered pair, the net turn of its last minimum (tried first next time; turn
+        only). Written by evaluations, as ``fbuf``; it changes which terms are computed, never a value
+        that matters (:func:`turn_order`).
     """
 
     family: int
@@ -139,6 +144,7 @@ class HeuristicParams(NamedTuple):
     turn_cos: np.ndarray = np.ones(1)
     turn_sin: np.ndarray = np.zeros(1)
     turn_left: int = 0
+    turn_last: np.ndarray = np.zeros((1, 1), dtype=np.int64)
 
 
 def moves_for(length: float, ds: float) -> int:
@@ -357,7 +363,7 @@ def turn_order(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: f
     dy = ty[a] - y
     t3 = heur.turn_table
     half = heur.turn_half
-    ia, ic, inside = turn_index(heur, dx * s + dy * c, dx * c - dy * s, heur.table_origin, t3.shape[1])
+    ia, ic, inside = turn_index(heur, dx * s + dy * c, dx * c - dy * s, heur.table_origin, t3.shape[0])
     wx = tx[b] - tx[a]
     wy = ty[b] - ty[a]
     al0 = wx * s + wy * c
@@ -366,8 +372,14 @@ def turn_order(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: f
     ne = er.shape[0]
     fa = heur.fbuf[a]
     far = half + 1
-    v = 1 << 30
     mmax = heur.turn_cos.shape[0]
+    # first the net turn that gave this order's minimum last time (siblings and neighbours share it):
+    # one term is an upper bound on the minimum, so it often settles ``v <= lo`` at once
+    last = heur.turn_last
+    jbest = int(last[a, b])
+    v = turn_term(heur, ia, ic, inside, fa, jbest, al0, cr0)
+    if v <= lo:
+        return v
     am = 0
     while am < mmax:
         if am >= v or v <= lo:
@@ -380,7 +392,7 @@ def turn_order(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: f
                 break
             j = am if sgn == 0 else -am
             if am <= half and inside:
-                tv = int(t3[half + j, ia, ic])
+                tv = int(t3[ia, ic, half + j])
             else:
                 tv = far if am <= half else am
             if tv < fa:
@@ -393,13 +405,35 @@ def turn_order(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: f
             e = int(er[ea, ec]) if on else heur.table_cap
             if tv + e < v:
                 v = tv + e
+                jbest = j
         am += 1
     if am >= mmax and mmax < v:
         v = mmax  # net turns beyond the cosines kept: every such term is at least mmax
+    last[a, b] = jbest
     fb = heur.fbuf[b]
     if v < fb:
         v = fb
     return v
+
+
+def turn_term(heur: HeuristicParams, ia: int, ic: int, inside: bool, fa: int, j: int, al0: float,
+              cr0: float) -> int:
+    """One term of :func:`turn_order`: net turn ``j`` (``|j|`` below ``len(heur.turn_cos)``), for ``a`` in
+    cell ``(ia, ic)`` of the turn table and ``t_b - t_a`` at ``(al0, cr0)`` in the node's frame."""
+    half = heur.turn_half
+    am = j if j >= 0 else -j
+    if am <= half and inside:
+        tv = int(heur.turn_table[ia, ic, half + j])
+    else:
+        tv = half + 1 if am <= half else am
+    if tv < fa:
+        tv = fa
+    cp = heur.turn_cos[am]
+    sp = heur.turn_sin[am] if j >= 0 else -heur.turn_sin[am]
+    ea, ec, on = turn_index(heur, cp * al0 + sp * cr0, cp * cr0 - sp * al0, heur.turn_erode_origin,
+                            heur.turn_erode.shape[0])
+    e = int(heur.turn_erode[ea, ec]) if on else heur.table_cap
+    return tv + e
 
 
 def turn_part(tree: TreeParams, heur: HeuristicParams, x: float, y: float, s: float, c: float,

@@ -848,6 +848,6 @@ def jitable_functions() -> tuple:  # type: ignore[type-arg]
             tree.sensed_bits_sc, tree.senses_all, tree.turn_allowed, tree.next_since, hvalue.h_value,
             hvalue.h_bounded, hvalue.h_and_tie, hvalue.first_leg, hvalue.first_leg_still, hvalue.quotient,
             hvalue.pair_value, hvalue.pair_part, hvalue.table_value, hvalue.turn_index, hvalue.turn_order,
-            hvalue.turn_part, hvalue.drift_moves, sincos,
+            hvalue.turn_term, hvalue.turn_part, hvalue.drift_moves, sincos,
             _alloc_block, _free_subtree, prune_deep, popcount, ida_run, _ida_pass, subset_bound, exact_bound,
             pair_bound)
