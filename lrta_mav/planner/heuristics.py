@@ -221,10 +221,9 @@ def prepare(scenario: Scenario, name: str = DEFAULT_HEURISTIC, kernels: Kernels 
 
         turns = turn_table(scenario.step, scenario.footprint.length / scenario.turn_radius,
                            scenario.footprint.width / scenario.turn_radius, scenario.effective_lookback, kernels)
-        er, pad = footprint_eroded(table, cap, cell, tree.half_length, tree.half_width)
+        er, pad = footprint_eroded(table, cap, cell, tree.half_length, tree.half_width, tree.eps)
         steps = np.arange(TURN_STEPS) * tree.dpsi
-        heur = heur._replace(turn=True, turn_table=np.ascontiguousarray(turns.transpose(1, 2, 0)),
-                             turn_half=(turns.shape[0] - 1) // 2, turn_erode=er,
+        heur = heur._replace(turn=True, turn_table=turns, turn_half=(turns.shape[2] - 1) // 2, turn_erode=er,
                              turn_erode_origin=float(origin - pad * cell), turn_cos=np.cos(steps),
                              turn_sin=np.sin(steps), turn_left=TURN_LEFT,
                              fbuf=np.zeros(tree.tx.shape[0], dtype=np.int64),

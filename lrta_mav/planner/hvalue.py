@@ -100,8 +100,7 @@ class HeuristicParams(NamedTuple):
         The turn-pair part (:func:`turn_part`; still air only).
     turn_table : numpy.ndarray of TURNS_DTYPE, shape (m, m, 2 K + 1)
         The first-sensing table by net turn (:attr:`lrta_mav.planner.reach.ReachTable.turns`), on the
-        grid of ``table``, indexed ``[along cell, cross cell, K + net turn]`` (the net turns of a cell
-        side by side in memory: the part reads them in a row; turn only; 1x1x1 else).
+        grid of ``table``, indexed ``[along cell, cross cell, K + net turn]`` (turn only; 1x1x1 else).
     turn_half : int
         ``K``: ``turn_table[K + j]`` is net turn ``j``.
     turn_erode : numpy.ndarray of TURNS_DTYPE, shape (p, p)

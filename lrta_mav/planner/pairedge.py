@@ -130,8 +130,8 @@ def pair_tables(tx: np.ndarray, ty: np.ndarray, dpsi: float, ds: float, rho: flo
     return np.ascontiguousarray(np.minimum(pt, np.iinfo(PAIR_DTYPE).max).astype(PAIR_DTYPE)), nb, fc
 
 
-def footprint_eroded(table: np.ndarray, cap: int, cell: float, half_length: float, half_width: float
-                     ) -> tuple[np.ndarray, int]:
+def footprint_eroded(table: np.ndarray, cap: int, cell: float, half_length: float, half_width: float,
+                     eps: float) -> tuple[np.ndarray, int]:
     """``(E, pad)``: the first-sensing table's minimum over every position of a point in the footprint (the
     turn part's table, :func:`lrta_mav.planner.hvalue.turn_order`).
 
@@ -140,12 +140,12 @@ def footprint_eroded(table: np.ndarray, cap: int, cell: float, half_length: floa
     ``d + o`` lies in cell ``c + floor(o / cell) + {0, 1}`` on each axis, so ``E[c + pad]``, the
     minimum of ``table`` over those cells, is at most ``T(d + o)`` for every such ``o``: the moves a
     vehicle needs to sense a target at ``d + o`` of its frame, whatever the footprint position
-    ``o`` of the point it sensed. (Unlike :func:`eroded_table` it is read at one exact point, so it
-    needs no margin for a heading bin.) Lengths in the table's unit; values of TURNS_DTYPE.
+    ``o`` of the point it sensed (the footprint grown by the sensing tolerance ``eps``). (Unlike
+    :func:`eroded_table` it is read at one exact point, so it needs no margin for a heading bin.)
+    Lengths in the table's unit; values of TURNS_DTYPE.
     """
     from lrta_mav.planner.hvalue import TURNS_DTYPE
 
-    eps = 1e-9
     a0 = int(math.floor(-(half_length + eps) / cell))
     a1 = int(math.floor((half_length + eps) / cell)) + 1
     c0 = int(math.floor(-(half_width + eps) / cell))

@@ -64,7 +64,7 @@ EXTEND_RADIUS = 4.0
 #: Frontier-extension passes (each reaches about the frontier depth further).
 EXTEND_PASSES = 4
 #: Version of the table's construction and cache format (raise it when either changes).
-TABLE_VERSION = 3
+TABLE_VERSION = 4
 
 _log = logging.getLogger(__name__)
 
@@ -85,11 +85,12 @@ class ReachTable:
         ``K + 1``, the value outside the enumerated depth.
     depth : int
         ``K``, the depth enumerated.
-    turns : numpy.ndarray of TURNS_DTYPE (int16), shape (2 K + 1, n, n), or shape (0, 0, 0)
-        The table by net turn: ``turns[K + m, ia, ic]`` is a lower bound on the moves after which a
+    turns : numpy.ndarray of TURNS_DTYPE (int16), shape (n, n, 2 K + 1), or shape (0, 0, 0)
+        The table by net turn: ``turns[ia, ic, K + m]`` is a lower bound on the moves after which a
         branch can sense a point of the cell with its net turn (R moves less L moves) equal to ``m``
-        at that moment (at least ``table``; ``|m| > K`` needs more than ``K`` moves). Empty when
-        loaded from the cache without it (:func:`turn_table` loads it).
+        at that moment (at least ``table``; ``|m| > K`` needs more than ``K`` moves). A cell's net
+        turns lie side by side in memory (the heuristic reads them in a row). Empty when loaded from
+        the cache without it (:func:`turn_table` loads it).
     """
 
     table: np.ndarray
@@ -232,7 +233,7 @@ def build_table(dpsi: float, length: float, width: float, lookback: int,
                 break
             table = nxt
     # a branch that senses the point with net turn m is one that senses it: never below the table
-    turns = np.ascontiguousarray(np.maximum(turns, table[None, :, :]).astype(TURNS_DTYPE))
+    turns = np.ascontiguousarray(np.maximum(turns, table[None, :, :]).astype(TURNS_DTYPE).transpose(1, 2, 0))
     return ReachTable(table=table, origin=origin, cell=cell, cap=cap, depth=depth, turns=turns)
 
 

@@ -34,12 +34,12 @@ def test_turn_table_is_the_first_sensing_table_split_by_net_turn(step: float, lo
     turns = turn_table(step, 1.2, 0.5, lookback)
     k = tab.depth
     n = tab.table.shape[0]
-    assert turns.shape == (2 * k + 1, n, n)
-    assert (turns >= tab.table[None]).all()  # never below the table
-    assert (turns.min(axis=0)[tab.table <= k] == tab.table[tab.table <= k]).all()  # enumerated cells agree
-    assert (turns == turns[::-1, :, ::-1]).all()  # mirror image: net turn -m, cross -c
+    assert turns.shape == (n, n, 2 * k + 1)
+    assert (turns >= tab.table[:, :, None]).all()  # never below the table
+    assert (turns.min(axis=2)[tab.table <= k] == tab.table[tab.table <= k]).all()  # enumerated cells agree
+    assert (turns == turns[:, ::-1, ::-1]).all()  # mirror image: net turn -m, cross -c
     for m in range(-k, k + 1):
-        assert turns[k + m].min() >= abs(m)  # a net turn m takes |m| moves
+        assert turns[:, :, k + m].min() >= abs(m)  # a net turn m takes |m| moves
 
 
 @pytest.mark.parametrize(("step", "lookback"), [(0.3, 2), (0.5, 0)])
@@ -60,7 +60,7 @@ def test_turn_table_never_exceeds_plain_enumeration(step: float, lookback: int) 
             px, py = x + a * s + w * c, y + a * c - w * s  # East = cross, North = along
             ia = int(math.floor((py - tab.origin) / tab.cell))
             ic = int(math.floor((px - tab.origin) / tab.cell))
-            assert turns[k + m, ia, ic] <= d, (d, m, px, py)
+            assert turns[ia, ic, k + m] <= d, (d, m, px, py)
             checked += 1
         if d < 6:
             for mv in range(3):
