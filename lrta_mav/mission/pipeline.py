@@ -287,9 +287,12 @@ def check_budgets(mission: Mission, scenario: Scenario, radius_m: float, spacing
 def _solve(scenario: Scenario, algorithm: str, time_limit_s: float, deadline: float | None) -> SearchResult:
     try:
         from lrta_mav.planner import prepare
+        from lrta_mav.planner.heuristics import DEFAULT_HEURISTIC
     except ImportError as exc:  # pragma: no cover - only while the planner is not installed
         raise PlanningError(f"the planner is not available ({exc})") from None
-    search = prepare(scenario, algorithm=algorithm)  # one-off work before the search clock starts
+    # mhp-reach for every algorithm, as before LRTA* and IDA* defaulted to mhp-turn: the same plans
+    # (a different best path at a deadline can fail the flight model's check: eight_targets, LRTA*, 4 s)
+    search = prepare(scenario, algorithm=algorithm, heuristic=DEFAULT_HEURISTIC)  # one-off work before the clock
     if deadline is not None:  # ... and before the budget's clock: the search keeps its share
         deadline += search.prepare_s
     result: SearchResult = search.run(Limits(time_s=time_limit_s, deadline=deadline))

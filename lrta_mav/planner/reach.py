@@ -1,4 +1,5 @@
-"""First-sensing table of the tree, in the vehicle's own frame (for the ``mhp-reach`` heuristic).
+"""First-sensing table of the tree, in the vehicle's own frame (for the ``mhp-reach`` heuristic), and the same
+table split by the branch's net turn (:attr:`ReachTable.turns`, for ``mhp-turn``).
 
 For a vehicle at the origin heading along ``+along``, cell ``(ia, ic)`` of the table holds a lower
 bound on the fewest moves after which some branch of the tree (same ``dpsi``, footprint and
