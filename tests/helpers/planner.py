@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -60,3 +61,18 @@ def exact_remaining(scenario: Scenario, node: NodeState, upper: int, max_visits:
     if out.status != STATUS_CONVERGED or out.moves is None:
         return None
     return len(out.moves)
+
+
+def nodes_with_exact_depth(scenario: Scenario, seed: int, upper: int = 60) -> Iterator[tuple[NodeState, int, int]]:
+    """``(node, unsensed bits, exact remaining depth)`` of random nodes 0, 2, 5 and 9 moves deep
+    (``random_node`` with generator ``seed``) that still have targets to sense and whose exact depth
+    is below ``upper`` (the checks of the exact remaining-depth bounds)."""
+    all_bits = tree_params(scenario).all_bits
+    rng = np.random.default_rng(seed)
+    for depth in (0, 2, 5, 9):
+        node = random_node(scenario, rng, depth)
+        if node.sensed == all_bits:
+            continue
+        exact = exact_remaining(scenario, node, upper)
+        if exact is not None:
+            yield node, all_bits & ~node.sensed, exact

@@ -10,7 +10,6 @@ default uses it. That LRTA* with it converges to the exact ``k*`` is checked bes
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from lrta_mav.bench.scenarios import paper_scenario
@@ -21,7 +20,7 @@ from lrta_mav.planner.heuristics import prepare
 from lrta_mav.planner.reference import subset_bound_reference
 from lrta_mav.planner.result import LRTA_PAIR_BOUNDS
 from lrta_mav.planner.tree import tree_params
-from tests.helpers.planner import exact_remaining, random_node
+from tests.helpers.planner import nodes_with_exact_depth
 from tests.planner.test_pair_bounds import NEAR_CULL, TIGHT_CULL
 
 
@@ -30,16 +29,8 @@ def test_cull_first_gives_the_same_bound_and_never_exceeds_the_exact_depth(seed)
     scn = paper_scenario(900 + seed, 3, 0.4)
     g = tree_params(scn)
     hd = prepare(scn)
-    rng = np.random.default_rng(seed)
     checked = 0
-    for depth in (0, 2, 5, 9):
-        node = random_node(scn, rng, depth)
-        if node.sensed == g.all_bits:
-            continue
-        exact = exact_remaining(scn, node, 60)
-        if exact is None:
-            continue
-        left = g.all_bits & ~node.sensed
+    for node, left, exact in nodes_with_exact_depth(scn, seed):
         for upper in (exact - 2, exact, exact + 1, exact + 4):
             if upper < 1:
                 continue

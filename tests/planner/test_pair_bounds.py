@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import numpy as np
 import pytest
 
 from lrta_mav.bench.scenarios import paper_scenario
@@ -22,7 +21,7 @@ from lrta_mav.planner.kernels.records import ida_scratch, trig_memo
 from lrta_mav.planner.reference import pair_bound_reference
 from lrta_mav.planner.result import LRTA_PAIR_BOUNDS
 from lrta_mav.planner.tree import tree_params
-from tests.helpers.planner import exact_remaining, random_node
+from tests.helpers.planner import nodes_with_exact_depth
 
 #: Pair bounds on from the first visit, so that small scenarios exercise them.
 EAGER = PairBounds(depth=3, after=0, budget=300_000)
@@ -40,17 +39,9 @@ def test_pair_bound_never_exceeds_exact_remaining_depth(seed):
     scn = paper_scenario(900 + seed, 3, 0.4)
     g = tree_params(scn)
     hd = prepare(scn)
-    rng = np.random.default_rng(seed)
     checked = 0
-    for depth in (0, 2, 5, 9):
-        node = random_node(scn, rng, depth)
-        if node.sensed == g.all_bits:
-            continue
-        upper = 60
-        exact = exact_remaining(scn, node, upper)
-        if exact is None:
-            continue
-        left = g.all_bits & ~node.sensed
+    upper = 60
+    for node, left, exact in nodes_with_exact_depth(scn, seed, upper):
         pb, _ = load().pair_bound(node, left, 0, upper, 10**9, ida_scratch(upper + 2), g, hd, trig_memo(g.dpsi))
         assert pb <= exact
         pr, _ = pair_bound_reference(node, left, 0, upper, 10**9, g, hd)

@@ -15,6 +15,7 @@ from lrta_mav.errors import LrtaMavError
 from lrta_mav.mock import transport
 from lrta_mav.replay.record import record_tlog
 from lrta_mav.uplink.link import open_connection
+from lrta_mav.uplink.timing import Timing
 
 
 class _FakeClock:
@@ -61,65 +62,56 @@ def test_none_listens_without_sending(tmp_path: Path) -> None:
     assert link.sent == []
 
 
-def test_a_udp_peer_with_a_short_peer_ttl_keeps_sending_to_the_recorder(tmp_path: Path,
-                                                                        monkeypatch: pytest.MonkeyPatch) -> None:
-    """Real sockets on 127.0.0.1: the mock's transport forgets a silent station after PEER_TTL_S
-    (here 0.2 s); the recorder, which sends nothing but its heartbeats, still gets a stream that
-    lasts 1.5 s (over seven TTLs, and over one heartbeat period)."""
-    monkeypatch.setattr(transport, "PEER_TTL_S", 0.2)
+def _record_from_a_forgetful_vehicle(out: Path, *, stream_s: float, timeout_s: float,
+                                     heartbeat_s: float | None, greet: bool) -> int:
+    """Record from the mock's ``udpin`` transport (``PEER_TTL_S`` set by the caller) on 127.0.0.1:
+    it sends MISSION_CURRENT at about 50 Hz to the stations it has heard from, seq 0-99 for
+    ``stream_s`` [s], then 999 (the end condition). ``greet`` sends one heartbeat before recording."""
     vehicle = transport.UdpTransport("127.0.0.1", 0, listen=True)
     gcs = open_connection(f"udpout:127.0.0.1:{vehicle.address[1]}")
+    if greet:
+        gcs.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
     stop = threading.Event()
     mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
 
     def vehicle_side() -> None:
         seq = 0
-        t_end = time.monotonic() + 1.5
+        t_end = time.monotonic() + stream_s
         while not stop.is_set():
             vehicle.read_chunks(0.02)  # learns the station from its datagrams (heartbeats)
             if time.monotonic() < t_end:
                 vehicle.write(mav.mission_current_encode(seq % 100).pack(mav))
                 seq += 1
             else:
-                vehicle.write(mav.mission_current_encode(999).pack(mav))  # the end condition
+                vehicle.write(mav.mission_current_encode(999).pack(mav))
 
     th = threading.Thread(target=vehicle_side, daemon=True)
     try:
         th.start()
-        n = record_tlog(gcs, tmp_path / "r.tlog", timeout_s=30.0,
-                        until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == 999)
+        return record_tlog(gcs, out, timeout_s=timeout_s, heartbeat_s=heartbeat_s,
+                           until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == 999)
     finally:
         stop.set()
         th.join(timeout=5.0)
         gcs.close()
         vehicle.close()
+
+
+def test_a_udp_peer_with_a_short_peer_ttl_keeps_sending_to_the_recorder(tmp_path: Path,
+                                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Real sockets on 127.0.0.1: the mock's transport forgets a silent station after PEER_TTL_S
+    (here 0.2 s); the recorder, which sends nothing but its heartbeats, still gets a stream that
+    lasts 1.5 s (over seven TTLs, and over one heartbeat period)."""
+    monkeypatch.setattr(transport, "PEER_TTL_S", 0.2)
+    n = _record_from_a_forgetful_vehicle(tmp_path / "r.tlog", stream_s=1.5, timeout_s=30.0,
+                                         heartbeat_s=Timing.gcs_heartbeat_s, greet=False)  # the default
     assert n > 20  # about 75 messages in 1.5 s at 50 Hz, then the end condition
 
 
 def test_without_heartbeats_the_same_peer_goes_silent(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """The control: the same exchange with ``heartbeat_s=None`` never sees the end condition."""
+    """The control: the same exchange with ``heartbeat_s=None`` (heard once, before recording)
+    never sees the end condition."""
     monkeypatch.setattr(transport, "PEER_TTL_S", 0.2)
-    vehicle = transport.UdpTransport("127.0.0.1", 0, listen=True)
-    gcs = open_connection(f"udpout:127.0.0.1:{vehicle.address[1]}")
-    gcs.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)  # heard once
-    stop = threading.Event()
-    mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
-
-    def vehicle_side() -> None:
-        t_end = time.monotonic() + 1.0
-        while not stop.is_set():
-            vehicle.read_chunks(0.02)
-            seq = 1 if time.monotonic() < t_end else 999
-            vehicle.write(mav.mission_current_encode(seq).pack(mav))
-
-    th = threading.Thread(target=vehicle_side, daemon=True)
-    try:
-        th.start()
-        with pytest.raises(LrtaMavError, match="without the end condition"):
-            record_tlog(gcs, tmp_path / "r.tlog", timeout_s=2.0, heartbeat_s=None,
-                        until=lambda m: m.get_type() == "MISSION_CURRENT" and m.seq == 999)
-    finally:
-        stop.set()
-        th.join(timeout=5.0)
-        gcs.close()
-        vehicle.close()
+    with pytest.raises(LrtaMavError, match="without the end condition"):
+        _record_from_a_forgetful_vehicle(tmp_path / "r.tlog", stream_s=1.0, timeout_s=2.0,
+                                         heartbeat_s=None, greet=True)

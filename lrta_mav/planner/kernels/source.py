@@ -453,25 +453,19 @@ def ida_run(stack: IdaStack, ctr: np.ndarray, tree: TreeParams, heur: HeuristicP
         if g >= bound:
             # at the bound only "is it a goal" matters: the sensing test stops at the first target
             # of the goal left outside the footprint
-            if senses_all(tree, x2, y2, s2, c2, goal & ~ssensed[d]):
-                if g > bound:
-                    if g < nxt:
-                        nxt = g
-                    continue
-                smove[d] = m
-                visits += 1
-                ctr[I_VISITS] = visits
-                ctr[I_CREATED] = created
-                ctr[I_NEXT] = nxt
-                ctr[I_FOUND] = g
-                ctr[I_DEPTH] = -1
-                return IDA_FOUND
-            # not a goal at the bound: at least one more move, and at least its heuristic
-            f = g + 1
-            if f < nxt:
-                nxt = f
-            continue
-        sb = ssensed[d] | sense_new(tree, x2, y2, s2, c2, ssensed[d] | ~goal)
+            if not senses_all(tree, x2, y2, s2, c2, goal & ~ssensed[d]):
+                # not a goal at the bound: at least one more move, and at least its heuristic
+                f = g + 1
+                if f < nxt:
+                    nxt = f
+                continue
+            if g > bound:
+                if g < nxt:
+                    nxt = g
+                continue
+            sb = goal
+        else:
+            sb = ssensed[d] | sense_new(tree, x2, y2, s2, c2, ssensed[d] | ~goal)
         if sb == goal:
             smove[d] = m
             visits += 1
