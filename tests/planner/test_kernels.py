@@ -87,3 +87,20 @@ def test_aot_build_runs_from_this_package_not_the_working_directory(tmp_path, mo
     root = calls[0]["cwd"]
     assert root == kernels.package_root()
     assert (root / "lrta_mav" / "__init__.py").resolve() == Path(lrta_mav.__file__).resolve()
+
+
+def test_is_cached_looks_in_the_cache_folder_of_todays_sources(tmp_path, monkeypatch):
+    import lrta_mav.planner.kernels as kernels
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    assert not kernels.is_cached("aot") and not kernels.is_cached("jit")
+    aot = kernels._aot_path(source_digest())
+    aot.parent.mkdir(parents=True)
+    aot.write_bytes(b"")
+    (tmp_path / "lrta-mav" / f"jit-{source_digest()[:16]}").mkdir()
+    assert kernels.is_cached("aot") and kernels.is_cached("jit")
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
+    assert not kernels.is_cached("jit")  # numba's own folder: not known
+    with pytest.raises(ValueError, match="unknown kernel mode"):
+        kernels.is_cached("auto")

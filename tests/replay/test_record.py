@@ -105,7 +105,10 @@ def test_a_udp_peer_with_a_short_peer_ttl_keeps_sending_to_the_recorder(tmp_path
     monkeypatch.setattr(transport, "PEER_TTL_S", 0.2)
     n = _record_from_a_forgetful_vehicle(tmp_path / "r.tlog", stream_s=1.5, timeout_s=30.0,
                                          heartbeat_s=Timing.gcs_heartbeat_s, greet=False)  # the default
-    assert n > 20  # about 75 messages in 1.5 s at 50 Hz, then the end condition
+    # record_tlog returned: the end condition, sent only after 1.5 s, arrived (the control below
+    # never sees it); how many of the stream's messages came before depends on the machine's load
+    # (about 75 on a quiet machine, 19 at a load of 7), that some did does not
+    assert n >= 2
 
 
 def test_without_heartbeats_the_same_peer_goes_silent(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

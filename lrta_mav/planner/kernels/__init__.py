@@ -115,6 +115,23 @@ def _aot_path(digest: str) -> Path:
     return _aot_folder(digest) / (_module_name(digest) + suffix)
 
 
+def _jit_folder(digest: str) -> Path:
+    return cache_root() / f"jit-{digest[:16]}"
+
+
+def is_cached(mode: str) -> bool:
+    """Whether the ``aot`` module or the ``jit`` machine-code cache of today's sources is on disk.
+
+    ``jit`` with ``NUMBA_CACHE_DIR`` set is never known to be cached (numba chooses its files there).
+    """
+    digest = source_digest()
+    if mode == "aot":
+        return _aot_path(digest).exists()
+    if mode == "jit":
+        return not os.environ.get("NUMBA_CACHE_DIR") and _jit_folder(digest).exists()
+    raise ValueError(f"unknown kernel mode {mode!r}; choose aot or jit")
+
+
 def aot_buildable() -> str | None:
     """Why an ahead-of-time build cannot run here (``None`` when it can)."""
     import shutil
@@ -214,7 +231,7 @@ def _load_jit(digest: str, t0: float) -> Kernels:
     if os.environ.get("NUMBA_CACHE_DIR"):
         cache = None  # the user chose numba's cache folder; numba stamps by source file there
     else:
-        cache = cache_root() / f"jit-{digest[:16]}"
+        cache = _jit_folder(digest)
     return _entry(SimpleNamespace(**compile_entry_points(cache)), "jit", t0, warm=True)
 
 
