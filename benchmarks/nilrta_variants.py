@@ -38,15 +38,32 @@ SEED, TARGETS, STEP, COUNT = 20000, 8, 0.25, 50
 #: ``exact_within`` moves of the best depth with at most 3 targets left), no pair bounds.
 EARLY = PairBounds(depth=-1, after=0)
 EARLY20 = PairBounds(depth=-1, after=0, exact_within=20, exact_budget=20_000)
+NO_SEEDS: dict[str, Any] = {"seeds": ()}
+#: Loop prefixes of 10 and 14 turns (the default seeds are 8 and 12).
+SEEDS_10_14 = ("L" * 10, "L" * 14, "R" * 10, "R" * 14)
+SEEDS_8_12_16 = ("L" * 8, "L" * 12, "L" * 16, "R" * 8, "R" * 12, "R" * 16)
 VARIANTS: dict[str, dict[str, Any]] = {
     "default": {},
-    "mhp-pair": {"heuristic": "mhp-pair"},
-    "ni-15000": {"ni_trials": 15_000},
-    "ni-20000": {"ni_trials": 20_000},
-    "early-bounds": {"pair_bounds": EARLY},
-    "early-bounds-20": {"pair_bounds": EARLY20},
-    "mhp-pair+early-bounds": {"heuristic": "mhp-pair", "pair_bounds": EARLY},
-    "mhp-pair+early-bounds-20": {"heuristic": "mhp-pair", "pair_bounds": EARLY20},
+    # without the loop seeds (lrta_mav.planner.seed): the settings measured before them
+    "no-seeds": {"heuristic": "mhp-reach", **NO_SEEDS},
+    "mhp-pair": {"heuristic": "mhp-pair", **NO_SEEDS},
+    "ni-15000": {"heuristic": "mhp-reach", "ni_trials": 15_000, **NO_SEEDS},
+    "ni-20000": {"heuristic": "mhp-reach", "ni_trials": 20_000, **NO_SEEDS},
+    "early-bounds": {"heuristic": "mhp-reach", "pair_bounds": EARLY, **NO_SEEDS},
+    "early-bounds-20": {"heuristic": "mhp-reach", "pair_bounds": EARLY20, **NO_SEEDS},
+    "mhp-pair+early-bounds": {"heuristic": "mhp-pair", "pair_bounds": EARLY, **NO_SEEDS},
+    "mhp-pair+early-bounds-20": {"heuristic": "mhp-pair", "pair_bounds": EARLY20, **NO_SEEDS},
+    "mhp-turn": {"heuristic": "mhp-turn", **NO_SEEDS},
+    "mhp-turn+early-bounds": {"heuristic": "mhp-turn", "pair_bounds": EARLY, **NO_SEEDS},
+    "mhp-turn+early-bounds-20": {"heuristic": "mhp-turn", "pair_bounds": EARLY20, **NO_SEEDS},
+    "mhp-turn+ni-20000": {"heuristic": "mhp-turn", "ni_trials": 20_000, **NO_SEEDS},
+    # with the loop seeds (default prefixes L/R x 8, 12; 300 non-improving trials each)
+    "seeds": {"heuristic": "mhp-reach"},
+    "mhp-turn+seeds": {"heuristic": "mhp-turn"},
+    "mhp-turn+seeds-200": {"heuristic": "mhp-turn", "seed_trials": 200},
+    "mhp-turn+seeds-500": {"heuristic": "mhp-turn", "seed_trials": 500},
+    "mhp-turn+seeds-10-14": {"heuristic": "mhp-turn", "seeds": SEEDS_10_14},
+    "mhp-turn+seeds-8-12-16": {"heuristic": "mhp-turn", "seeds": SEEDS_8_12_16},
 }
 
 

@@ -38,6 +38,7 @@ from lrta_mav.planner.kernels.records import (
     LrtaControl,
     LrtaPath,
     LrtaStore,
+    NodeState,
     grown,
     ida_scratch,
     lrta_store,
@@ -150,11 +151,16 @@ def root_h(tree: TreeParams, heur: HeuristicParams, x: float, y: float, psi: flo
 
 def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: HeuristicParams,
                   initial_moves: str, limits: Limits, clock: SearchClock, ni_limit: int,
-                  pairs: PairBounds) -> LrtaOutcome:
+                  pairs: PairBounds, root: NodeState | None = None) -> LrtaOutcome:
     """LRTA* (``ni_limit == 0``) or NILRTA* from the root of ``scenario``'s tree, seeded with ``initial_moves``.
 
     NILRTA* breaks ties between children of equal ``h`` by their summed first legs
     (:func:`~lrta_mav.planner.hvalue.h_and_tie`), LRTA* by the order L, S, R.
+
+    ``root``: search the subtree of this node instead (a node of the tree after some prefix of
+    moves: its pose, sensed set and turn history); ``initial_moves`` is then only a bound (its
+    length; the branch returned is from ``root``, and is ``initial_moves`` itself when no shorter
+    one was found).
     """
     best = len(initial_moves)
     cap_slots = 3 * (limits.max_nodes // 3)
@@ -166,11 +172,14 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
     scratch = ida_scratch(best + 2)
     memo = trig_memo(tree.dpsi)
     bounds = bound_params(pairs)
-    s0 = scenario.start
+    if root is None:
+        s0 = scenario.start
+        root = NodeState(s0.x, s0.y, s0.heading, sense(tree, s0.x, s0.y, math.sin(s0.heading), math.cos(s0.heading)),
+                         tree.lookback, tree.lookback)
     ctr = store.ctr
-    store.px[0], store.py[0], store.ppsi[0] = s0.x, s0.y, s0.heading
-    store.sensed[0] = sense(tree, s0.x, s0.y, math.sin(s0.heading), math.cos(s0.heading))
-    store.h[0] = root_h(tree, heur, s0.x, s0.y, s0.heading, int(store.sensed[0]))
+    store.px[0], store.py[0], store.ppsi[0] = root.x, root.y, root.psi
+    store.sensed[0] = root.sensed
+    store.h[0] = root_h(tree, heur, root.x, root.y, root.psi, int(root.sensed))
     ctr[C_BLOCKS] = 1
     ctr[C_PEAK] = 3
     ctr[C_BEST] = best
@@ -180,7 +189,8 @@ def lrta_compiled(kernels: Kernels, scenario: Scenario, tree: TreeParams, heur: 
         control = LrtaControl(visit_budget=clock.chunk(int(ctr[C_VISITS])), ni_limit=int(ni_limit),
                               trial_limit=int(limits.trials or 0),
                               can_grow=bool(store.px.shape[0] < cap_slots),
-                              prune=limits.on_max_nodes == "prune", tie_break=ni_limit > 0)
+                              prune=limits.on_max_nodes == "prune", tie_break=ni_limit > 0,
+                              root_sl=int(root.since_left), root_sr=int(root.since_right))
         code = kernels.lrta_run(store, path, tree, heur, bounds, control, scratch, memo)
         if ctr[C_IMPROVED]:
             ctr[C_IMPROVED] = 0

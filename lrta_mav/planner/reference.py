@@ -179,14 +179,19 @@ def pair_bound_reference(node: NodeState, unsensed: int, lo: int, upper: int, bu
 
 
 def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initial_moves: str,
-                   limits: Limits, clock: SearchClock, ni_limit: int, pairs: PairBounds) -> LrtaOutcome:
-    """LRTA* (``ni_limit == 0``) or NILRTA* trials from the root; mirrors the ``lrta_run`` kernel and its driver."""
+                   limits: Limits, clock: SearchClock, ni_limit: int, pairs: PairBounds,
+                   start: NodeState | None = None) -> LrtaOutcome:
+    """LRTA* (``ni_limit == 0``) or NILRTA* trials from the root (or from ``start``, as ``lrta_compiled``'s
+    ``root``); mirrors the ``lrta_run`` kernel and its driver."""
     bounds_on = pairs.depth >= 0 or pairs.exact_within > 0
-    s0 = scenario.start
-    root_sensed = sense(tree, s0.x, s0.y, math.sin(s0.heading), math.cos(s0.heading))
-    root = Node(s0.x, s0.y, s0.heading, root_sensed, root_h(tree, heur, s0.x, s0.y, s0.heading, root_sensed))
     all_bits = tree.all_bits
     lookback = tree.lookback
+    if start is None:
+        s0 = scenario.start
+        start = NodeState(s0.x, s0.y, s0.heading, sense(tree, s0.x, s0.y, math.sin(s0.heading), math.cos(s0.heading)),
+                          lookback, lookback)
+    root = Node(start.x, start.y, start.psi, start.sensed,
+                root_h(tree, heur, start.x, start.y, start.psi, start.sensed))
     tie_break = ni_limit > 0  # NILRTA*'s tie-break (the kernel's LrtaControl.tie_break)
     best = len(initial_moves)
     best_moves = initial_moves
@@ -214,7 +219,7 @@ def lrta_reference(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, 
             prunes += 1
         trials += 1
         improved = False
-        node, depth, sl, sr = root, 0, lookback, lookback
+        node, depth, sl, sr = root, 0, start.since_left, start.since_right
         path = [root]
         moves: list[int] = []
         while True:

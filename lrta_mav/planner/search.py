@@ -16,6 +16,7 @@ Two steps, so that one-off work never eats a search's time budget:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -27,6 +28,7 @@ from lrta_mav.planner.heuristics import prepare as prepare_heuristic
 from lrta_mav.planner.hvalue import HeuristicParams, evaluate
 from lrta_mav.planner.kernels import Kernels
 from lrta_mav.planner.kernels.records import NodeState
+from lrta_mav.planner.lrta import LrtaOutcome
 from lrta_mav.planner.result import (
     LRTA_PAIR_BOUNDS,
     NO_PAIR_BOUNDS,
@@ -38,7 +40,8 @@ from lrta_mav.planner.result import (
     SearchStats,
 )
 from lrta_mav.planner.scenario import Scenario, scenario_from_dict
-from lrta_mav.planner.tree import TreeParams, decode_moves, replay_moves, sense, tree_params
+from lrta_mav.planner.seed import SEED_NI_TRIALS, SEED_PREFIXES, Seed, loop_seed
+from lrta_mav.planner.tree import TreeParams, decode_moves, encode_moves, replay_moves, sense, tree_params
 
 ALGORITHMS = ("lrta", "nilrta", "astar")
 ENGINES = ("compiled", "python")
@@ -74,6 +77,10 @@ class PreparedSearch:
         Exact bounds inside LRTA* (none for inadmissible heuristics and for ``astar``).
     initial_moves : str or None
         A feasible branch to start from instead of the built-in initial path.
+    seeds : tuple of str
+        NILRTA*'s loop prefixes (:mod:`.seed`; empty: none, as for the other algorithms).
+    seed_trials : int
+        Non-improving trials of each seed's run.
     prepare_s : float
         Wall time the preparation took [s] (kernels, tables).
     """
@@ -90,6 +97,8 @@ class PreparedSearch:
     pair_bounds: PairBounds
     initial_moves: str | None
     prepare_s: float
+    seeds: tuple[str, ...] = ()
+    seed_trials: int = SEED_NI_TRIALS
 
     @property
     def admissible(self) -> bool:
@@ -117,8 +126,13 @@ def _check_limits(limits: Limits) -> None:
 
 def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None = None,
             engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS, initial_moves: str | None = None,
-            pair_bounds: bool | PairBounds = True, kernels: str | None = None) -> PreparedSearch:
+            pair_bounds: bool | PairBounds = True, kernels: str | None = None,
+            seeds: tuple[str, ...] | None = None, seed_trials: int = SEED_NI_TRIALS) -> PreparedSearch:
     """Do the one-off work of a search before its clock starts (see :func:`solve` for the parameters).
+
+    ``seeds``: NILRTA*'s loop prefixes (default :data:`~lrta_mav.planner.seed.SEED_PREFIXES` for
+    ``nilrta`` without ``initial_moves``, none otherwise; other algorithms ignore them), each searched
+    by a short NILRTA* run of ``seed_trials`` non-improving trials before NILRTA* proper (:mod:`.seed`).
 
     ``kernels`` chooses the compiled kernels' mode (``auto``, ``aot``, ``jit``; default
     ``$LRTA_MAV_KERNELS`` or ``auto``, see :mod:`lrta_mav.planner.kernels`).
@@ -160,9 +174,16 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
             pairs = pair_bounds
         else:  # the defaults: LRTA* proves the best depth cheaper (cull_first); NILRTA* as before
             pairs = LRTA_PAIR_BOUNDS if algorithm == "lrta" else PairBounds()
+    if algorithm != "nilrta":
+        seeds = ()
+    elif seeds is None:
+        seeds = SEED_PREFIXES if initial_moves is None else ()
+    for s in seeds:
+        encode_moves(s)  # a letter other than L, S, R is a MoveError now, not in the search
     return PreparedSearch(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
                           tree=tree_params(scenario), heur=heur, bound=bound, kernels=k, ni_trials=int(ni_trials),
-                          pair_bounds=pairs, initial_moves=initial_moves, prepare_s=time.perf_counter() - t0)
+                          pair_bounds=pairs, initial_moves=initial_moves, prepare_s=time.perf_counter() - t0,
+                          seeds=tuple(seeds), seed_trials=int(seed_trials))
 
 
 def _validate(scenario: Scenario) -> None:
@@ -213,18 +234,37 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
         lb = len(moves) if status == STATUS_CONVERGED else out.lower_bound
     else:
         ni = p.ni_trials if p.algorithm == "nilrta" else 0
-        if p.kernels is not None:
-            from lrta_mav.planner.lrta import lrta_compiled
-
-            res = lrta_compiled(p.kernels, scenario, tree, p.heur, initial_moves, limits, clock, ni, p.pair_bounds)
+        seed = Seed(moves=initial_moves)
+        if p.seeds:
+            seed = loop_seed(scenario, tree, p.heur, initial_moves, limits, clock, p.kernels, p.seeds, p.seed_trials)
+        why = clock.exceeded(seed.node_visits, seed.trials) if p.seeds else None
+        if why:  # the seeds used up a limit: their best branch, the root's initial value as the bound
+            res = LrtaOutcome(moves=seed.moves, root_h=_root_bound(p, root_sensed), status=why,
+                              node_visits=0, node_visits_to_best=0, trials=0, nodes_created=0, peak_nodes=0,
+                              bound_visits=0, bound_nodes=0, time_to_best_s=0.0)
         else:
-            from lrta_mav.planner.reference import lrta_reference
+            main = limits
+            if p.seeds:  # the seeds' work counts against the search's visit and trial limits
+                main = dataclasses.replace(
+                    limits, node_visits=None if limits.node_visits is None else limits.node_visits - seed.node_visits,
+                    trials=None if limits.trials is None else limits.trials - seed.trials)
+                clock = SearchClock(main, clock.t0)
+            if p.kernels is not None:
+                from lrta_mav.planner.lrta import lrta_compiled
 
-            res = lrta_reference(scenario, tree, p.heur, initial_moves, limits, clock, ni, p.pair_bounds)
+                res = lrta_compiled(p.kernels, scenario, tree, p.heur, seed.moves, main, clock, ni, p.pair_bounds)
+            else:
+                from lrta_mav.planner.reference import lrta_reference
+
+                res = lrta_reference(scenario, tree, p.heur, seed.moves, main, clock, ni, p.pair_bounds)
         moves, status = res.moves, res.status
-        counters = dict(node_visits=res.node_visits, node_visits_to_best=res.node_visits_to_best, trials=res.trials,
-                        nodes_created=res.nodes_created, peak_nodes=res.peak_nodes,
-                        time_to_best_s=res.time_to_best_s, bound_visits=res.bound_visits, prunes=res.prunes)
+        if len(moves) < len(seed.moves):  # NILRTA* proper found the best branch
+            v2b, t_best = seed.node_visits + res.node_visits_to_best, res.time_to_best_s
+        else:
+            v2b, t_best = seed.node_visits_to_best, seed.time_to_best_s
+        counters = dict(node_visits=seed.node_visits + res.node_visits, node_visits_to_best=v2b,
+                        trials=seed.trials + res.trials, nodes_created=res.nodes_created, peak_nodes=res.peak_nodes,
+                        time_to_best_s=t_best, bound_visits=res.bound_visits, prunes=res.prunes)
         if p.admissible:
             # learned values of an admissible heuristic stay lower bounds: the root's is proven
             lb = len(moves) if status == STATUS_CONVERGED else min(len(moves), res.root_h)
@@ -265,7 +305,8 @@ def _root_bound(p: PreparedSearch, root_sensed: int) -> int:
 def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = None,
           heuristic: str | None = None, engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS,
           initial_moves: str | None = None, pair_bounds: bool | PairBounds = True,
-          kernels: str | None = None) -> SearchResult:
+          kernels: str | None = None, seeds: tuple[str, ...] | None = None,
+          seed_trials: int = SEED_NI_TRIALS) -> SearchResult:
     """Search the scenario's tree for the shortest branch that senses every target.
 
     Parameters
@@ -308,6 +349,14 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         ``False`` runs the paper's plain LRTA*.
     kernels : str, optional
         Mode of the compiled kernels (``auto``, ``aot``, ``jit``).
+    seeds : tuple of str, optional
+        NILRTA* only: loop prefixes whose subtrees short NILRTA* runs (``seed_trials`` non-improving
+        trials each) search before NILRTA* proper, for a tighter first upper bound (:mod:`.seed`;
+        default :data:`~lrta_mav.planner.seed.SEED_PREFIXES` unless ``initial_moves`` is given;
+        ``()``: none, the paper's NILRTA* from its initial path). Their visits and trials are
+        counted in the result's and obey ``limits``.
+    seed_trials : int
+        Non-improving trials of each seed's run.
 
     Returns
     -------
@@ -324,4 +373,5 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         No feasible path exists within the depth limit (or none was found before a time limit).
     """
     return prepare(scenario, algorithm, heuristic=heuristic, engine=engine, ni_trials=ni_trials,
-                   initial_moves=initial_moves, pair_bounds=pair_bounds, kernels=kernels).run(limits)
+                   initial_moves=initial_moves, pair_bounds=pair_bounds, kernels=kernels, seeds=seeds,
+                   seed_trials=seed_trials).run(limits)

@@ -61,7 +61,8 @@ def example_args() -> dict[str, tuple[Any, ...]]:
                     path_moves=np.zeros(best + 2, dtype=np.int8), levels=np.zeros(best + 2, dtype=np.int64))
     bounds = BoundParams(pair_depth=1, pair_after=0, pair_budget=50, exact_within=3, exact_budget=50,
                          exact_left=2, cull_first=True)
-    control = LrtaControl(visit_budget=200, ni_limit=0, trial_limit=0, can_grow=False, prune=True, tie_break=True)
+    control = LrtaControl(visit_budget=200, ni_limit=0, trial_limit=0, can_grow=False, prune=True, tie_break=True,
+                          root_sl=tree.lookback, root_sr=tree.lookback)
     node = NodeState(0.0, 0.0, 0.0, 0, 2, 2)
     stack = ida_stack(best + 2)
     stack.snext[0] = 0

@@ -125,6 +125,8 @@ class LrtaControl(NamedTuple):
     go on; else (or if that does not make room) a trial that finds the store full stops there
     (``R_GROW`` too: memory is full). ``tie_break``: of children with the same ``h``, a trial moves to
     the one with the smallest ``tie`` (NILRTA*'s rule); else to the first in the order L, S, R.
+    ``root_sl`` / ``root_sr``: the root's moves since the last L / R (``lookback`` at the tree's root;
+    less when the root is a node after a prefix of moves).
     """
 
     visit_budget: int
@@ -133,6 +135,8 @@ class LrtaControl(NamedTuple):
     can_grow: bool
     prune: bool
     tie_break: bool
+    root_sl: int
+    root_sr: int
 
 
 class IdaStack(NamedTuple):

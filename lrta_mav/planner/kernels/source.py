@@ -199,7 +199,8 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
              control: LrtaControl, scratch: IdaScratch, memo: TrigMemo) -> int:
     """Run LRTA* trials until convergence, a limit, or ``control.visit_budget`` more node visits.
 
-    Slot 0 is the root (block 0). ``control.ni_limit > 0`` makes it NILRTA* (stop after that many
+    Slot 0 is the root (block 0), with the turn history ``control.root_sl``, ``control.root_sr``.
+    ``control.ni_limit > 0`` makes it NILRTA* (stop after that many
     consecutive trials without a shorter path). Returns one of the ``R_*`` codes; ``R_GROW`` when
     the store is full (the driver grows it or stops).
 
@@ -262,8 +263,8 @@ def lrta_run(store: LrtaStore, path: LrtaPath, tree: TreeParams, heur: Heuristic
         improved = False
         node = 0
         depth = 0
-        sl = lookback
-        sr = lookback
+        sl = control.root_sl
+        sr = control.root_sr
         path_nodes[0] = 0
         grow = False
         while True:

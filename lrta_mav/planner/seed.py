@@ -1,0 +1,121 @@
+"""NILRTA*'s loop seeds: short NILRTA* runs below a few loop prefixes, for a tighter first upper bound.
+
+On 8 targets in a small square, NILRTA* from the root tends to sense most targets in one quick
+sweep and leave one or two behind, which then cost a whole loop; its learned values near the root
+rise far too slowly for it to try the other branch (series B: 20015 and 20034 hold their first path,
+8 moves above ``k*``, through 10,000 trials). The optimal branches there begin with a loop: twelve
+right turns, seven left. So before NILRTA* proper, each prefix of :data:`SEED_PREFIXES` (turns one way)
+gets a short NILRTA* run (:data:`SEED_NI_TRIALS` non-improving trials, no exact bounds) in the subtree
+below it, bounded by the best branch so far; the shortest branch found (prefix and subtree branch)
+becomes NILRTA*'s initial path, so its upper bound and fallback answer. Every candidate is a branch of
+the same tree (the subtree's root keeps the prefix's pose, sensed set and turn history), so the seed
+is feasible and nothing about the proof changes: NILRTA* itself still runs its trials from the root.
+
+The seeds' node visits and trials are work of the search: they are counted in its ``node_visits``
+and ``trials`` and obey its limits.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from lrta_mav.planner.clock import SearchClock
+from lrta_mav.planner.hvalue import HeuristicParams
+from lrta_mav.planner.kernels import Kernels
+from lrta_mav.planner.kernels.records import NodeState
+from lrta_mav.planner.result import NO_PAIR_BOUNDS, Limits
+from lrta_mav.planner.scenario import Scenario
+from lrta_mav.planner.tree import TreeParams, child_pose, encode_moves, next_since, sense, turn_allowed
+
+#: The loop prefixes seeded (a loop of 2 pi / dpsi turns is 25 moves at 0.25 rad).
+SEED_PREFIXES = ("L" * 8, "L" * 12, "R" * 8, "R" * 12)
+#: Non-improving trials of each seed's NILRTA* run.
+SEED_NI_TRIALS = 300
+
+
+@dataclass(frozen=True)
+class Seed:
+    """The best branch after seeding and the seeds' work.
+
+    Attributes
+    ----------
+    moves : str
+        The shortest of the initial path and the seeds' branches.
+    node_visits, trials : int
+        The seeds' work (0 when none ran).
+    node_visits_to_best : int
+        Seed node visits made when ``moves`` was found (0: it is the initial path).
+    time_to_best_s : float
+        Search clock when ``moves`` was found (0.0: the initial path).
+    """
+
+    moves: str
+    node_visits: int = 0
+    trials: int = 0
+    node_visits_to_best: int = 0
+    time_to_best_s: float = 0.0
+
+
+def prefix_node(tree: TreeParams, scenario: Scenario, prefix: str) -> NodeState | None:
+    """The tree node after ``prefix`` from the root (``None`` if the prefix breaks the look-back rule)."""
+    s0 = scenario.start
+    x, y, psi = s0.x, s0.y, s0.heading
+    sl = sr = tree.lookback
+    known = sense(tree, x, y, math.sin(psi), math.cos(psi))
+    for m in encode_moves(prefix):
+        if not turn_allowed(m, sl, sr, tree.lookback):
+            return None
+        x, y, psi = child_pose(x, y, psi, m, tree)
+        sl, sr = next_since(m, sl, sr, tree.lookback)
+        known |= sense(tree, x, y, math.sin(psi), math.cos(psi))
+    return NodeState(x, y, psi, int(known), sl, sr)
+
+
+def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initial_moves: str, limits: Limits,
+              clock: SearchClock, kernels: Kernels | None, prefixes: tuple[str, ...] = SEED_PREFIXES,
+              ni_trials: int = SEED_NI_TRIALS) -> Seed:
+    """Seed NILRTA*: the shortest of ``initial_moves`` and the loop seeds' branches (see the module's docs).
+
+    ``kernels`` ``None``: the plain-Python engine (:func:`~lrta_mav.planner.reference.lrta_reference`,
+    same branches and counters). Stops seeding as soon as a limit of ``limits`` is reached (the
+    seeds' visits and trials count against it).
+    """
+    best = initial_moves
+    visits = trials = v2b = 0
+    t_best = 0.0
+    for prefix in prefixes:
+        if clock.exceeded(visits, trials):
+            break
+        bound = len(best) - len(prefix)
+        if bound <= 1:
+            continue
+        root = prefix_node(tree, scenario, prefix)
+        if root is None:
+            continue
+        if root.sensed == tree.all_bits:
+            best, v2b, t_best = prefix, visits, clock.elapsed()
+            continue
+        sub = dataclasses.replace(limits, node_visits=None if limits.node_visits is None
+                                  else limits.node_visits - visits,
+                                  trials=None if limits.trials is None else limits.trials - trials)
+        sub_clock = SearchClock(sub, clock.t0)
+        dummy = "S" * bound  # only its length is used: the bound a seed's branch must beat
+        if kernels is not None:
+            from lrta_mav.planner.lrta import lrta_compiled
+
+            out = lrta_compiled(kernels, scenario, tree, heur, dummy, sub, sub_clock, ni_trials, NO_PAIR_BOUNDS,
+                                root=root)
+        else:
+            from lrta_mav.planner.reference import lrta_reference
+
+            out = lrta_reference(scenario, tree, heur, dummy, sub, sub_clock, ni_trials, NO_PAIR_BOUNDS,
+                                 start=root)
+        if len(out.moves) < bound:
+            best = prefix + out.moves
+            v2b = visits + out.node_visits_to_best
+            t_best = out.time_to_best_s
+        visits += out.node_visits
+        trials += out.trials
+    return Seed(moves=best, node_visits=visits, trials=trials, node_visits_to_best=v2b, time_to_best_s=t_best)
