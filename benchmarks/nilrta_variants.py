@@ -12,7 +12,8 @@ machine's load hits them alike; compare CPU only as ratios within one run. The e
 is over the scenarios whose optimum an exact run of ``--kstar`` (a ``planner_bench.py`` JSON with
 series B's IDA* and LRTA* rows) proved, the way ``planner_bench.py`` computes it.
 
-Settings (``VARIANTS``): keyword arguments of :func:`lrta_mav.planner.prepare` for ``nilrta``.
+Settings (``VARIANTS``): keyword arguments of :func:`lrta_mav.planner.prepare` for ``nilrta``; the
+first of ``--variants`` is the base of the CPU ratios.
 """
 
 from __future__ import annotations
@@ -39,13 +40,16 @@ SEED, TARGETS, STEP, COUNT = 20000, 8, 0.25, 50
 EARLY = PairBounds(depth=-1, after=0)
 EARLY20 = PairBounds(depth=-1, after=0, exact_within=20, exact_budget=20_000)
 NO_SEEDS: dict[str, Any] = {"seeds": ()}
-#: Loop prefixes of 10 and 14 turns (the default seeds are 8 and 12).
+#: Other loop prefixes (the default seeds, lrta_mav.planner.seed.SEED_PREFIXES, are L/R x 8, 12).
 SEEDS_10_14 = ("L" * 10, "L" * 14, "R" * 10, "R" * 14)
+SEEDS_12 = ("L" * 12, "R" * 12)
 SEEDS_8_12_16 = ("L" * 8, "L" * 12, "L" * 16, "R" * 8, "R" * 12, "R" * 16)
+SEEDS_SSS = ("L" * 8, "L" * 12, "R" * 8, "R" * 12, "SSS" + "L" * 12, "SSS" + "R" * 12)
 VARIANTS: dict[str, dict[str, Any]] = {
+    # today's default: mhp-reach and the loop seeds (L/R x 8, 12; 200 non-improving trials each)
     "default": {},
-    # without the loop seeds (lrta_mav.planner.seed): the settings measured before them
-    "no-seeds": {"heuristic": "mhp-reach", **NO_SEEDS},
+    # NILRTA* before the loop seeds (mhp-reach, no seeds), and the settings measured against it then
+    "before": {"heuristic": "mhp-reach", **NO_SEEDS},
     "mhp-pair": {"heuristic": "mhp-pair", **NO_SEEDS},
     "ni-15000": {"heuristic": "mhp-reach", "ni_trials": 15_000, **NO_SEEDS},
     "ni-20000": {"heuristic": "mhp-reach", "ni_trials": 20_000, **NO_SEEDS},
@@ -53,16 +57,20 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "early-bounds-20": {"heuristic": "mhp-reach", "pair_bounds": EARLY20, **NO_SEEDS},
     "mhp-pair+early-bounds": {"heuristic": "mhp-pair", "pair_bounds": EARLY, **NO_SEEDS},
     "mhp-pair+early-bounds-20": {"heuristic": "mhp-pair", "pair_bounds": EARLY20, **NO_SEEDS},
+    # mhp-turn without seeds
     "mhp-turn": {"heuristic": "mhp-turn", **NO_SEEDS},
     "mhp-turn+early-bounds": {"heuristic": "mhp-turn", "pair_bounds": EARLY, **NO_SEEDS},
     "mhp-turn+early-bounds-20": {"heuristic": "mhp-turn", "pair_bounds": EARLY20, **NO_SEEDS},
     "mhp-turn+ni-20000": {"heuristic": "mhp-turn", "ni_trials": 20_000, **NO_SEEDS},
-    # with the loop seeds (default prefixes L/R x 8, 12; 300 non-improving trials each)
-    "seeds": {"heuristic": "mhp-reach"},
+    # other seed settings (mhp-reach), and the seeds with mhp-turn
+    "seeds-100": {"seed_trials": 100},
+    "seeds-300": {"seed_trials": 300},
+    "seeds-12": {"seeds": SEEDS_12},
+    "seeds-10-14": {"seeds": SEEDS_10_14},
+    "seeds-8-12-16": {"seeds": SEEDS_8_12_16},
+    "seeds-sss": {"seeds": SEEDS_SSS},
     "mhp-turn+seeds": {"heuristic": "mhp-turn"},
-    "mhp-turn+seeds-200": {"heuristic": "mhp-turn", "seed_trials": 200},
-    "mhp-turn+seeds-500": {"heuristic": "mhp-turn", "seed_trials": 500},
-    "mhp-turn+seeds-10-14": {"heuristic": "mhp-turn", "seeds": SEEDS_10_14},
+    "mhp-turn+seeds-300": {"heuristic": "mhp-turn", "seed_trials": 300},
     "mhp-turn+seeds-8-12-16": {"heuristic": "mhp-turn", "seeds": SEEDS_8_12_16},
 }
 

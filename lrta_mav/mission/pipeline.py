@@ -290,9 +290,11 @@ def _solve(scenario: Scenario, algorithm: str, time_limit_s: float, deadline: fl
         from lrta_mav.planner.heuristics import DEFAULT_HEURISTIC
     except ImportError as exc:  # pragma: no cover - only while the planner is not installed
         raise PlanningError(f"the planner is not available ({exc})") from None
-    # mhp-reach for every algorithm, as before LRTA* and IDA* defaulted to mhp-turn: the same plans
-    # (a different best path at a deadline can fail the flight model's check: eight_targets, LRTA*, 4 s)
-    search = prepare(scenario, algorithm=algorithm, heuristic=DEFAULT_HEURISTIC)  # one-off work before the clock
+    # mhp-reach for every algorithm and NILRTA* without its loop seeds, as before the searches defaulted
+    # to mhp-turn and seeds: the same plans (a different best path at a deadline can fail the flight
+    # model's check: eight_targets, LRTA*, 4 s)
+    search = prepare(scenario, algorithm=algorithm, heuristic=DEFAULT_HEURISTIC,
+                     seeds=())  # one-off work before the clock
     if deadline is not None:  # ... and before the budget's clock: the search keeps its share
         deadline += search.prepare_s
     result: SearchResult = search.run(Limits(time_s=time_limit_s, deadline=deadline))

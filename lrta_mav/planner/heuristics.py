@@ -104,7 +104,9 @@ HEURISTICS = tuple(REGISTRY)
 ADMISSIBLE = tuple(n for n, s in REGISTRY.items() if s.admissible)
 DEFAULT_HEURISTIC = "mhp-reach"
 #: The default of the searches that prove ``k*`` (LRTA* and the exact IDA*): a stronger bound whose cost
-#: per node pays where a proof is the work; NILRTA* (and so ``plan``) keeps :data:`DEFAULT_HEURISTIC`.
+#: per node pays where a proof is the work; NILRTA* (and so ``plan``) keeps :data:`DEFAULT_HEURISTIC`
+#: (with NILRTA*'s loop seeds ``mhp-turn`` ends a little nearer ``k*`` on 8 targets at about the same
+#: work, but costs NILRTA* 3 times the CPU on 3 targets: benchmarks/results/nilrta_variants.md).
 PROOF_HEURISTIC = "mhp-turn"
 #: The turn-pair part is evaluated at nodes with 2 to this many targets left.
 TURN_LEFT = 3

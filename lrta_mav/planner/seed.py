@@ -5,7 +5,8 @@ sweep and leave one or two behind, which then cost a whole loop; its learned val
 rise far too slowly for it to try the other branch (series B: 20015 and 20034 hold their first path,
 8 moves above ``k*``, through 10,000 trials). The optimal branches there begin with a loop: twelve
 right turns, seven left. So before NILRTA* proper, each prefix of :data:`SEED_PREFIXES` (turns one way)
-gets a short NILRTA* run (:data:`SEED_NI_TRIALS` non-improving trials, no exact bounds) in the subtree
+gets a short NILRTA* run (:data:`SEED_NI_TRIALS` non-improving trials, no exact bounds, the search's
+heuristic) in the subtree
 below it, bounded by the best branch so far; the shortest branch found (prefix and subtree branch)
 becomes NILRTA*'s initial path, so its upper bound and fallback answer. Every candidate is a branch of
 the same tree (the subtree's root keeps the prefix's pose, sensed set and turn history), so the seed
@@ -32,7 +33,7 @@ from lrta_mav.planner.tree import TreeParams, child_pose, encode_moves, next_sin
 #: The loop prefixes seeded (a loop of 2 pi / dpsi turns is 25 moves at 0.25 rad).
 SEED_PREFIXES = ("L" * 8, "L" * 12, "R" * 8, "R" * 12)
 #: Non-improving trials of each seed's NILRTA* run.
-SEED_NI_TRIALS = 300
+SEED_NI_TRIALS = 200
 
 
 @dataclass(frozen=True)
@@ -58,19 +59,36 @@ class Seed:
     time_to_best_s: float = 0.0
 
 
-def prefix_node(tree: TreeParams, scenario: Scenario, prefix: str) -> NodeState | None:
-    """The tree node after ``prefix`` from the root (``None`` if the prefix breaks the look-back rule)."""
-    s0 = scenario.start
-    x, y, psi = s0.x, s0.y, s0.heading
-    sl = sr = tree.lookback
-    known = sense(tree, x, y, math.sin(psi), math.cos(psi))
-    for m in encode_moves(prefix):
+def prefix_node(tree: TreeParams, scenario: Scenario, prefix: str,
+                known_nodes: dict[str, NodeState] | None = None) -> NodeState | None:
+    """The tree node after ``prefix`` from the root (``None`` if the prefix breaks the look-back rule).
+
+    ``known_nodes``: nodes of prefixes already replayed (by prefix string); the replay starts from the
+    longest of them that begins ``prefix``, and adds ``prefix``'s node.
+    """
+    start = ""
+    if known_nodes:
+        for k in known_nodes:
+            if len(k) > len(start) and prefix.startswith(k):
+                start = k
+    if start:
+        node = known_nodes[start]  # type: ignore[index]
+        x, y, psi, known, sl, sr = node.x, node.y, node.psi, node.sensed, node.since_left, node.since_right
+    else:
+        s0 = scenario.start
+        x, y, psi = s0.x, s0.y, s0.heading
+        sl = sr = tree.lookback
+        known = sense(tree, x, y, math.sin(psi), math.cos(psi))
+    for m in encode_moves(prefix[len(start):]):
         if not turn_allowed(m, sl, sr, tree.lookback):
             return None
         x, y, psi = child_pose(x, y, psi, m, tree)
         sl, sr = next_since(m, sl, sr, tree.lookback)
         known |= sense(tree, x, y, math.sin(psi), math.cos(psi))
-    return NodeState(x, y, psi, int(known), sl, sr)
+    out = NodeState(x, y, psi, int(known), sl, sr)
+    if known_nodes is not None:
+        known_nodes[prefix] = out
+    return out
 
 
 def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initial_moves: str, limits: Limits,
@@ -85,13 +103,14 @@ def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initi
     best = initial_moves
     visits = trials = v2b = 0
     t_best = 0.0
+    nodes: dict[str, NodeState] = {}
     for prefix in prefixes:
         if clock.exceeded(visits, trials):
             break
         bound = len(best) - len(prefix)
         if bound <= 1:
             continue
-        root = prefix_node(tree, scenario, prefix)
+        root = prefix_node(tree, scenario, prefix, nodes)
         if root is None:
             continue
         if root.sensed == tree.all_bits:

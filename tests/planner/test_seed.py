@@ -11,7 +11,7 @@ from lrta_mav.planner import Limits, prepare, solve
 from lrta_mav.planner.check import check_result
 from lrta_mav.planner.clock import SearchClock
 from lrta_mav.planner.initial import initial_path
-from lrta_mav.planner.seed import SEED_PREFIXES, loop_seed, prefix_node
+from lrta_mav.planner.seed import SEED_NI_TRIALS, SEED_PREFIXES, loop_seed, prefix_node
 from lrta_mav.planner.tree import MoveError, replay_moves
 
 
@@ -24,6 +24,11 @@ def test_prefix_node_is_the_replayed_node():
         assert node is not None
         assert (node.x, node.y, node.psi) == pytest.approx(tuple(rp.poses[-1]), abs=1e-12)
         assert node.sensed == sum(1 << i for i, d in enumerate(rp.first_sensed_depth) if d is not None)
+    # replayed on from a shorter prefix's node: the same node
+    known: dict = {}
+    for prefix in ("L" * 8, "L" * 12, "L" * 8 + "SSR", "R" * 12):
+        assert prefix_node(p.tree, scn, prefix, known) == prefix_node(p.tree, scn, prefix)
+    assert set(known) == {"L" * 8, "L" * 12, "L" * 8 + "SSR", "R" * 12}
     # 0.45 rad has look-back 2: a right turn right after a left breaks it
     small = paper_scenario(501, 3, 0.45)
     ps = prepare(small, "nilrta")
@@ -43,7 +48,7 @@ def test_seeds_are_feasible_and_no_longer(seed):
     s = loop_seed(scn, p.tree, p.heur, init, lim, clock, p.kernels)
     assert replay_moves(scn, s.moves).all_sensed
     assert len(s.moves) <= len(init)
-    assert s.node_visits > 0 and s.trials >= len(SEED_PREFIXES) * 300 // 2
+    assert s.node_visits > 0 and s.trials >= SEED_NI_TRIALS  # one seed at least ran to its stop
     if s.moves != init:
         assert any(s.moves.startswith(pre) for pre in SEED_PREFIXES)
         assert 0 < s.node_visits_to_best <= s.node_visits
