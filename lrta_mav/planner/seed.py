@@ -116,10 +116,13 @@ def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initi
         if root.sensed == tree.all_bits:
             best, v2b, t_best = prefix, visits, clock.elapsed()
             continue
-        sub = dataclasses.replace(limits, node_visits=None if limits.node_visits is None
-                                  else limits.node_visits - visits,
-                                  trials=None if limits.trials is None else limits.trials - trials)
-        sub_clock = SearchClock(sub, clock.t0)
+        if limits.node_visits is None and limits.trials is None:
+            sub, sub_clock = limits, clock  # time limits only: the search's own clock (t0 and all)
+        else:  # what the seeds so far left of the visit and trial limits
+            sub = dataclasses.replace(limits, node_visits=None if limits.node_visits is None
+                                      else limits.node_visits - visits,
+                                      trials=None if limits.trials is None else limits.trials - trials)
+            sub_clock = SearchClock(sub, clock.t0)
         dummy = "S" * bound  # only its length is used: the bound a seed's branch must beat
         if kernels is not None:
             from lrta_mav.planner.lrta import lrta_compiled
