@@ -40,7 +40,7 @@ from lrta_mav.planner.result import (
     SearchStats,
 )
 from lrta_mav.planner.scenario import Scenario, scenario_from_dict
-from lrta_mav.planner.seed import SEED_NI_TRIALS, SEED_PREFIXES, Seed, loop_seed
+from lrta_mav.planner.seed import SEED_NI_TRIALS, Seed, loop_seed, seed_prefixes
 from lrta_mav.planner.tree import TreeParams, decode_moves, encode_moves, replay_moves, sense, tree_params
 
 ALGORITHMS = ("lrta", "nilrta", "astar")
@@ -130,7 +130,7 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
             seeds: tuple[str, ...] | None = None, seed_trials: int = SEED_NI_TRIALS) -> PreparedSearch:
     """Do the one-off work of a search before its clock starts (see :func:`solve` for the parameters).
 
-    ``seeds``: NILRTA*'s loop prefixes (default :data:`~lrta_mav.planner.seed.SEED_PREFIXES` for
+    ``seeds``: NILRTA*'s loop prefixes (default :func:`~lrta_mav.planner.seed.seed_prefixes` of the step for
     ``nilrta`` without ``initial_moves``, none otherwise; other algorithms ignore them), each searched
     by a short NILRTA* run of ``seed_trials`` non-improving trials before NILRTA* proper (:mod:`.seed`).
 
@@ -177,7 +177,7 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
     if algorithm != "nilrta":
         seeds = ()
     elif seeds is None:
-        seeds = SEED_PREFIXES if initial_moves is None else ()
+        seeds = seed_prefixes(scenario.step) if initial_moves is None else ()
     for s in seeds:
         encode_moves(s)  # a letter other than L, S, R is a MoveError now, not in the search
     return PreparedSearch(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
@@ -352,7 +352,7 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
     seeds : tuple of str, optional
         NILRTA* only: loop prefixes whose subtrees short NILRTA* runs (``seed_trials`` non-improving
         trials each) search before NILRTA* proper, for a tighter first upper bound (:mod:`.seed`;
-        default :data:`~lrta_mav.planner.seed.SEED_PREFIXES` unless ``initial_moves`` is given;
+        default :func:`~lrta_mav.planner.seed.seed_prefixes` of the step unless ``initial_moves`` is given;
         ``()``: none, the paper's NILRTA* from its initial path). Their visits and trials are
         counted in the result's and obey ``limits``.
     seed_trials : int

@@ -4,7 +4,7 @@ On 8 targets in a small square, NILRTA* from the root tends to sense most target
 sweep and leave one or two behind, which then cost a whole loop; its learned values near the root
 rise far too slowly for it to try the other branch (series B: 20015 and 20034 hold their first path,
 8 moves above ``k*``, through 10,000 trials). The optimal branches there begin with a loop: twelve
-right turns, seven left. So before NILRTA* proper, each prefix of :data:`SEED_PREFIXES` (turns one way)
+right turns, seven left. So before NILRTA* proper, each prefix of :func:`seed_prefixes` (turns one way)
 gets a short NILRTA* run (:data:`SEED_NI_TRIALS` non-improving trials, no exact bounds, the search's
 heuristic) in the subtree
 below it, bounded by the best branch so far; the shortest branch found (prefix and subtree branch)
@@ -30,8 +30,19 @@ from lrta_mav.planner.result import NO_PAIR_BOUNDS, Limits
 from lrta_mav.planner.scenario import Scenario
 from lrta_mav.planner.tree import TreeParams, child_pose, encode_moves, next_since, sense, turn_allowed
 
-#: The loop prefixes seeded (a loop of 2 pi / dpsi turns is 25 moves at 0.25 rad).
-SEED_PREFIXES = ("L" * 8, "L" * 12, "R" * 8, "R" * 12)
+#: Heading change of each seeded loop prefix [rad], each way: 2 and 3 rad (8 and 12 turns at 0.25 rad).
+SEED_TURNS_RAD = (2.0, 3.0)
+
+
+def seed_prefixes(dpsi: float) -> tuple[str, ...]:
+    """The loop prefixes seeded at step ``dpsi`` [rad]: turns one way through each of :data:`SEED_TURNS_RAD`
+    (left ones first), at least one turn each; at 0.25 rad ``LLLLLLLL``, ``LLLLLLLLLLLL``, ``RRRRRRRR``,
+    ``RRRRRRRRRRRR``."""
+    return tuple(turn * max(1, round(a / dpsi)) for turn in "LR" for a in SEED_TURNS_RAD)
+
+
+#: The loop prefixes at the paper's series-B step, 0.25 rad (a full loop is 25 moves there).
+SEED_PREFIXES = seed_prefixes(0.25)
 #: Non-improving trials of each seed's NILRTA* run.
 SEED_NI_TRIALS = 200
 
@@ -92,14 +103,16 @@ def prefix_node(tree: TreeParams, scenario: Scenario, prefix: str,
 
 
 def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initial_moves: str, limits: Limits,
-              clock: SearchClock, kernels: Kernels | None, prefixes: tuple[str, ...] = SEED_PREFIXES,
+              clock: SearchClock, kernels: Kernels | None, prefixes: tuple[str, ...] | None = None,
               ni_trials: int = SEED_NI_TRIALS) -> Seed:
     """Seed NILRTA*: the shortest of ``initial_moves`` and the loop seeds' branches (see the module's docs).
 
     ``kernels`` ``None``: the plain-Python engine (:func:`~lrta_mav.planner.reference.lrta_reference`,
     same branches and counters). Stops seeding as soon as a limit of ``limits`` is reached (the
-    seeds' visits and trials count against it).
+    seeds' visits and trials count against it). ``prefixes`` default: :func:`seed_prefixes` of the tree's step.
     """
+    if prefixes is None:
+        prefixes = seed_prefixes(tree.dpsi)
     best = initial_moves
     visits = trials = v2b = 0
     t_best = 0.0

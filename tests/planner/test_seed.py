@@ -11,7 +11,7 @@ from lrta_mav.planner import Limits, prepare, solve
 from lrta_mav.planner.check import check_result
 from lrta_mav.planner.clock import SearchClock
 from lrta_mav.planner.initial import initial_path
-from lrta_mav.planner.seed import SEED_NI_TRIALS, SEED_PREFIXES, loop_seed, prefix_node
+from lrta_mav.planner.seed import SEED_NI_TRIALS, SEED_PREFIXES, loop_seed, prefix_node, seed_prefixes
 from lrta_mav.planner.tree import MoveError, replay_moves
 
 
@@ -109,3 +109,10 @@ def test_who_gets_seeds():
     assert prepare(scn, "nilrta", initial_moves=init).seeds == ()
     with pytest.raises(MoveError):
         prepare(scn, "nilrta", seeds=("LLX",))
+
+
+def test_seed_prefixes_turn_through_the_same_angles_at_any_step():
+    assert SEED_PREFIXES == seed_prefixes(0.25) == ("L" * 8, "L" * 12, "R" * 8, "R" * 12)
+    assert seed_prefixes(0.2) == ("L" * 10, "L" * 15, "R" * 10, "R" * 15)
+    assert seed_prefixes(1.5) == ("L", "LL", "R", "RR")
+    assert prepare(paper_scenario(5, 3, 0.2), "nilrta").seeds == seed_prefixes(0.2)
