@@ -132,11 +132,12 @@ def test_memory_bounded_lrta_prunes_and_still_proves_the_optimum(cap):
 @pytest.mark.parametrize("seed", [502, 505])
 @pytest.mark.parametrize("algorithm", ["lrta", "nilrta"])
 def test_pruning_is_the_same_in_both_engines(seed, algorithm):
-    # mhp-reach: with LRTA*'s default (mhp-turn) these scenarios converge before the store fills
+    # mhp-reach: with LRTA*'s default (mhp-turn) these scenarios converge before the store fills;
+    # no loop seeds: with them NILRTA* starts from a branch short enough that the store never fills
     scn = paper_scenario(seed, 3, 0.45)
     lim = Limits(max_nodes=300, node_visits=100_000)
-    a = solve(scn, algorithm, limits=lim, ni_trials=300, heuristic="mhp-reach")
-    b = solve(scn, algorithm, limits=lim, ni_trials=300, engine="python", heuristic="mhp-reach")
+    a = solve(scn, algorithm, limits=lim, ni_trials=300, heuristic="mhp-reach", seeds=())
+    b = solve(scn, algorithm, limits=lim, ni_trials=300, engine="python", heuristic="mhp-reach", seeds=())
     assert a.stats.prunes > 0
     assert (a.status, a.moves, a.lower_bound_steps) == (b.status, b.moves, b.lower_bound_steps)
     sa, sb = a.stats, b.stats
