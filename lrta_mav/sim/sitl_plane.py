@@ -36,11 +36,16 @@ copies of the file found by text search):
   ``g / V sin(phi)`` through a 0.2 rad/s wash-out, integrator on lateral acceleration.
 - ``ArduPlane/Attitude.cpp``: speed scaler ``SCALING_SPEED / airspeed`` (15 m/s), rudder = yaw
   controller + ``KFF_RDDRMIX`` (0.5) x aileron.
+- ``libraries/AP_TECS/AP_TECS.cpp`` (0009b9d883f10045d3b8510efbe5e0dcf99336df, newer than the
+  binary's commit): speed and height by pitch and throttle in cruise (:class:`Tecs`), with the
+  defaults of its ``var_info`` and plane.parm's ``TRIM_THROTTLE`` 50, ``AIRSPEED_MAX`` 30,
+  ``PTCH_LIM_*``; its ``TECS_RLL2THR`` throttle for a bank and its energy balance make the speed
+  rise by about 0.6 m/s on entering a 45 deg bank, as SITL's does (``Attitude.cpp``
+  ``update_load_factor`` gives it the load factor).
 
-Not ported: ``AP_TECS`` (a PI of true airspeed by throttle and of height by pitch stands in for
-it: it holds the set speed and height but does not reproduce TECS's energy trade in turns),
-the EKF and sensor noise (the controllers see the true state), the 20 Hz gyro filter, the slew
-limiter of ``AC_PID``, the ground, and wind turbulence (the wind is steady and uniform). Gains
+Not ported: TECS's take-off, landing, gliding and no-airspeed branches; the EKF and sensor
+noise (the controllers see the true state), the 20 Hz gyro filter, the slew limiter of
+``AC_PID``, the ground, and wind turbulence (the wind is steady and uniform). Gains
 are plane.parm's (``RLL_RATE_*``, ``PTCH_RATE_*``, ``*_TCONST`` 0.25, ``RLL2SRV_RMAX`` 90,
 ``KFF_RDDRMIX`` 0.5, ``AIRSPEED_MIN`` 10); the servos' 1100-1900 us throw (``SERVOn_MIN/MAX``
 defaults) is 0.8 of the 1000-2000 us the simulator reads.
@@ -153,6 +158,66 @@ PLANE_PARM_PITCH = RateLoopGains(0.25, 0.15, 0.11, 0.007265, 0.595723)
 
 
 @dataclass(frozen=True)
+class TecsParams:
+    """``AP_TECS``'s parameters with their ArduPilot defaults (``AP_TECS.cpp`` ``var_info``) and the
+    ArduPlane settings it reads (plane.parm, the defaults file SITL ran with, where it sets them).
+
+    Attributes
+    ----------
+    clmb_max_m_s, sink_min_m_s, sink_max_m_s : float
+        ``TECS_CLMB_MAX`` 5, ``TECS_SINK_MIN`` 2, ``TECS_SINK_MAX`` 5 [m/s].
+    time_const_s : float
+        ``TECS_TIME_CONST`` 5 [s].
+    thr_damp, integ_gain, ptch_damp : float
+        ``TECS_THR_DAMP`` 0.5, ``TECS_INTEG_GAIN`` 0.3, ``TECS_PTCH_DAMP`` 0.3 [-].
+    vert_acc_m_s2 : float
+        ``TECS_VERT_ACC`` 7 [m/s^2] (pitch demand slew limit).
+    spd_omega_rad_s : float
+        ``TECS_SPD_OMEGA`` 2 [rad/s] (airspeed complementary filter).
+    rll2thr : float
+        ``TECS_RLL2THR`` 10 [(m/s)^2/s] (throttle for the induced drag of a bank).
+    spdweight : float
+        ``TECS_SPDWEIGHT`` 1 [-].
+    pitch_max_deg, pitch_min_deg : float
+        ``TECS_PITCH_MAX`` 15, ``TECS_PITCH_MIN`` 0 [deg] (0 = ``PTCH_LIM_*``).
+    hdem_tconst_s : float
+        ``TECS_HDEM_TCONST`` 3 [s] (height demand filter).
+    throttle_cruise : float
+        ``TRIM_THROTTLE`` 50 [%] (plane.parm).
+    throttle_max, throttle_min : float
+        ``THR_MAX`` 100 (plane.parm), ``THR_MIN`` 0 [%].
+    throttle_slewrate : float
+        ``THR_SLEWRATE`` 100 [%/s].
+    airspeed_max_m_s, airspeed_cruise_m_s : float
+        ``AIRSPEED_MAX`` 30, ``AIRSPEED_CRUISE`` 22 [m/s] (plane.parm).
+    stall_prevention : bool
+        ``STALL_PREVENTION`` 1: the lowest speed rises with the square root of the load factor.
+    """
+
+    clmb_max_m_s: float = 5.0
+    sink_min_m_s: float = 2.0
+    sink_max_m_s: float = 5.0
+    time_const_s: float = 5.0
+    thr_damp: float = 0.5
+    integ_gain: float = 0.3
+    ptch_damp: float = 0.3
+    vert_acc_m_s2: float = 7.0
+    spd_omega_rad_s: float = 2.0
+    rll2thr: float = 10.0
+    spdweight: float = 1.0
+    pitch_max_deg: float = 15.0
+    pitch_min_deg: float = 0.0
+    hdem_tconst_s: float = 3.0
+    throttle_cruise: float = 50.0
+    throttle_max: float = 100.0
+    throttle_min: float = 0.0
+    throttle_slewrate: float = 100.0
+    airspeed_max_m_s: float = 30.0
+    airspeed_cruise_m_s: float = 22.0
+    stall_prevention: bool = True
+
+
+@dataclass(frozen=True)
 class SitlPlaneParams:
     """Everything the port needs besides the guidance and the mission.
 
@@ -185,7 +250,10 @@ class SitlPlaneParams:
     climb_rate_m_s, sink_rate_m_s : float
         Largest climb / sink rate the height hold demands [m/s] (``TECS_CLMB_MAX`` / ``TECS_SINK_MAX``).
     height_time_constant_s : float
-        Height error [m] / this = climb-rate demand [m/s] (stand-in for TECS).
+        Height error [m] / this = climb-rate demand [m/s] (the PI stand-in for TECS).
+    tecs : TecsParams or None
+        ``AP_TECS``'s parameters (:class:`Tecs` holds speed and height); ``None`` = the PI stand-in
+        of earlier versions (a PI of true airspeed by throttle and of height by pitch).
     """
 
     airframe: PlaneCoefficients = field(default_factory=PlaneCoefficients)
@@ -205,6 +273,7 @@ class SitlPlaneParams:
     climb_rate_m_s: float = 5.0
     sink_rate_m_s: float = 5.0
     height_time_constant_s: float = 2.0
+    tecs: TecsParams | None = field(default_factory=TecsParams)
 
 
 def _lowpass_alpha(dt: float, hz: float) -> float:
@@ -468,8 +537,277 @@ def _det3(a: list[list[float]]) -> float:
             + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]))
 
 
+class Tecs:
+    """``AP_TECS`` in cruise (flight stage NORMAL, airspeed sensor in use, no landing, no
+    take-off, no gliding): ``update_50hz`` (height and climb rate from the navigation state, the
+    speed complementary filter), ``update_pitch_throttle`` with ``_update_speed_demand``,
+    ``_update_height_demand``, ``_detect_underspeed``, ``_update_energies``, ``_update_pitch``,
+    ``_update_throttle_with_airspeed`` and ``_detect_bad_descent`` (``libraries/AP_TECS/AP_TECS.cpp``,
+    read at 0009b9d883f10045d3b8510efbe5e0dcf99336df). Energies are specific [m^2/s^2], speeds
+    true airspeeds [m/s], angles [rad], throttle 0..1.
+
+    Parameters
+    ----------
+    p : TecsParams
+        Gains and limits.
+    pitch_lim_min_deg, pitch_lim_max_deg : float
+        ``PTCH_LIM_MIN_DEG`` / ``PTCH_LIM_MAX_DEG`` [deg].
+    airspeed_min_m_s : float
+        ``AIRSPEED_MIN`` [m/s].
+    """
+
+    def __init__(self, p: TecsParams, pitch_lim_min_deg: float, pitch_lim_max_deg: float,
+                 airspeed_min_m_s: float) -> None:
+        self.p = p
+        self.aspd_min = airspeed_min_m_s
+        pmax = pitch_lim_max_deg if p.pitch_max_deg == 0 else min(p.pitch_max_deg, pitch_lim_max_deg)
+        pmin = pitch_lim_min_deg if p.pitch_min_deg >= 0 else max(p.pitch_min_deg, pitch_lim_min_deg)
+        self.pitch_maxf = math.radians(pmax)
+        self.pitch_minf = min(math.radians(pmin), self.pitch_maxf)
+        self.thr_maxf = max(p.throttle_max * 0.01, p.throttle_min * 0.01 + 0.01)
+        self.thr_minf = p.throttle_min * 0.01
+
+    def start(self, height_m: float, tas_m_s: float, eas2tas: float, pitch_rad: float, throttle: float) -> None:
+        """Start in steady level flight at ``height_m`` [m], ``tas_m_s`` [m/s], trim ``pitch_rad``
+        [rad] and ``throttle`` [0..1]: ``_initialise_states``' reset, with the integrators set to
+        hold that trim (ArduPlane comes out of the take-off with them wound up; the model starts
+        in cruise)."""
+        p = self.p
+        self.height = height_m
+        self.climb_rate = 0.0
+        self.vdot_buf = [0.0] * 5
+        self.vdot_n = 0
+        self.vel_dot = 0.0
+        self.vel_dot_lpf = 0.0
+        self.tas_state = tas_m_s
+        self.integ_dtas = 0.0
+        self.tas_max = p.airspeed_max_m_s * eas2tas
+        self.tas_dem_adj = tas_m_s
+        self.tas_rate_dem = 0.0
+        self.tas_rate_dem_lpf = 0.0
+        self.hgt_dem_in_prev = height_m
+        self.hgt_dem_rate_ltd = height_m
+        self.hgt_dem_lpf = height_m
+        self.hgt_dem = height_m
+        self.hgt_dem_prev = height_m
+        self.hgt_rate_dem = 0.0
+        self.max_climb_scaler = 1.0
+        self.max_sink_scaler = 1.0
+        self.pitch_dem_unc = pitch_rad
+        self.sebdot_clip = 0
+        self.thr_clip = 0
+        self.underspeed = False
+        self.bad_descent = False
+        self.ste_err_last = 0.0
+        self.last_throttle_dem = p.throttle_cruise * 0.01
+        self.integ_thr = max(-0.5, min(0.5, throttle - p.throttle_cruise * 0.01))
+        self.integ_seb = pitch_rad * tas_m_s * GRAVITY_M_S2
+        self.integ_ke = 0.0
+        self.last_pitch_dem = pitch_rad
+        self.pitch_dem = pitch_rad
+        self.throttle_dem = throttle
+        self.load_factor = 1.0
+        self.tas_min = self.aspd_min * eas2tas
+
+    def update_50hz(self, height_m: float, climb_rate_m_s: float, eas_m_s: float, eas2tas: float,
+                    accel_x_m_s2: float, dcm_c_x: float, dt: float) -> None:
+        """``update_50hz`` / ``_update_speed``: ``height_m`` [m] and ``climb_rate_m_s`` [m/s] from
+        the navigation solution, ``eas_m_s`` the airspeed estimate [m/s], ``accel_x_m_s2`` the
+        body-x specific force [m/s^2], ``dcm_c_x`` the (down, x) element of the body-to-NED DCM."""
+        p = self.p
+        self.height = height_m
+        self.climb_rate = climb_rate_m_s
+        temp = dcm_c_x * GRAVITY_M_S2 + accel_x_m_s2
+        # AverageFilterFloat_Size5: mean of the last (up to) five samples
+        self.vdot_buf[self.vdot_n % 5] = temp
+        self.vdot_n += 1
+        self.vel_dot = sum(self.vdot_buf) / min(self.vdot_n, 5)
+        alpha = dt / (dt + p.time_const_s)
+        self.vel_dot_lpf = self.vel_dot_lpf * (1.0 - alpha) + self.vel_dot * alpha
+        if self.thr_clip == 1:
+            rate = 0.5 * self._ste_dot_min() / max(self.tas_state, self.aspd_min * eas2tas)
+            self.tas_max = max(self.tas_max + dt * rate, p.airspeed_cruise_m_s * eas2tas)
+        else:
+            rate = 0.5 * self._ste_dot_max() / max(self.tas_state, self.aspd_min * eas2tas)
+            self.tas_max += dt * rate
+        self.tas_max = min(self.tas_max, p.airspeed_max_m_s * eas2tas)
+        self.tas_min = self.aspd_min * eas2tas
+        if p.stall_prevention:
+            self.tas_min *= math.sqrt(max(self.load_factor, 0.0))
+        self.tas_max = max(self.tas_max, self.tas_min)
+        err = eas_m_s * eas2tas - self.tas_state
+        din = err * p.spd_omega_rad_s ** 2
+        if self.tas_state < 3.1:
+            din = max(din, 0.0)
+        self.integ_dtas += din * dt
+        tas_in = self.integ_dtas + self.vel_dot + err * p.spd_omega_rad_s * 1.4142
+        self.tas_state = max(3.0, self.tas_state + tas_in * dt)
+
+    def _ste_dot_max(self) -> float:
+        return self.p.clmb_max_m_s * self.max_climb_scaler * GRAVITY_M_S2
+
+    def _ste_dot_min(self) -> float:
+        return -self.p.sink_min_m_s * GRAVITY_M_S2
+
+    def update_pitch_throttle(self, hgt_dem_m: float, eas_dem_m_s: float, eas2tas: float, load_factor: float,
+                              cos_phi: float, dt: float) -> tuple[float, float]:
+        """One ``update_pitch_throttle`` (flight stage NORMAL): the height demand ``hgt_dem_m``
+        [m], the airspeed demand ``eas_dem_m_s`` [m/s, equivalent], the aerodynamic load factor
+        and ``cos_phi`` = sqrt(a.y^2 + b.y^2) of the DCM; returns (pitch demand [rad], throttle
+        demand 0..1)."""
+        p = self.p
+        self.load_factor = load_factor
+        tc = max(p.time_const_s, 0.1)
+        # don't let the height demand run on in a direction the vehicle cannot follow
+        climb_cond = self.pitch_dem_unc > self.pitch_maxf or self.thr_clip == 1
+        desc_cond = self.pitch_dem_unc < self.pitch_minf or self.thr_clip == -1
+        if climb_cond and hgt_dem_m > self.hgt_dem_in_prev or desc_cond and hgt_dem_m < self.hgt_dem_in_prev:
+            hgt_in = self.hgt_dem_in_prev
+        else:
+            hgt_in = hgt_dem_m
+        # _update_STE_rate_lim
+        climb_lim = p.clmb_max_m_s * self.max_climb_scaler
+        sink_lim = p.sink_max_m_s * self.max_sink_scaler
+        ste_max = climb_lim * GRAVITY_M_S2
+        ste_min = -p.sink_min_m_s * GRAVITY_M_S2
+        # _update_speed_demand
+        tas_dem = eas_dem_m_s * eas2tas
+        if self.bad_descent or self.underspeed:
+            tas_dem = self.tas_min
+        tas_dem = max(self.tas_min, min(self.tas_max, tas_dem))
+        vmax, vmin = 0.5 * ste_max / self.tas_state, 0.5 * ste_min / self.tas_state
+        prev = self.tas_dem_adj
+        if tas_dem - prev > vmax * dt:
+            self.tas_dem_adj, self.tas_rate_dem = prev + vmax * dt, vmax
+        elif tas_dem - prev < vmin * dt:
+            self.tas_dem_adj, self.tas_rate_dem = prev + vmin * dt, vmin
+        else:
+            self.tas_rate_dem, self.tas_dem_adj = (tas_dem - prev) / dt, tas_dem
+        a = dt / (dt + tc)
+        self.tas_rate_dem_lpf = self.tas_rate_dem_lpf * (1.0 - a) + self.tas_rate_dem * a
+        self.tas_dem_adj = max(self.tas_min, min(self.tas_max, self.tas_dem_adj))
+        # _update_height_demand (not flaring, not landing)
+        hd = 0.5 * (hgt_in + self.hgt_dem_in_prev)
+        self.hgt_dem_in_prev = hgt_in
+        if hd - self.hgt_dem_rate_ltd > climb_lim * dt:
+            self.hgt_dem_rate_ltd += climb_lim * dt
+        elif hd - self.hgt_dem_rate_ltd < -sink_lim * dt:
+            self.hgt_dem_rate_ltd -= sink_lim * dt
+        else:
+            self.hgt_dem_rate_ltd = hd
+        coef = min(dt / (dt + max(p.hdem_tconst_s, dt)), 1.0)
+        self.hgt_rate_dem = (self.hgt_dem_rate_ltd - self.hgt_dem_lpf) / p.hdem_tconst_s
+        self.hgt_dem_lpf = self.hgt_dem_rate_ltd * coef + (1.0 - coef) * self.hgt_dem_lpf
+        self.hgt_dem = self.hgt_dem_lpf
+        mc = self.pitch_dem_unc > self.pitch_maxf or self.sebdot_clip == 1 or self.thr_clip == 1
+        md = self.pitch_dem_unc < self.pitch_minf or self.sebdot_clip == -1 or self.thr_clip == -1
+        ha = dt / max(dt + p.hdem_tconst_s, dt)
+        if mc and self.hgt_dem > self.hgt_dem_prev:
+            self.max_climb_scaler *= 1.0 - ha
+        elif md and self.hgt_dem < self.hgt_dem_prev:
+            self.max_sink_scaler *= 1.0 - ha
+        else:
+            self.max_climb_scaler = self.max_climb_scaler * (1.0 - ha) + ha
+            self.max_sink_scaler = self.max_sink_scaler * (1.0 - ha) + ha
+        self.hgt_dem_prev = self.hgt_dem
+        # _detect_underspeed (the 3 s hold on clearing is not modelled: cruise never enters it)
+        if self.tas_state < self.tas_min * 0.9 and self.throttle_dem >= self.thr_maxf * 0.95 or \
+                self.height < self.hgt_dem and self.underspeed:
+            self.underspeed = True
+        else:
+            self.underspeed = False
+        # _update_energies
+        spe_dem = self.hgt_dem * GRAVITY_M_S2
+        ske_dem = 0.5 * self.tas_dem_adj ** 2
+        skedot_dem = self.tas_state * (self.tas_rate_dem - self.tas_rate_dem_lpf)
+        spe_est = self.height * GRAVITY_M_S2
+        ske_est = 0.5 * self.tas_state ** 2
+        spedot = self.climb_rate * GRAVITY_M_S2
+        skedot = self.tas_state * (self.vel_dot - self.vel_dot_lpf)
+        # _update_pitch
+        w_ske = 2.0 if self.underspeed else max(0.0, min(2.0, p.spdweight))
+        w_spe = min(2.0 - w_ske, 1.0)
+        w_ske = min(w_ske, 1.0)
+        seb_err = (spe_dem * w_spe - ske_dem * w_ske) - (spe_est * w_spe - ske_est * w_ske)
+        sebdot_dem = self.hgt_rate_dem * GRAVITY_M_S2 * w_spe + seb_err / tc
+        if sebdot_dem < -p.sink_max_m_s * GRAVITY_M_S2:
+            sebdot_dem, self.sebdot_clip = -p.sink_max_m_s * GRAVITY_M_S2, -1
+        elif sebdot_dem > p.clmb_max_m_s * GRAVITY_M_S2:
+            sebdot_dem, self.sebdot_clip = p.clmb_max_m_s * GRAVITY_M_S2, 1
+        else:
+            self.sebdot_clip = 0
+        sebdot_err = sebdot_dem - (spedot * w_spe - skedot * w_ske)
+        total = sebdot_dem + sebdot_err * p.ptch_damp
+        gain_inv = self.tas_state * GRAVITY_M_S2
+        i_min = gain_inv * (self.pitch_minf - math.radians(5.0)) - total
+        i_max = gain_inv * (self.pitch_maxf + math.radians(5.0)) - total
+        rng = i_max - i_min
+        delta = max(-0.1 * rng, min(0.1 * rng, sebdot_err * p.integ_gain * dt))
+        unc = (total + self.integ_seb + delta + self.integ_ke) / gain_inv
+        if unc > self.pitch_maxf and delta > 0.0 or unc < self.pitch_minf and delta < 0.0:
+            c = 1.0 - dt / (dt + tc)
+            self.integ_seb *= c
+            self.integ_ke *= c
+        else:
+            self.integ_seb += delta
+            self.integ_ke += (ske_est - ske_dem) * w_ske * dt / tc
+        self.integ_seb = max(i_min, min(i_max, self.integ_seb))
+        ke_lim = 0.25 * (self.pitch_maxf - self.pitch_minf) * gain_inv
+        self.integ_ke = max(-ke_lim, min(ke_lim, self.integ_ke))
+        self.pitch_dem_unc = (total + self.integ_seb + self.integ_ke) / gain_inv
+        pd = max(self.pitch_minf, min(self.pitch_maxf, self.pitch_dem_unc))
+        incr = dt * p.vert_acc_m_s2 / self.tas_state
+        pd = max(self.last_pitch_dem - incr, min(self.last_pitch_dem + incr, pd))
+        self.last_pitch_dem = self.pitch_dem = pd
+        # _update_throttle_with_airspeed
+        spe_err_max = max(ske_est - 0.5 * self.tas_min ** 2, 0.0)
+        spe_err_min = min(ske_est - 0.5 * self.tas_max ** 2, 0.0)
+        spedot_dem = (spe_dem - spe_est) / tc
+        ste_err = max(spe_err_min, min(spe_err_max, spe_dem - spe_est)) + ske_dem - ske_est
+        stedot_dem = max(ste_min, min(ste_max, spedot_dem + skedot_dem))
+        stedot_err = stedot_dem - spedot - skedot
+        fc = 2.0 * dt
+        stedot_err = fc * stedot_err + (1.0 - fc) * self.ste_err_last
+        self.ste_err_last = stedot_err
+        if self.underspeed:
+            thr = 1.0
+        else:
+            k_thr = 1.0 / (tc * (ste_max - ste_min) / (self.thr_maxf - self.thr_minf))
+            stedot_dem += p.rll2thr * (1.0 / max(0.1, min(1.0, cos_phi * cos_phi)) - 1.0)
+            ff = p.throttle_cruise * 0.01 + stedot_dem / (ste_max - ste_min) * (self.thr_maxf - self.thr_minf)
+            thr = (ste_err + stedot_err * p.thr_damp) * k_thr + ff
+            thr_min0 = max(0.0, min(self.thr_maxf, self.thr_minf))
+            amp = 0.5 * (self.thr_maxf - thr_min0)
+            imax = max(-amp, min(amp, self.thr_maxf - thr + 0.1))
+            imin = max(-amp, min(amp, self.thr_minf - thr - 0.1))
+            self.integ_thr = max(imin, min(imax, self.integ_thr + ste_err * p.integ_gain * dt * k_thr))
+            if p.throttle_slewrate != 0:
+                inc = dt * (self.thr_maxf - thr_min0) * p.throttle_slewrate * 0.01
+                thr = max(self.last_throttle_dem - inc, min(self.last_throttle_dem + inc, thr))
+                self.last_throttle_dem = thr
+            thr += self.integ_thr
+        if thr > self.thr_maxf:
+            self.thr_clip, thr = 1, self.thr_maxf
+        elif thr < self.thr_minf:
+            self.thr_clip, thr = -1, self.thr_minf
+        else:
+            self.thr_clip = 0
+        self.throttle_dem = thr
+        # _detect_bad_descent
+        stedot = spedot + skedot
+        self.bad_descent = (not self.underspeed and ste_err > 200.0 and stedot < 0.0
+                            and thr >= self.thr_maxf * 0.9) or (self.bad_descent and not self.underspeed
+                                                                 and ste_err > 0.0)
+        return pd, thr
+
+
 class ArduPlaneControl:
-    """ArduPlane's roll, pitch and yaw controllers and a TECS stand-in, run at the main-loop rate.
+    """ArduPlane's roll, pitch and yaw controllers and TECS (:class:`Tecs`, or the PI stand-in when
+    ``params.tecs`` is ``None``), run at the main-loop rate (50 Hz).
+
+    As in ArduPlane's scheduler (``ArduPlane/ArduPlane.cpp``: the fast tasks ``update_control_mode``
+    and ``stabilize`` run before the 50 Hz ``update_speed_height`` task), the attitude loops of one
+    loop use the pitch and throttle demands TECS computed in the loop before.
 
     Parameters
     ----------
@@ -504,6 +842,9 @@ class ArduPlaneControl:
         self._yaw_i = 0.0
         self._thr_i = trim_state.throttle
         self._hgt_i = 0.0
+        self.tecs = None if params.tecs is None else Tecs(params.tecs, params.pitch_min_deg, params.pitch_max_deg,
+                                                          params.airspeed_min_m_s)
+        self._tecs_out: tuple[float, float] | None = None
 
     def _axis(self, pid: _Pid, desired_deg_s: float, rate_rad_s: float, scaler: float, eas2tas: float,
               last: float, dt: float, underspeed: bool) -> float:
@@ -515,6 +856,42 @@ class ArduPlaneControl:
             ii = old_i
         ff = math.degrees(pid.target * pid.g.ff / (scaler * eas2tas))
         return ff + math.degrees(pp + ii + dd)
+
+    def _tecs(self, body: SitlPlane, h: float, hdot: float, eas: float, eas2tas: float, nav_roll_rad: float,
+              target_alt_m: float, eas_dem_m_s: float, dt: float) -> tuple[float, float]:
+        """TECS's pitch [rad] and throttle [0..1] demands for this loop (those of the loop before),
+        then TECS's update for the next (``AP_TECS::update_50hz`` and ``update_pitch_throttle`` with
+        ArduPlane's ``aerodynamic_load_factor`` = 1 / sqrt(cos(nav_roll)), ``Attitude.cpp``
+        ``update_load_factor``)."""
+        assert self.tecs is not None
+        p = self.p
+        if self._tecs_out is None:
+            self.tecs.start(h, eas * eas2tas, eas2tas, self.trim.pitch_rad, self.trim.throttle)
+            self._tecs_out = (self.trim.pitch_rad, self.trim.throttle)
+        out = self._tecs_out
+        d = body.dcm
+        self.tecs.update_50hz(h, hdot, eas, eas2tas, body.accel_b[0], d[6], dt)
+        load = 1.0 / math.sqrt(math.cos(min(abs(nav_roll_rad), math.radians(85.0))))
+        pd, thr = self.tecs.update_pitch_throttle(target_alt_m, eas_dem_m_s, eas2tas, load,
+                                                  math.sqrt(d[1] * d[1] + d[4] * d[4]), dt)
+        # Attitude.cpp calc_nav_pitch: the demand within PTCH_LIM_MIN/MAX_DEG
+        self._tecs_out = (max(math.radians(p.pitch_min_deg), min(math.radians(p.pitch_max_deg), pd)), thr)
+        return out
+
+    def _pi_speed_height(self, h: float, hdot: float, tas: float, target_alt_m: float, tas_dem_m_s: float,
+                         dt: float) -> tuple[float, float]:
+        """The PI stand-in for TECS: climb-rate demand from the height error, pitch from it,
+        throttle PI on the true airspeed; (pitch [rad], throttle [0..1])."""
+        p = self.p
+        hdot_dem = max(-p.sink_rate_m_s, min(p.climb_rate_m_s, (target_alt_m - h) / p.height_time_constant_s))
+        self._hgt_i = max(-0.15, min(0.15, self._hgt_i + 0.01 * (hdot_dem - hdot) * dt))
+        nav_pitch = self.trim.pitch_rad + math.asin(max(-0.5, min(0.5, hdot_dem / max(tas, 1.0)))) \
+            + 0.03 * (hdot_dem - hdot) + self._hgt_i
+        nav_pitch = max(math.radians(p.pitch_min_deg), min(math.radians(p.pitch_max_deg), nav_pitch))
+        verr = tas_dem_m_s - tas
+        self._thr_i = max(0.0, min(1.0, self._thr_i + 0.05 * verr * dt))
+        thr = max(0.0, min(1.0, self._thr_i + 0.1 * verr + 0.05 * hdot_dem))
+        return nav_pitch, thr
 
     def update(self, body: SitlPlane, nav_roll_rad: float, target_alt_m: float, tas_dem_m_s: float,
                wind_ned: tuple[float, float, float], dt: float) -> tuple[float, float, float, float]:
@@ -534,17 +911,13 @@ class ArduPlaneControl:
         out = self._axis(self.roll_pid, rate, body.gyro[0], scaler, eas2tas, self._roll_last, dt, under)
         self._roll_last = out
         ail_cd = max(-4500.0, min(4500.0, out * 100.0))
-        # TECS stand-in: climb-rate demand from the height error, pitch from it, throttle PI on TAS
         h = -body.pos[2]
         hdot = -body.vel[2]
-        hdot_dem = max(-p.sink_rate_m_s, min(p.climb_rate_m_s, (target_alt_m - h) / p.height_time_constant_s))
-        self._hgt_i = max(-0.15, min(0.15, self._hgt_i + 0.01 * (hdot_dem - hdot) * dt))
-        nav_pitch = self.trim.pitch_rad + math.asin(max(-0.5, min(0.5, hdot_dem / max(tas, 1.0)))) \
-            + 0.03 * (hdot_dem - hdot) + self._hgt_i
-        nav_pitch = max(math.radians(p.pitch_min_deg), min(math.radians(p.pitch_max_deg), nav_pitch))
-        verr = tas_dem_m_s - tas
-        self._thr_i = max(0.0, min(1.0, self._thr_i + 0.05 * verr * dt))
-        thr = max(0.0, min(1.0, self._thr_i + 0.1 * verr + 0.05 * hdot_dem))
+        if self.tecs is not None:
+            nav_pitch, thr = self._tecs(body, h, hdot, eas, eas2tas, nav_roll_rad, target_alt_m,
+                                        tas_dem_m_s / (self.tas_per_eas or eas2tas), dt)
+        else:
+            nav_pitch, thr = self._pi_speed_height(h, hdot, tas, target_alt_m, tas_dem_m_s, dt)
         # pitch (AP_PitchController::get_servo_out with the turn-coordination offset)
         bank = max(-math.radians(80), min(math.radians(80), roll))
         offset = math.cos(pitch) * abs(math.degrees(GRAVITY_M_S2 / max(tas, p.airspeed_min_m_s)

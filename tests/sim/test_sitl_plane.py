@@ -13,7 +13,15 @@ from lrta_mav.guidance import GRAVITY_M_S2
 from lrta_mav.sim.autopilot import Simulator
 from lrta_mav.sim.config import AircraftParams, SimConfig
 from lrta_mav.sim.run import simulate
-from lrta_mav.sim.sitl_plane import PlaneCoefficients, SitlPlaneParams, SitlPlaneVehicle, isa_density, trim
+from lrta_mav.sim.sitl_plane import (
+    PlaneCoefficients,
+    SitlPlaneParams,
+    SitlPlaneVehicle,
+    Tecs,
+    TecsParams,
+    isa_density,
+    trim,
+)
 from tests.sim.helpers import square_mission
 
 SITE_AMSL_M = 684.0  # the recorded SITL flights: CMAC 584 m + 100 m
@@ -22,9 +30,19 @@ COORDINATED = (0.5, 1.0, 2.0)  # YAW2SRV_DAMP / INT / SLIP of the recorded tight
 NO_YAW = (0.0, 0.0, 0.0)  # ArduPlane's defaults: rudder from KFF_RDDRMIX only
 
 
-def _vehicle(yaw: tuple[float, float, float], rate_hz: float = 400.0) -> SitlPlaneVehicle:
-    return SitlPlaneVehicle(replace(SitlPlaneParams(), physics_rate_hz=rate_hz), yaw, SITE_AMSL_M - 100.0, 100.0,
-                            0.0, TAS, (0.0, 0.0), 0.02)
+def _vehicle(yaw: tuple[float, float, float], rate_hz: float = 400.0,
+             params: SitlPlaneParams | None = None) -> SitlPlaneVehicle:
+    return SitlPlaneVehicle(replace(params or SitlPlaneParams(), physics_rate_hz=rate_hz), yaw,
+                            SITE_AMSL_M - 100.0, 100.0, 0.0, TAS, (0.0, 0.0), 0.02)
+
+
+def _speeds(v: SitlPlaneVehicle, seconds: float, roll_deg: float) -> list[float]:
+    """True airspeed [m/s] per 50 Hz step at a held bank demand."""
+    out = []
+    for _ in range(round(seconds / 0.02)):
+        v.step(math.radians(roll_deg), 100.0, TAS)
+        out.append(v.true_airspeed_m_s)
+    return out
 
 
 def _fly(v: SitlPlaneVehicle, seconds: float, roll_deg: float) -> list[tuple[float, float, float, float]]:
@@ -55,6 +73,43 @@ def test_trim_holds_in_level_flight() -> None:
     assert max(abs(h - 100.0) for *_, h in run) < 0.05
     assert max(abs(r) for _, r, _, _ in run) < 0.01
     assert v.true_airspeed_m_s == pytest.approx(TAS, abs=0.01)
+
+
+def test_tecs_speeds_up_into_a_bank_and_settles_back() -> None:
+    # AP_TECS feeds TECS_RLL2THR (10) x (1 / cos^2(phi) - 1) of energy rate forward as throttle; SIM_Plane's
+    # induced drag is small, so the plane speeds up on entering the bank and the integrators take it back.
+    # SITL's plane flew 1-5 % faster beyond 40 deg of bank (benchmarks/results/sitl_dynamics.md, part 3)
+    v = _vehicle(COORDINATED)
+    _speeds(v, 2.0, 0.0)
+    bank = _speeds(v, 30.0, 45.0)
+    assert 0.3 < max(bank[:150]) - TAS < 1.2
+    assert abs(bank[-1] - TAS) < 0.1
+    assert abs(-v.body.pos[2] - 100.0) < 1.0
+    # the PI stand-in of earlier versions holds the speed flat instead
+    w = _vehicle(COORDINATED, params=replace(SitlPlaneParams(), tecs=None))
+    _speeds(w, 2.0, 0.0)
+    assert max(_speeds(w, 5.0, 45.0)) - TAS < 0.15
+
+
+def test_tecs_holds_its_trim_and_climbs_with_pitch_and_throttle() -> None:
+    t = Tecs(TecsParams(), -20.0, 25.0, 10.0)
+    t.start(100.0, 22.8, 1.034, math.radians(-3.4), 0.52)
+    for _ in range(50):  # steady state: the integrators hold the trim it started at
+        t.update_50hz(100.0, 0.0, 22.8 / 1.034, 1.034, GRAVITY_M_S2 * math.sin(math.radians(-3.4)),
+                      math.sin(math.radians(3.4)), 0.02)
+        pitch, thr = t.update_pitch_throttle(100.0, 22.8 / 1.034, 1.034, 1.0, 1.0, 0.02)
+    assert math.degrees(pitch) == pytest.approx(-3.4, abs=0.01)
+    assert thr == pytest.approx(0.52, abs=0.001)
+    last = pitch
+    for _ in range(100):  # 20 m more demanded, the state held: nose up (slew-limited), more throttle
+        t.update_50hz(100.0, 0.0, 22.8 / 1.034, 1.034, GRAVITY_M_S2 * math.sin(math.radians(-3.4)),
+                      math.sin(math.radians(3.4)), 0.02)
+        pitch, thr = t.update_pitch_throttle(120.0, 22.8 / 1.034, 1.034, 1.0, 1.0, 0.02)
+        assert pitch - last <= 0.02 * 7.0 / 22.8 + 1e-9  # TECS_VERT_ACC / TAS
+        last = pitch
+    assert math.degrees(pitch) > 0.0
+    assert math.degrees(pitch) <= 15.0  # TECS_PITCH_MAX
+    assert thr > 0.6
 
 
 def test_no_trim_below_the_stall() -> None:
