@@ -21,6 +21,11 @@ Reads the logs ``benchmarks/sitl_flights.py --keep DIR`` kept for the tight exam
    position RMS at the same distance flown).
 
     python benchmarks/sitl_dynamics.py KEEP_DIR [--markdown benchmarks/results/sitl_dynamics.md]
+    python benchmarks/sitl_dynamics.py KEEP_DIR --port-only [--markdown FILE]
+
+``--port-only`` runs part 4 for the SITL physics port's settings alone (:data:`PORT_SETTINGS`:
+the defaults, and one change at a time), with the per-flight smallest-margin gaps, and writes
+that section only (about 6 CPU s per flight and setting, and 110 CPU s of planning).
 
 CPU time is printed; the closed-loop part flies 15 flights per setting (about 20 CPU s each).
 """
@@ -371,7 +376,7 @@ def track_distance(px: np.ndarray, py: np.ndarray, qx: np.ndarray, qy: np.ndarra
 
 
 def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = None,
-                against: list[dict[str, float]] | None = None, **aircraft: float | str) -> dict[str, Any]:
+                against: list[dict[str, float]] | None = None, **aircraft: Any) -> dict[str, Any]:
     """Fly every case in the model with ``aircraft`` (and SimConfig ``config``) overrides;
     agreement with SITL's margins, or with ``against`` (per case, another model run's margins)."""
     small, gaps, hd, pos, diverged, margins, other = [], [], [], [], 0, [], []
@@ -411,6 +416,42 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
             "small": [float(x) for x in sm]}
 
 
+#: The port's settings for ``--port-only``: (name, AircraftParams overrides); the first is the default.
+PORT_SETTINGS: list[tuple[str, dict[str, Any]]] = [
+    ("port: AP_TECS, SITL's pitot reading, nav_roll cos(pitch) (the defaults)", {"dynamics": "sitl_plane"}),
+    ("port as before this change: PI stand-in for TECS, reading TAS / tas_ratio (1.073)",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(tecs=None, pitot_temperature_c=None)}),
+    ("port: AP_TECS, reading TAS / tas_ratio (1.073)",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(pitot_temperature_c=None)}),
+    ("port defaults + INS_GYRO_FILTER / INS_ACCEL_FILTER 20 Hz",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(ins_filter_hz=20.0)}),
+    ("port defaults, rigid body at 1200 Hz (SITL's rate)", {"dynamics": "sitl_plane", "physics_rate_hz": 1200.0}),
+]
+
+
+def port_section(cases: list[dict[str, Any]]) -> list[str]:
+    """Part 4 for :data:`PORT_SETTINGS`: the summary row and the per-flight smallest-margin gaps
+    [m] (model minus SITL) of each setting."""
+    lines = ["| port setting | smallest margin within 1 m | within 2.6 m | largest gap m | per-target gap RMS m | "
+             "heading RMS deg (median) | position RMS m (median) | cross-track to SITL's track RMS m (median) | "
+             "flights that flew another path | CPU s |", "|---|---|---|---|---|---|---|---|---|---|"]
+    gaps = []
+    for name, kw in PORT_SETTINGS:
+        t1 = time.process_time()
+        r = closed_loop(cases, **kw)
+        lines.append(f"| {name} | {r['within_1m']}/{r['flights']} | {r['within_2_6m']}/{r['flights']} | "
+                     f"{r['small_max']:.2f} | {r['gap_rms']:.2f} | {r['heading_rms']:.2f} | {r['position_rms']:.2f} | "
+                     f"{r['xtrack_rms']:.2f} | {r['diverged']} | {time.process_time() - t1:.0f} |")
+        print(lines[-1], flush=True)
+        gaps.append(r["small"])
+    lines += ["", "Smallest-margin gap per flight (model minus SITL, m), settings in the order above:", "",
+              "| flight | " + " | ".join(str(i + 1) for i in range(len(PORT_SETTINGS))) + " |",
+              "|---|" + "---|" * len(PORT_SETTINGS)]
+    for i, c in enumerate(cases):
+        lines.append(f"| {c['tag']} | " + " | ".join(f"{g[i]:+.2f}" for g in gaps) + " |")
+    return lines
+
+
 def bank_speed(keep: Path, cases: list[dict[str, Any]], sitl_logs: list[dict[str, np.ndarray]]) -> list[str]:
     """Mean true airspeed [m/s] (ground velocity minus the set wind) wings level (< 5 deg) and
     beyond 40 deg of bank inside the mission, SITL (``sitl_logs``, one per case) against the
@@ -441,12 +482,20 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("keep", type=Path, help="the folder benchmarks/sitl_flights.py --keep wrote")
     ap.add_argument("--markdown", type=Path)
+    ap.add_argument("--port-only", action="store_true", help="part 4 for the SITL physics port's settings only")
     args = ap.parse_args()
     t0 = time.process_time()
     cases = plan_cases(args.keep)
     if not cases:
         print(f"no kept tight flights in {args.keep}", file=sys.stderr)
         return 2
+    if args.port_only:
+        lines = [f"Logs: {len(cases)} kept tight flights; waypoints as flown in "
+                 f"{sum(c['same'] for c in cases)} of {len(cases)}.", "", *port_section(cases), "",
+                 f"CPU time: {time.process_time() - t0:.0f} s."]
+        if args.markdown:
+            args.markdown.write_text("\n".join(lines) + "\n")
+        return 0
     logs = [load_sitl(args.keep / f"{c['tag']}.sitl.tlog") for c in cases]
     lines = [f"Logs: {len(cases)} kept tight flights; waypoints as flown in "
              f"{sum(c['same'] for c in cases)} of {len(cases)}.", "",

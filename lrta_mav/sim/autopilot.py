@@ -228,7 +228,8 @@ class Simulator:
         if ac.dynamics == "sitl_plane":
             g = self.config.guidance
             self._plane = SitlPlaneVehicle(
-                replace(SitlPlaneParams(), physics_rate_hz=ac.physics_rate_hz, climb_rate_m_s=ac.climb_rate_m_s,
+                replace(ac.sitl_plane or SitlPlaneParams(), physics_rate_hz=ac.physics_rate_hz,
+                        climb_rate_m_s=ac.climb_rate_m_s,
                         sink_rate_m_s=ac.sink_rate_m_s),
                 (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip), self.home.alt_amsl_m, self.alt, self.yaw,
                 ac.airspeed_m_s, self._wind, self.config.dt_s, tas_per_eas=ac.tas_ratio)
@@ -436,11 +437,15 @@ class Simulator:
         self._steps += 1
         lim = self._roll_lim
         roll_dem = math.atan(self.lat_acc / GRAVITY_M_S2)
-        roll_dem = roll_dem if roll_dem < lim else lim
-        roll_dem = roll_dem if roll_dem > -lim else -lim
         if self._plane is not None:
+            # AP_L1_Control::nav_roll_cd: cos(pitch) atan(a / g), then ArduPlane's roll limit
+            roll_dem *= math.cos(self._plane.body.euler()[1])
+            roll_dem = roll_dem if roll_dem < lim else lim
+            roll_dem = roll_dem if roll_dem > -lim else -lim
             self._step_plane(roll_dem)
             return events[n_before:] if len(events) > n_before else []
+        roll_dem = roll_dem if roll_dem < lim else lim
+        roll_dem = roll_dem if roll_dem > -lim else -lim
         if self._roll_delay_steps:  # dead time: the demand of that many steps ago (none before)
             self._roll_dem.append(roll_dem)
             roll_dem = self._roll_dem.popleft() if len(self._roll_dem) > self._roll_delay_steps else 0.0

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 from lrta_mav.guidance import Guidance, bank_limited_radius_m
+from lrta_mav.sim.sitl_plane import SitlPlaneParams
 
 #: The recorded ArduPlane SITL plane: true airspeed flown [m/s] at AIRSPEED_CRUISE [m/s].
 SITL_TAS_M_S = 23.6
@@ -94,6 +95,10 @@ class AircraftParams:
     physics_rate_hz : float
         Integration rate of the ``"sitl_plane"`` rigid body [Hz] (SITL's is 1200), rounded to
         whole sub-steps of :attr:`SimConfig.dt_s`.
+    sitl_plane : SitlPlaneParams or None
+        The ``"sitl_plane"`` vehicle's airframe, gains and options
+        (:class:`lrta_mav.sim.sitl_plane.SitlPlaneParams`; ``None`` = its defaults); its
+        ``physics_rate_hz``, climb and sink rates are replaced by the fields above.
     tas_ratio : float
         True airspeed flown per unit of the autopilot's ``AIRSPEED_CRUISE`` [-], used when the
         model is set from the autopilot's settings (:meth:`SimConfig.with_guidance`). ArduPlane
@@ -124,6 +129,7 @@ class AircraftParams:
     tas_ratio: float = SITL_TAS_M_S / SITL_AIRSPEED_CRUISE_M_S
     dynamics: str = "point_mass"
     physics_rate_hz: float = 400.0
+    sitl_plane: SitlPlaneParams | None = None
 
 
 @dataclass(frozen=True)

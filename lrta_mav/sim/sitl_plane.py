@@ -42,10 +42,16 @@ copies of the file found by text search):
   ``PTCH_LIM_*``; its ``TECS_RLL2THR`` throttle for a bank and its energy balance make the speed
   rise by about 0.6 m/s on entering a 45 deg bank, as SITL's does (``Attitude.cpp``
   ``update_load_factor`` gives it the load factor).
+- ``libraries/AP_HAL_SITL/sitl_airspeed.cpp`` and ``AP_Airspeed``: the airspeed the autopilot
+  reads is SITL's pitot true airspeed over an EAS-to-TAS ratio of its own
+  (:func:`sitl_pitot_tas_per_eas`), not the ISA one the controllers and TECS use.
+- ``libraries/AP_L1_Control/AP_L1_Control.cpp`` ``nav_roll_cd``: the bank demand is
+  ``cos(pitch) atan(a / g)`` (applied in :mod:`lrta_mav.sim.autopilot` for this vehicle only).
 
 Not ported: TECS's take-off, landing, gliding and no-airspeed branches; the EKF and sensor
-noise (the controllers see the true state), the 20 Hz gyro filter, the slew limiter of
-``AC_PID``, the ground, and wind turbulence (the wind is steady and uniform). Gains
+noise (the controllers see the true attitude, position and velocity, and the gyro and
+accelerometer unfiltered: ``SitlPlaneParams.ins_filter_hz``), the slew limiter of ``AC_PID``, the
+ground, and wind turbulence (the wind is steady and uniform). Gains
 are plane.parm's (``RLL_RATE_*``, ``PTCH_RATE_*``, ``*_TCONST`` 0.25, ``RLL2SRV_RMAX`` 90,
 ``KFF_RDDRMIX`` 0.5, ``AIRSPEED_MIN`` 10); the servos' 1100-1900 us throw (``SERVOn_MIN/MAX``
 defaults) is 0.8 of the 1000-2000 us the simulator reads.
@@ -63,11 +69,14 @@ from lrta_mav.guidance import GRAVITY_M_S2
 _RHO0 = 1.225  # ISA sea-level density [kg/m^3]
 
 
+def isa_pressure(alt_amsl_m: float) -> float:
+    """ISA static pressure [Pa] at ``alt_amsl_m`` [m] above sea level (troposphere)."""
+    return 101325.0 * ((288.15 - 0.0065 * alt_amsl_m) / 288.15) ** 5.25588
+
+
 def isa_density(alt_amsl_m: float) -> float:
     """ISA air density [kg/m^3] at ``alt_amsl_m`` [m] above sea level (troposphere)."""
-    t = 288.15 - 0.0065 * alt_amsl_m
-    p = 101325.0 * (t / 288.15) ** 5.25588
-    return p / (287.053 * t)
+    return isa_pressure(alt_amsl_m) / (287.053 * (288.15 - 0.0065 * alt_amsl_m))
 
 
 @dataclass(frozen=True)
@@ -251,6 +260,24 @@ class SitlPlaneParams:
         Largest climb / sink rate the height hold demands [m/s] (``TECS_CLMB_MAX`` / ``TECS_SINK_MAX``).
     height_time_constant_s : float
         Height error [m] / this = climb-rate demand [m/s] (the PI stand-in for TECS).
+    pitot_temperature_c : float or None
+        Air temperature of SITL's simulated airspeed sensor [deg C]: the autopilot reads the
+        true airspeed over :func:`sitl_pitot_tas_per_eas` at the ISA static pressure of the
+        altitude and this temperature (``libraries/AP_HAL_SITL/sitl_airspeed.cpp``), while TECS
+        holds the demand ``tas_dem / tas_per_eas`` (``AIRSPEED_CRUISE``). 30.2 deg C is the
+        temperature SITL reported (``SCALED_PRESSURE``) in the kept flights (``SIM_TEMP_START``
+        25 deg C, then the simulated warm-up); it gives 1.0665 at 684 m, where those flights read
+        ``VFR_HUD`` 21.98 m/s at 23.46 m/s true (1.067). The copy of ``sitl_airspeed.cpp`` read
+        here takes 25 deg C less the ISA lapse instead (1.049), which those flights contradict.
+        ``None`` = read ``tas / tas_per_eas`` (earlier versions).
+    pitot_tas_per_eas : float or None
+        A fixed reading ratio instead [-] (overrides ``pitot_temperature_c``).
+    ins_filter_hz : float
+        ``INS_GYRO_FILTER`` / ``INS_ACCEL_FILTER`` (AP_InertialSensor's default is 20 Hz):
+        cut-off of the low-pass on the gyro and accelerometer the controllers read [Hz]; 0 = none,
+        the default, because with it the port moves away from SITL's track
+        (``benchmarks/results/sitl_dynamics.md``: heading RMS 1.35 -> 1.52 deg, cross-track
+        0.55 -> 0.65 m), so some timing in the loop is not yet SITL's.
     tecs : TecsParams or None
         ``AP_TECS``'s parameters (:class:`Tecs` holds speed and height); ``None`` = the PI stand-in
         of earlier versions (a PI of true airspeed by throttle and of height by pitch).
@@ -273,7 +300,21 @@ class SitlPlaneParams:
     climb_rate_m_s: float = 5.0
     sink_rate_m_s: float = 5.0
     height_time_constant_s: float = 2.0
+    pitot_temperature_c: float | None = 30.2
+    pitot_tas_per_eas: float | None = None
+    ins_filter_hz: float = 0.0
     tecs: TecsParams | None = field(default_factory=TecsParams)
+
+
+def sitl_pitot_tas_per_eas(pressure_pa: float, temperature_c: float, sim_ratio: float = 1.99,
+                           arspd_ratio: float = 2.0) -> float:
+    """True airspeed per unit of the airspeed ArduPlane reads from SITL's simulated pitot [-]:
+    SITL's sensor (``libraries/AP_HAL_SITL/sitl_airspeed.cpp``) turns the true airspeed into an
+    equivalent one with ``sqrt(1.225 / (p / (287.26 T)))`` at the static pressure ``pressure_pa``
+    [Pa] and temperature ``temperature_c`` [deg C], and into a differential pressure with
+    ``SIM_ARSPD_RATIO`` (1.99); ``AP_Airspeed`` reads it back with ``ARSPD_RATIO`` (2.0)."""
+    rho = pressure_pa / (287.26 * (temperature_c + 273.15))
+    return math.sqrt(_RHO0 / rho) * math.sqrt(sim_ratio / arspd_ratio)
 
 
 def _lowpass_alpha(dt: float, hz: float) -> float:
@@ -282,6 +323,34 @@ def _lowpass_alpha(dt: float, hz: float) -> float:
         return 1.0
     rc = 1.0 / (2.0 * math.pi * hz)
     return dt / (dt + rc)
+
+
+class _Biquad:
+    """``LowPassFilter2p`` (``libraries/Filter/LowPassFilter2p.cpp``, ``DigitalBiquadFilter``): a
+    second-order Butterworth low-pass of cut-off ``cutoff_hz`` [Hz] at ``sample_hz`` [Hz], started
+    at its first sample (as ``reset`` does)."""
+
+    def __init__(self, sample_hz: float, cutoff_hz: float) -> None:
+        fr = sample_hz / cutoff_hz
+        ohm = math.tan(math.pi / fr)
+        c = 1.0 + 2.0 * math.cos(math.pi / 4.0) * ohm + ohm * ohm
+        self.b0 = ohm * ohm / c
+        self.b1 = 2.0 * self.b0
+        self.b2 = self.b0
+        self.a1 = 2.0 * (ohm * ohm - 1.0) / c
+        self.a2 = (1.0 - 2.0 * math.cos(math.pi / 4.0) * ohm + ohm * ohm) / c
+        self.d1 = self.d2 = 0.0
+        self.started = False
+
+    def apply(self, x: float) -> float:
+        if not self.started:
+            self.started = True
+            self.d1 = self.d2 = x / (self.b0 + self.b1 + self.b2)
+        d0 = x - self.d1 * self.a1 - self.d2 * self.a2
+        out = d0 * self.b0 + self.d1 * self.b1 + self.d2 * self.b2
+        self.d2 = self.d1
+        self.d1 = d0
+        return out
 
 
 class _Pid:
@@ -335,7 +404,12 @@ class SitlPlane:
         self.dcm = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]  # body -> earth, row major
         self.gyro = [0.0, 0.0, 0.0]     # p, q, r [rad/s]
         self.servo = [0.0, 0.0, 0.0, 0.0]  # filtered aileron, elevator, rudder (+-1), throttle (0..1)
-        self.accel_b = [0.0, 0.0, -GRAVITY_M_S2]  # specific force [m/s^2] (what the IMU reads)
+        self.accel_b = [0.0, 0.0, -GRAVITY_M_S2]  # specific force [m/s^2] at the centre of gravity
+        # what the autopilot reads: the IMU's gyro and accelerometer through INS_GYRO_FILTER /
+        # INS_ACCEL_FILTER (AP_InertialSensor: 20 Hz LowPassFilter2p each, run here at the physics rate)
+        self.gyro_f = [0.0, 0.0, 0.0]
+        self.accel_f = [0.0, 0.0, -GRAVITY_M_S2]
+        self._filters: list[_Biquad] | None = None
         self.airspeed = 0.0
         self.alpha = 0.0
         self.beta = 0.0
@@ -418,6 +492,15 @@ class SitlPlane:
         ae = d[3] * ax + d[4] * ay + d[5] * az
         ad = d[6] * ax + d[7] * ay + d[8] * az + GRAVITY_M_S2
         self.accel_b = [ax, ay, az]
+        if self.p.ins_filter_hz > 0.0:
+            if self._filters is None:
+                self._filters = [_Biquad(1.0 / dt, self.p.ins_filter_hz) for _ in range(6)]
+            f = self._filters
+            self.gyro_f = [f[0].apply(g[0]), f[1].apply(g[1]), f[2].apply(g[2])]
+            self.accel_f = [f[3].apply(ax), f[4].apply(ay), f[5].apply(az)]
+        else:
+            self.gyro_f = list(g)
+            self.accel_f = [ax, ay, az]
         v = self.vel
         v[0] += an * dt
         v[1] += ae * dt
@@ -819,9 +902,11 @@ class ArduPlaneControl:
         Level trim at the speed flown (the loops start at it).
     tas_per_eas : float or None
         True airspeed per unit of the airspeed the controllers read [-] (their speed scaler and
-        the yaw loop's turn rate); ``None`` = the ISA EAS-to-TAS ratio at the altitude. The
-        recorded SITL plane read 22.0 m/s at 23.5 m/s true in still air (ratio 1.068, where the
-        ISA gives 1.034 at 684 m).
+        the yaw loop's turn rate) and per unit of the airspeed demand (TECS holds the read
+        airspeed at ``tas_dem / tas_per_eas``, i.e. ``AIRSPEED_CRUISE``); ``None`` = the ISA
+        EAS-to-TAS ratio at the altitude. The recorded SITL plane read 22.0 m/s at 23.5 m/s true
+        in still air (ratio 1.068, where the ISA gives 1.034 at 684 m).
+        ``SitlPlaneParams.pitot_tas_per_eas``, when set, replaces it for the reading (not the demand).
     """
 
     def __init__(self, params: SitlPlaneParams, yaw_damp: float, yaw_int: float, yaw_slip: float,
@@ -870,7 +955,7 @@ class ArduPlaneControl:
             self._tecs_out = (self.trim.pitch_rad, self.trim.throttle)
         out = self._tecs_out
         d = body.dcm
-        self.tecs.update_50hz(h, hdot, eas, eas2tas, body.accel_b[0], d[6], dt)
+        self.tecs.update_50hz(h, hdot, eas, eas2tas, body.accel_f[0], d[6], dt)
         load = 1.0 / math.sqrt(math.cos(min(abs(nav_roll_rad), math.radians(85.0))))
         pd, thr = self.tecs.update_pitch_throttle(target_alt_m, eas_dem_m_s, eas2tas, load,
                                                   math.sqrt(d[1] * d[1] + d[4] * d[4]), dt)
@@ -901,14 +986,20 @@ class ArduPlaneControl:
         vb = body.air_velocity_body(wind_ned)
         tas = math.sqrt(vb[0] ** 2 + vb[1] ** 2 + vb[2] ** 2)
         eas2tas = math.sqrt(_RHO0 / isa_density(body.home_amsl_m - body.pos[2]))
-        eas = tas / (self.tas_per_eas or eas2tas)
+        if p.pitot_tas_per_eas:
+            pitot = p.pitot_tas_per_eas
+        elif p.pitot_temperature_c is not None:
+            pitot = sitl_pitot_tas_per_eas(isa_pressure(body.home_amsl_m - body.pos[2]), p.pitot_temperature_c)
+        else:
+            pitot = self.tas_per_eas or eas2tas
+        eas = tas / pitot
         scaler = max(0.5, min(2.0, p.scaling_speed_m_s / max(eas, 1.0)))
         under = eas <= p.airspeed_min_m_s
         # roll (AP_RollController::get_servo_out)
         rate = math.degrees(nav_roll_rad - roll) / p.roll.tau_s
         if p.roll.rmax_deg_s:
             rate = max(-p.roll.rmax_deg_s, min(p.roll.rmax_deg_s, rate))
-        out = self._axis(self.roll_pid, rate, body.gyro[0], scaler, eas2tas, self._roll_last, dt, under)
+        out = self._axis(self.roll_pid, rate, body.gyro_f[0], scaler, eas2tas, self._roll_last, dt, under)
         self._roll_last = out
         ail_cd = max(-4500.0, min(4500.0, out * 100.0))
         h = -body.pos[2]
@@ -925,18 +1016,18 @@ class ArduPlaneControl:
         rate = math.degrees(nav_pitch - pitch) / p.pitch.tau_s + offset
         if p.pitch.rmax_deg_s:
             rate = max(-p.pitch.rmax_deg_s, min(p.pitch.rmax_deg_s, rate))
-        out = self._axis(self.pitch_pid, rate, body.gyro[1], scaler, eas2tas, self._pitch_last, dt, under)
+        out = self._axis(self.pitch_pid, rate, body.gyro_f[1], scaler, eas2tas, self._pitch_last, dt, under)
         self._pitch_last = out
         elev_cd = max(-4500.0, min(4500.0, out * 100.0))
         # yaw (AP_YawController::get_servo_out) + KFF_RDDRMIX
         yaw_cd = 0.0
         aspd = max(eas, p.airspeed_min_m_s)
         rate_offset = GRAVITY_M_S2 / aspd * math.sin(bank) * p.yaw_rll
-        hp_in = math.degrees(body.gyro[2] - rate_offset)
+        hp_in = math.degrees(body.gyro_f[2] - rate_offset)
         self._hp_out = 0.9960080 * self._hp_out + hp_in - self._hp_in
         self._hp_in = hp_in
         if self.k_d > 0.0:
-            integ_in = -self.k_i * (self.k_a * body.accel_b[1] + self._hp_out)
+            integ_in = -self.k_i * (self.k_a * body.accel_f[1] + self._hp_out)
             if eas > p.airspeed_min_m_s:
                 if self._yaw_last < -45:
                     self._yaw_i += max(integ_in * dt, 0.0)

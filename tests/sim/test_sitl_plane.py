@@ -20,6 +20,8 @@ from lrta_mav.sim.sitl_plane import (
     Tecs,
     TecsParams,
     isa_density,
+    isa_pressure,
+    sitl_pitot_tas_per_eas,
     trim,
 )
 from tests.sim.helpers import square_mission
@@ -30,10 +32,15 @@ COORDINATED = (0.5, 1.0, 2.0)  # YAW2SRV_DAMP / INT / SLIP of the recorded tight
 NO_YAW = (0.0, 0.0, 0.0)  # ArduPlane's defaults: rudder from KFF_RDDRMIX only
 
 
+# the airspeed SITL's pitot gives the autopilot at the site (the port's default reading): TECS then
+# holds TAS when the demand is set with the same ratio
+PITOT = sitl_pitot_tas_per_eas(isa_pressure(SITE_AMSL_M), 30.2)
+
+
 def _vehicle(yaw: tuple[float, float, float], rate_hz: float = 400.0,
              params: SitlPlaneParams | None = None) -> SitlPlaneVehicle:
     return SitlPlaneVehicle(replace(params or SitlPlaneParams(), physics_rate_hz=rate_hz), yaw,
-                            SITE_AMSL_M - 100.0, 100.0, 0.0, TAS, (0.0, 0.0), 0.02)
+                            SITE_AMSL_M - 100.0, 100.0, 0.0, TAS, (0.0, 0.0), 0.02, tas_per_eas=PITOT)
 
 
 def _speeds(v: SitlPlaneVehicle, seconds: float, roll_deg: float) -> list[float]:
@@ -170,3 +177,65 @@ def test_point_mass_stays_the_default_and_unknown_dynamics_are_refused() -> None
     assert AircraftParams().dynamics == "point_mass"
     with pytest.raises(InputError, match="unknown dynamics"):
         Simulator(square_mission(), SimConfig(aircraft=AircraftParams(dynamics="6dof")))
+
+
+def test_sitl_pitot_reading_matches_the_recorded_flights() -> None:
+    # the kept tight flights (benchmarks/results/sitl_dynamics.md): VFR_HUD 21.98 m/s at 23.46 m/s true,
+    # SCALED_PRESSURE 30.2 deg C at 684 m
+    assert sitl_pitot_tas_per_eas(isa_pressure(SITE_AMSL_M), 30.2) == pytest.approx(23.46 / 21.98, abs=0.002)
+    # the ISA temperature and equal pressure ratios give the ISA EAS-to-TAS ratio back
+    isa_t = 15.0 - 0.0065 * SITE_AMSL_M
+    assert sitl_pitot_tas_per_eas(isa_pressure(SITE_AMSL_M), isa_t, 2.0, 2.0) == pytest.approx(
+        math.sqrt(1.225 / isa_density(SITE_AMSL_M)), rel=1e-3)
+
+
+def test_tecs_holds_the_read_airspeed_at_the_cruise_demand() -> None:
+    # the demand is AIRSPEED_CRUISE (TAS demand / tas_per_eas = 22 m/s); the plane flies the true
+    # airspeed at which SITL's pitot reads 22 m/s, 22 x 1.0665 = 23.46 m/s, not 22 x 1.073
+    v = SitlPlaneVehicle(SitlPlaneParams(), COORDINATED, SITE_AMSL_M - 100.0, 100.0, 0.0, 22.0 * 1.073,
+                         (0.0, 0.0), 0.02, tas_per_eas=1.073)
+    for _ in range(round(90.0 / 0.02)):
+        v.step(0.0, 100.0, 22.0 * 1.073)
+    assert v.true_airspeed_m_s == pytest.approx(22.0 * PITOT, abs=0.05)
+    # reading TAS / tas_per_eas instead (pitot_temperature_c None) holds 22 x 1.073
+    w = SitlPlaneVehicle(SitlPlaneParams(pitot_temperature_c=None), COORDINATED, SITE_AMSL_M - 100.0, 100.0, 0.0,
+                         22.0 * 1.073, (0.0, 0.0), 0.02, tas_per_eas=1.073)
+    for _ in range(round(20.0 / 0.02)):
+        w.step(0.0, 100.0, 22.0 * 1.073)
+    assert w.true_airspeed_m_s == pytest.approx(22.0 * 1.073, abs=0.02)
+
+
+def test_ins_filter_delays_the_rate_feedback() -> None:
+    # INS_GYRO_FILTER 20 Hz: the rate loop's damping sees the roll rate about 11 ms late, so the
+    # bank builds a little sooner and overshoots less; the filter is off by default
+    assert SitlPlaneParams().ins_filter_hz == 0.0
+    plain = _fly(_vehicle(COORDINATED), 3.0, 30.0)
+    filt = _fly(_vehicle(COORDINATED, params=SitlPlaneParams(ins_filter_hz=20.0)), 3.0, 30.0)
+    r_plain = next(r for t, r, _, _ in plain if t >= 0.3 - 1e-9)
+    r_filt = next(r for t, r, _, _ in filt if t >= 0.3 - 1e-9)
+    assert 0.1 < r_filt - r_plain < 1.0
+    assert max(r for _, r, _, _ in filt) < max(r for _, r, _, _ in plain)
+    assert abs(filt[-1][1] - 30.0) < 1.0
+
+
+def test_bank_demand_is_scaled_by_cos_pitch_for_the_sitl_plane(monkeypatch: pytest.MonkeyPatch) -> None:
+    # AP_L1_Control::nav_roll_cd: cos(pitch) atan(a / g) before the roll limit
+    seen: list[tuple[float, float, float]] = []
+    sim = Simulator(square_mission(), SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS)))
+    plane = sim._plane
+    assert plane is not None
+    step = plane.step
+
+    def spy(nav_roll: float, alt: float, tas: float) -> None:
+        seen.append((nav_roll, sim.lat_acc, plane.body.euler()[1]))
+        step(nav_roll, alt, tas)
+
+    monkeypatch.setattr(plane, "step", spy)
+    for _ in range(3000):
+        sim.step()
+    lim = math.radians(sim.config.guidance.roll_limit_deg)
+    inside = [(r, a, p) for r, a, p in seen if abs(math.atan(a / GRAVITY_M_S2)) < lim - 0.05]
+    assert len(inside) > 100
+    assert any(abs(p) > math.radians(1.0) for _, _, p in inside)
+    for r, a, p in inside:
+        assert r == pytest.approx(math.cos(p) * math.atan(a / GRAVITY_M_S2), abs=1e-12)
