@@ -235,8 +235,10 @@ def _port_at(case: dict[str, Any], d: dict[str, np.ndarray], k: int) -> SitlPlan
     home = mission_home(case["items"], case["tag"])
     wn, we = Wind(*case["wind"]).velocity_ne()
     ac = cfg.aircraft
-    veh = SitlPlaneVehicle(replace(SitlPlaneParams(), physics_rate_hz=ac.physics_rate_hz),
-                           (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip), home.alt_amsl_m, float(d["alt"][k]),
+    sp = ac.sitl_plane or SitlPlaneParams()
+    veh = SitlPlaneVehicle(replace(sp, physics_rate_hz=ac.physics_rate_hz),
+                           (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip),
+                           home.alt_amsl_m if sp.home_amsl_m is None else sp.home_amsl_m, float(d["alt"][k]),
                            float(d["yaw"][k]), ac.airspeed_m_s, (wn, we), cfg.dt_s, tas_per_eas=ac.tas_ratio)
     b = veh.body
     b.set_attitude(float(d["roll"][k]), float(d["pitch"][k]), float(d["yaw"][k]))
@@ -418,11 +420,15 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
 
 #: The port's settings for ``--port-only``: (name, AircraftParams overrides); the first is the default.
 PORT_SETTINGS: list[tuple[str, dict[str, Any]]] = [
-    ("port: AP_TECS, SITL's pitot reading, nav_roll cos(pitch) (the defaults)", {"dynamics": "sitl_plane"}),
-    ("port as before this change: PI stand-in for TECS, reading TAS / tas_ratio (1.073)",
-     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(tecs=None, pitot_temperature_c=None)}),
-    ("port: AP_TECS, reading TAS / tas_ratio (1.073)",
-     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(pitot_temperature_c=None)}),
+    ("port: AP_TECS, SITL's pitot reading, nav_roll cos(pitch), home 584 m AMSL (the defaults)",
+     {"dynamics": "sitl_plane"}),
+    ("port as before this change: PI stand-in for TECS, reading TAS / tas_ratio (1.073), home from the "
+     "mission (0 m)", {"dynamics": "sitl_plane",
+                       "sitl_plane": SitlPlaneParams(tecs=None, pitot_temperature_c=None, home_amsl_m=None)}),
+    ("port: AP_TECS only (reading TAS / tas_ratio, home 0 m)",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(pitot_temperature_c=None, home_amsl_m=None)}),
+    ("port defaults, home from the mission (0 m: sea-level air)",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(home_amsl_m=None)}),
     ("port defaults + INS_GYRO_FILTER / INS_ACCEL_FILTER 20 Hz",
      {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(ins_filter_hz=20.0)}),
     ("port defaults, rigid body at 1200 Hz (SITL's rate)", {"dynamics": "sitl_plane", "physics_rate_hz": 1200.0}),

@@ -227,11 +227,12 @@ class Simulator:
         self._plane: SitlPlaneVehicle | None = None
         if ac.dynamics == "sitl_plane":
             g = self.config.guidance
+            sp = ac.sitl_plane or SitlPlaneParams()
             self._plane = SitlPlaneVehicle(
-                replace(ac.sitl_plane or SitlPlaneParams(), physics_rate_hz=ac.physics_rate_hz,
-                        climb_rate_m_s=ac.climb_rate_m_s,
+                replace(sp, physics_rate_hz=ac.physics_rate_hz, climb_rate_m_s=ac.climb_rate_m_s,
                         sink_rate_m_s=ac.sink_rate_m_s),
-                (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip), self.home.alt_amsl_m, self.alt, self.yaw,
+                (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip),
+                self.home.alt_amsl_m if sp.home_amsl_m is None else sp.home_amsl_m, self.alt, self.yaw,
                 ac.airspeed_m_s, self._wind, self.config.dt_s, tas_per_eas=ac.tas_ratio)
         elif ac.dynamics != "point_mass":
             raise InputError(f"unknown dynamics {ac.dynamics!r} (point_mass, sitl_plane)", source=source)

@@ -260,6 +260,13 @@ class SitlPlaneParams:
         Largest climb / sink rate the height hold demands [m/s] (``TECS_CLMB_MAX`` / ``TECS_SINK_MAX``).
     height_time_constant_s : float
         Height error [m] / this = climb-rate demand [m/s] (the PI stand-in for TECS).
+    home_amsl_m : float or None
+        Height of home above sea level [m] for the air density, the EAS-to-TAS ratio and the
+        pitot reading when the port flies a mission (:mod:`lrta_mav.sim.autopilot`): 584 m is
+        SITL's default home (``SIM_OPOS_ALT``, CMAC; ``libraries/SITL/SITL.cpp``), where the kept
+        flights were flown. Planned missions leave the home item's altitude at 0 (the autopilot
+        sets its own home), which would fly the port in sea-level air, 6 % denser than SITL's at
+        684 m. ``None`` = the mission's home item.
     pitot_temperature_c : float or None
         Air temperature of SITL's simulated airspeed sensor [deg C]: the autopilot reads the
         true airspeed over :func:`sitl_pitot_tas_per_eas` at the ISA static pressure of the
@@ -300,6 +307,7 @@ class SitlPlaneParams:
     climb_rate_m_s: float = 5.0
     sink_rate_m_s: float = 5.0
     height_time_constant_s: float = 2.0
+    home_amsl_m: float | None = 584.0
     pitot_temperature_c: float | None = 30.2
     pitot_tas_per_eas: float | None = None
     ins_filter_hz: float = 0.0

@@ -239,3 +239,22 @@ def test_bank_demand_is_scaled_by_cos_pitch_for_the_sitl_plane(monkeypatch: pyte
     assert any(abs(p) > math.radians(1.0) for _, _, p in inside)
     for r, a, p in inside:
         assert r == pytest.approx(math.cos(p) * math.atan(a / GRAVITY_M_S2), abs=1e-12)
+
+
+def test_mission_flights_use_sitls_home_altitude_for_the_air() -> None:
+    # planned missions carry a home item at 0 m; the port flies in the air of SITL's default home
+    # (SIM_OPOS_ALT 584 m) unless told to take the mission's
+    sq = square_mission()
+    items = [replace(sq[0], alt_m=0.0), *sq[1:]]  # a home item as the planner writes it
+    sim = Simulator(items, SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS)))
+    assert sim._plane is not None and sim._plane.body.home_amsl_m == 584.0
+    own = Simulator(items, SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS,
+                                                             sitl_plane=SitlPlaneParams(home_amsl_m=None))))
+    assert own._plane is not None and own._plane.body.home_amsl_m == own.home.alt_amsl_m == 0.0
+    # the lift coefficient of the trim goes as 1 / density: 6 % more in SITL's air at 684 m than at 100 m
+    k = PlaneCoefficients()
+    low = trim(k, TAS, isa_density(100.0))
+    high = trim(k, TAS, isa_density(684.0))
+    cl_ratio = (k.c_lift_0 + k.c_lift_a * high.alpha_rad) / (k.c_lift_0 + k.c_lift_a * low.alpha_rad)
+    assert cl_ratio == pytest.approx(isa_density(100.0) / isa_density(684.0), rel=0.01)
+    assert cl_ratio > 1.05
