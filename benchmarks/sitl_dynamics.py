@@ -420,17 +420,19 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
 
 #: The port's settings for ``--port-only``: (name, AircraftParams overrides); the first is the default.
 PORT_SETTINGS: list[tuple[str, dict[str, Any]]] = [
-    ("port: AP_TECS, SITL's pitot reading, nav_roll cos(pitch), home 584 m AMSL (the defaults)",
+    ("port: AP_TECS, home 584 m AMSL, SITL's pitot, nav_roll cos(pitch), INS filters 20 Hz (the defaults)",
      {"dynamics": "sitl_plane"}),
-    ("port as before this change: PI stand-in for TECS, reading TAS / tas_ratio (1.073), home from the "
-     "mission (0 m)", {"dynamics": "sitl_plane",
-                       "sitl_plane": SitlPlaneParams(tecs=None, pitot_temperature_c=None, home_amsl_m=None)}),
-    ("port: AP_TECS only (reading TAS / tas_ratio, home 0 m)",
-     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(pitot_temperature_c=None, home_amsl_m=None)}),
+    ("port as before this change: PI stand-in for TECS, home from the mission (0 m), reading TAS / "
+     "tas_ratio (1.073), no INS filters",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(tecs=None, pitot_temperature_c=None, home_amsl_m=None,
+                                                              ins_filter_hz=0.0)}),
+    ("port: AP_TECS only (home 0 m, reading TAS / tas_ratio, no INS filters)",
+     {"dynamics": "sitl_plane",
+      "sitl_plane": SitlPlaneParams(pitot_temperature_c=None, home_amsl_m=None, ins_filter_hz=0.0)}),
     ("port defaults, home from the mission (0 m: sea-level air)",
      {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(home_amsl_m=None)}),
-    ("port defaults + INS_GYRO_FILTER / INS_ACCEL_FILTER 20 Hz",
-     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(ins_filter_hz=20.0)}),
+    ("port defaults without the INS filters",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(ins_filter_hz=0.0)}),
     ("port defaults, rigid body at 1200 Hz (SITL's rate)", {"dynamics": "sitl_plane", "physics_rate_hz": 1200.0}),
 ]
 

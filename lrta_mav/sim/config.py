@@ -88,10 +88,12 @@ class AircraftParams:
         the port of ArduPilot SITL's "plane" physics under ArduPlane's roll / pitch / yaw
         controllers instead (:mod:`lrta_mav.sim.sitl_plane`); the L1 guidance and the mission
         logic are the same. The ``roll_*``, ``turn_*`` and ``sideslip_per_roll`` terms above are
-        not used (the rigid body produces them); :attr:`airspeed_m_s` is the true airspeed held,
-        :attr:`climb_rate_m_s` / :attr:`sink_rate_m_s` limit the height hold, :attr:`tas_ratio`
-        relates the airspeed the controllers read to the true one, :attr:`loiter_radius_scale`
-        stays the guidance's. Results against SITL: ``benchmarks/results/sitl_dynamics.md``.
+        not used (the rigid body produces them); ``airspeed_m_s / tas_ratio`` is the airspeed
+        TECS holds (``AIRSPEED_CRUISE``, as read from SITL's simulated pitot, so the true airspeed
+        flown is SITL's, not :attr:`airspeed_m_s`); TECS's climb and sink limits are
+        ``SitlPlaneParams.tecs`` (``TECS_CLMB_MAX`` / ``TECS_SINK_MAX``), :attr:`climb_rate_m_s` /
+        :attr:`sink_rate_m_s` limit only the PI stand-in (``tecs=None``);
+        :attr:`loiter_radius_scale` stays the guidance's. Results against SITL: ``benchmarks/results/sitl_dynamics.md``.
     physics_rate_hz : float
         Integration rate of the ``"sitl_plane"`` rigid body [Hz] (SITL's is 1200), rounded to
         whole sub-steps of :attr:`SimConfig.dt_s`.

@@ -50,7 +50,7 @@ copies of the file found by text search):
 
 Not ported: TECS's take-off, landing, gliding and no-airspeed branches; the EKF and sensor
 noise (the controllers see the true attitude, position and velocity, and the gyro and
-accelerometer unfiltered: ``SitlPlaneParams.ins_filter_hz``), the slew limiter of ``AC_PID``, the
+accelerometer through AP_InertialSensor's 20 Hz filters), the slew limiter of ``AC_PID``, the
 ground, and wind turbulence (the wind is steady and uniform). Gains
 are plane.parm's (``RLL_RATE_*``, ``PTCH_RATE_*``, ``*_TCONST`` 0.25, ``RLL2SRV_RMAX`` 90,
 ``KFF_RDDRMIX`` 0.5, ``AIRSPEED_MIN`` 10); the servos' 1100-1900 us throw (``SERVOn_MIN/MAX``
@@ -257,7 +257,8 @@ class SitlPlaneParams:
     pitch_min_deg, pitch_max_deg : float
         ``PTCH_LIM_MIN_DEG`` / ``PTCH_LIM_MAX_DEG`` [deg].
     climb_rate_m_s, sink_rate_m_s : float
-        Largest climb / sink rate the height hold demands [m/s] (``TECS_CLMB_MAX`` / ``TECS_SINK_MAX``).
+        Largest climb / sink rate the PI stand-in demands [m/s] (TECS's are ``tecs``'s
+        ``clmb_max_m_s`` / ``sink_max_m_s``).
     height_time_constant_s : float
         Height error [m] / this = climb-rate demand [m/s] (the PI stand-in for TECS).
     home_amsl_m : float or None
@@ -280,11 +281,9 @@ class SitlPlaneParams:
     pitot_tas_per_eas : float or None
         A fixed reading ratio instead [-] (overrides ``pitot_temperature_c``).
     ins_filter_hz : float
-        ``INS_GYRO_FILTER`` / ``INS_ACCEL_FILTER`` (AP_InertialSensor's default is 20 Hz):
-        cut-off of the low-pass on the gyro and accelerometer the controllers read [Hz]; 0 = none,
-        the default, because with it the port moves away from SITL's track
-        (``benchmarks/results/sitl_dynamics.md``: heading RMS 1.35 -> 1.52 deg, cross-track
-        0.55 -> 0.65 m), so some timing in the loop is not yet SITL's.
+        ``INS_GYRO_FILTER`` / ``INS_ACCEL_FILTER`` (AP_InertialSensor's default, 20 Hz): cut-off
+        of the second-order low-pass on the gyro and accelerometer the controllers and TECS read
+        [Hz]; 0 = none.
     tecs : TecsParams or None
         ``AP_TECS``'s parameters (:class:`Tecs` holds speed and height); ``None`` = the PI stand-in
         of earlier versions (a PI of true airspeed by throttle and of height by pitch).
@@ -310,7 +309,7 @@ class SitlPlaneParams:
     home_amsl_m: float | None = 584.0
     pitot_temperature_c: float | None = 30.2
     pitot_tas_per_eas: float | None = None
-    ins_filter_hz: float = 0.0
+    ins_filter_hz: float = 20.0
     tecs: TecsParams | None = field(default_factory=TecsParams)
 
 

@@ -206,11 +206,11 @@ def test_tecs_holds_the_read_airspeed_at_the_cruise_demand() -> None:
 
 
 def test_ins_filter_delays_the_rate_feedback() -> None:
-    # INS_GYRO_FILTER 20 Hz: the rate loop's damping sees the roll rate about 11 ms late, so the
-    # bank builds a little sooner and overshoots less; the filter is off by default
-    assert SitlPlaneParams().ins_filter_hz == 0.0
-    plain = _fly(_vehicle(COORDINATED), 3.0, 30.0)
-    filt = _fly(_vehicle(COORDINATED, params=SitlPlaneParams(ins_filter_hz=20.0)), 3.0, 30.0)
+    # INS_GYRO_FILTER 20 Hz (the default): the rate loop's damping sees the roll rate about 11 ms
+    # late, so the bank builds a little sooner and overshoots less than with the raw gyro
+    assert SitlPlaneParams().ins_filter_hz == 20.0
+    plain = _fly(_vehicle(COORDINATED, params=SitlPlaneParams(ins_filter_hz=0.0)), 3.0, 30.0)
+    filt = _fly(_vehicle(COORDINATED), 3.0, 30.0)
     r_plain = next(r for t, r, _, _ in plain if t >= 0.3 - 1e-9)
     r_filt = next(r for t, r, _, _ in filt if t >= 0.3 - 1e-9)
     assert 0.1 < r_filt - r_plain < 1.0
