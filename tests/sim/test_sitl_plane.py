@@ -13,7 +13,17 @@ from lrta_mav.guidance import GRAVITY_M_S2
 from lrta_mav.sim.autopilot import Simulator
 from lrta_mav.sim.config import AircraftParams, SimConfig
 from lrta_mav.sim.run import simulate
-from lrta_mav.sim.sitl_plane import PlaneCoefficients, SitlPlaneParams, SitlPlaneVehicle, isa_density, trim
+from lrta_mav.sim.sitl_plane import (
+    PlaneCoefficients,
+    SitlPlaneParams,
+    SitlPlaneVehicle,
+    Tecs,
+    TecsParams,
+    isa_density,
+    isa_pressure,
+    sitl_pitot_tas_per_eas,
+    trim,
+)
 from tests.sim.helpers import square_mission
 
 SITE_AMSL_M = 684.0  # the recorded SITL flights: CMAC 584 m + 100 m
@@ -22,9 +32,24 @@ COORDINATED = (0.5, 1.0, 2.0)  # YAW2SRV_DAMP / INT / SLIP of the recorded tight
 NO_YAW = (0.0, 0.0, 0.0)  # ArduPlane's defaults: rudder from KFF_RDDRMIX only
 
 
-def _vehicle(yaw: tuple[float, float, float], rate_hz: float = 400.0) -> SitlPlaneVehicle:
-    return SitlPlaneVehicle(replace(SitlPlaneParams(), physics_rate_hz=rate_hz), yaw, SITE_AMSL_M - 100.0, 100.0,
-                            0.0, TAS, (0.0, 0.0), 0.02)
+# the airspeed SITL's pitot gives the autopilot at the site (the port's default reading): TECS then
+# holds TAS when the demand is set with the same ratio
+PITOT = sitl_pitot_tas_per_eas(isa_pressure(SITE_AMSL_M), 30.2)
+
+
+def _vehicle(yaw: tuple[float, float, float], rate_hz: float = 400.0,
+             params: SitlPlaneParams | None = None) -> SitlPlaneVehicle:
+    return SitlPlaneVehicle(replace(params or SitlPlaneParams(), physics_rate_hz=rate_hz), yaw,
+                            SITE_AMSL_M - 100.0, 100.0, 0.0, TAS, (0.0, 0.0), 0.02, tas_per_eas=PITOT)
+
+
+def _speeds(v: SitlPlaneVehicle, seconds: float, roll_deg: float) -> list[float]:
+    """True airspeed [m/s] per 50 Hz step at a held bank demand."""
+    out = []
+    for _ in range(round(seconds / 0.02)):
+        v.step(math.radians(roll_deg), 100.0, TAS)
+        out.append(v.true_airspeed_m_s)
+    return out
 
 
 def _fly(v: SitlPlaneVehicle, seconds: float, roll_deg: float) -> list[tuple[float, float, float, float]]:
@@ -55,6 +80,43 @@ def test_trim_holds_in_level_flight() -> None:
     assert max(abs(h - 100.0) for *_, h in run) < 0.05
     assert max(abs(r) for _, r, _, _ in run) < 0.01
     assert v.true_airspeed_m_s == pytest.approx(TAS, abs=0.01)
+
+
+def test_tecs_speeds_up_into_a_bank_and_settles_back() -> None:
+    # AP_TECS feeds TECS_RLL2THR (10) x (1 / cos^2(phi) - 1) of energy rate forward as throttle; SIM_Plane's
+    # induced drag is small, so the plane speeds up on entering the bank and the integrators take it back.
+    # SITL's plane flew 1-5 % faster beyond 40 deg of bank (benchmarks/results/sitl_dynamics.md, part 3)
+    v = _vehicle(COORDINATED)
+    _speeds(v, 2.0, 0.0)
+    bank = _speeds(v, 30.0, 45.0)
+    assert 0.3 < max(bank[:150]) - TAS < 1.2
+    assert abs(bank[-1] - TAS) < 0.1
+    assert abs(-v.body.pos[2] - 100.0) < 1.0
+    # the PI stand-in of earlier versions holds the speed flat instead
+    w = _vehicle(COORDINATED, params=replace(SitlPlaneParams(), tecs=None))
+    _speeds(w, 2.0, 0.0)
+    assert max(_speeds(w, 5.0, 45.0)) - TAS < 0.15
+
+
+def test_tecs_holds_its_trim_and_climbs_with_pitch_and_throttle() -> None:
+    t = Tecs(TecsParams(), -20.0, 25.0, 10.0)
+    t.start(100.0, 22.8, 1.034, math.radians(-3.4), 0.52)
+    for _ in range(50):  # steady state: the integrators hold the trim it started at
+        t.update_50hz(100.0, 0.0, 22.8 / 1.034, 1.034, GRAVITY_M_S2 * math.sin(math.radians(-3.4)),
+                      math.sin(math.radians(3.4)), 0.02)
+        pitch, thr = t.update_pitch_throttle(100.0, 22.8 / 1.034, 1.034, 1.0, 1.0, 0.02)
+    assert math.degrees(pitch) == pytest.approx(-3.4, abs=0.01)
+    assert thr == pytest.approx(0.52, abs=0.001)
+    last = pitch
+    for _ in range(100):  # 20 m more demanded, the state held: nose up (slew-limited), more throttle
+        t.update_50hz(100.0, 0.0, 22.8 / 1.034, 1.034, GRAVITY_M_S2 * math.sin(math.radians(-3.4)),
+                      math.sin(math.radians(3.4)), 0.02)
+        pitch, thr = t.update_pitch_throttle(120.0, 22.8 / 1.034, 1.034, 1.0, 1.0, 0.02)
+        assert pitch - last <= 0.02 * 7.0 / 22.8 + 1e-9  # TECS_VERT_ACC / TAS
+        last = pitch
+    assert math.degrees(pitch) > 0.0
+    assert math.degrees(pitch) <= 15.0  # TECS_PITCH_MAX
+    assert thr > 0.6
 
 
 def test_no_trim_below_the_stall() -> None:
@@ -115,3 +177,84 @@ def test_point_mass_stays_the_default_and_unknown_dynamics_are_refused() -> None
     assert AircraftParams().dynamics == "point_mass"
     with pytest.raises(InputError, match="unknown dynamics"):
         Simulator(square_mission(), SimConfig(aircraft=AircraftParams(dynamics="6dof")))
+
+
+def test_sitl_pitot_reading_matches_the_recorded_flights() -> None:
+    # the kept tight flights (benchmarks/results/sitl_dynamics.md): VFR_HUD 21.98 m/s at 23.46 m/s true,
+    # SCALED_PRESSURE 30.2 deg C at 684 m
+    assert sitl_pitot_tas_per_eas(isa_pressure(SITE_AMSL_M), 30.2) == pytest.approx(23.46 / 21.98, abs=0.002)
+    # the ISA temperature and equal pressure ratios give the ISA EAS-to-TAS ratio back
+    isa_t = 15.0 - 0.0065 * SITE_AMSL_M
+    assert sitl_pitot_tas_per_eas(isa_pressure(SITE_AMSL_M), isa_t, 2.0, 2.0) == pytest.approx(
+        math.sqrt(1.225 / isa_density(SITE_AMSL_M)), rel=1e-3)
+
+
+def test_tecs_holds_the_read_airspeed_at_the_cruise_demand() -> None:
+    # the demand is AIRSPEED_CRUISE (TAS demand / tas_per_eas = 22 m/s); the plane flies the true
+    # airspeed at which SITL's pitot reads 22 m/s, 22 x 1.0665 = 23.46 m/s, not 22 x 1.073
+    v = SitlPlaneVehicle(SitlPlaneParams(), COORDINATED, SITE_AMSL_M - 100.0, 100.0, 0.0, 22.0 * 1.073,
+                         (0.0, 0.0), 0.02, tas_per_eas=1.073)
+    for _ in range(round(90.0 / 0.02)):
+        v.step(0.0, 100.0, 22.0 * 1.073)
+    assert v.true_airspeed_m_s == pytest.approx(22.0 * PITOT, abs=0.05)
+    # reading TAS / tas_per_eas instead (pitot_temperature_c None) holds 22 x 1.073
+    w = SitlPlaneVehicle(SitlPlaneParams(pitot_temperature_c=None), COORDINATED, SITE_AMSL_M - 100.0, 100.0, 0.0,
+                         22.0 * 1.073, (0.0, 0.0), 0.02, tas_per_eas=1.073)
+    for _ in range(round(20.0 / 0.02)):
+        w.step(0.0, 100.0, 22.0 * 1.073)
+    assert w.true_airspeed_m_s == pytest.approx(22.0 * 1.073, abs=0.02)
+
+
+def test_ins_filter_delays_the_rate_feedback() -> None:
+    # INS_GYRO_FILTER 20 Hz (the default): the rate loop's damping sees the roll rate about 11 ms
+    # late, so the bank builds a little sooner and overshoots less than with the raw gyro
+    assert SitlPlaneParams().ins_filter_hz == 20.0
+    plain = _fly(_vehicle(COORDINATED, params=SitlPlaneParams(ins_filter_hz=0.0)), 3.0, 30.0)
+    filt = _fly(_vehicle(COORDINATED), 3.0, 30.0)
+    r_plain = next(r for t, r, _, _ in plain if t >= 0.3 - 1e-9)
+    r_filt = next(r for t, r, _, _ in filt if t >= 0.3 - 1e-9)
+    assert 0.1 < r_filt - r_plain < 1.0
+    assert max(r for _, r, _, _ in filt) < max(r for _, r, _, _ in plain)
+    assert abs(filt[-1][1] - 30.0) < 1.0
+
+
+def test_bank_demand_is_scaled_by_cos_pitch_for_the_sitl_plane(monkeypatch: pytest.MonkeyPatch) -> None:
+    # AP_L1_Control::nav_roll_cd: cos(pitch) atan(a / g) before the roll limit
+    seen: list[tuple[float, float, float]] = []
+    sim = Simulator(square_mission(), SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS)))
+    plane = sim._plane
+    assert plane is not None
+    step = plane.step
+
+    def spy(nav_roll: float, alt: float, tas: float) -> None:
+        seen.append((nav_roll, sim.lat_acc, plane.body.euler()[1]))
+        step(nav_roll, alt, tas)
+
+    monkeypatch.setattr(plane, "step", spy)
+    for _ in range(3000):
+        sim.step()
+    lim = math.radians(sim.config.guidance.roll_limit_deg)
+    inside = [(r, a, p) for r, a, p in seen if abs(math.atan(a / GRAVITY_M_S2)) < lim - 0.05]
+    assert len(inside) > 100
+    assert any(abs(p) > math.radians(1.0) for _, _, p in inside)
+    for r, a, p in inside:
+        assert r == pytest.approx(math.cos(p) * math.atan(a / GRAVITY_M_S2), abs=1e-12)
+
+
+def test_mission_flights_use_sitls_home_altitude_for_the_air() -> None:
+    # planned missions carry a home item at 0 m; the port flies in the air of SITL's default home
+    # (SIM_OPOS_ALT 584 m) unless told to take the mission's
+    sq = square_mission()
+    items = [replace(sq[0], alt_m=0.0), *sq[1:]]  # a home item as the planner writes it
+    sim = Simulator(items, SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS)))
+    assert sim._plane is not None and sim._plane.body.home_amsl_m == 584.0
+    own = Simulator(items, SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS,
+                                                             sitl_plane=SitlPlaneParams(home_amsl_m=None))))
+    assert own._plane is not None and own._plane.body.home_amsl_m == own.home.alt_amsl_m == 0.0
+    # the lift coefficient of the trim goes as 1 / density: 6 % more in SITL's air at 684 m than at 100 m
+    k = PlaneCoefficients()
+    low = trim(k, TAS, isa_density(100.0))
+    high = trim(k, TAS, isa_density(684.0))
+    cl_ratio = (k.c_lift_0 + k.c_lift_a * high.alpha_rad) / (k.c_lift_0 + k.c_lift_a * low.alpha_rad)
+    assert cl_ratio == pytest.approx(isa_density(100.0) / isa_density(684.0), rel=0.01)
+    assert cl_ratio > 1.05
