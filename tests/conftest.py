@@ -32,6 +32,11 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     from lrta_mav.planner.kernels import aot_buildable, is_cached
 
     modes = [m for m in ("jit", "aot") if not is_cached(m) and (m == "jit" or aot_buildable() is None)]
+    if not modes:
+        return
+    import time
+
+    t0 = time.monotonic()
     code = "import sys; from lrta_mav.planner.kernels import load; load(sys.argv[1])"
     procs = [subprocess.Popen([sys.executable, "-c", code, m], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
              for m in modes]
@@ -41,3 +46,8 @@ def pytest_sessionstart(session: pytest.Session) -> None:
         except subprocess.TimeoutExpired:
             p.kill()
             p.wait()
+    # said apart, because pytest's own "passed in" time starts after this hook
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    if reporter is not None:
+        reporter.write_line(f"built the compiled planner kernels ({', '.join(modes)}) in "
+                            f"{time.monotonic() - t0:.0f} s before the tests")
