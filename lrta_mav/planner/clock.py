@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 from lrta_mav.planner.result import (
     STATUS_CALLBACK,
     STATUS_DEADLINE,
@@ -36,6 +38,19 @@ class SearchClock:
         self._rate = 0.0  # node visits per second, measured on the calls so far
         self._last_t = t0
         self._last_v = 0
+
+    def after(self, visits: int, trials: int) -> SearchClock:
+        """The clock for work that follows ``visits`` node visits and ``trials`` trials of this search.
+
+        The same clock when only time (or the callback) stops the search; else one on the visit and
+        trial limits that work leaves, with the same ``t0``.
+        """
+        lim = self.limits
+        if lim.node_visits is None and lim.trials is None:
+            return self
+        left = dataclasses.replace(lim, node_visits=None if lim.node_visits is None else lim.node_visits - visits,
+                                   trials=None if lim.trials is None else lim.trials - trials)
+        return SearchClock(left, self.t0)
 
     def now(self) -> float:
         return self.limits.clock()

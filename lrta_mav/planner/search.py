@@ -16,7 +16,6 @@ Two steps, so that one-off work never eats a search's time budget:
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -236,19 +235,16 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
         ni = p.ni_trials if p.algorithm == "nilrta" else 0
         seed = Seed(moves=initial_moves)
         if p.seeds:
-            seed = loop_seed(scenario, tree, p.heur, initial_moves, limits, clock, p.kernels, p.seeds, p.seed_trials)
+            seed = loop_seed(scenario, tree, p.heur, initial_moves, clock, p.kernels, p.seeds, p.seed_trials)
         why = clock.exceeded(seed.node_visits, seed.trials) if p.seeds else None
         if why:  # the seeds used up a limit: their best branch, the root's initial value as the bound
             res = LrtaOutcome(moves=seed.moves, root_h=_root_bound(p, root_sensed), status=why,
                               node_visits=0, node_visits_to_best=0, trials=0, nodes_created=0, peak_nodes=0,
                               bound_visits=0, bound_nodes=0, time_to_best_s=0.0)
         else:
-            main = limits
             if p.seeds:  # the seeds' work counts against the search's visit and trial limits
-                main = dataclasses.replace(
-                    limits, node_visits=None if limits.node_visits is None else limits.node_visits - seed.node_visits,
-                    trials=None if limits.trials is None else limits.trials - seed.trials)
-                clock = SearchClock(main, clock.t0)
+                clock = clock.after(seed.node_visits, seed.trials)
+            main = clock.limits
             if p.kernels is not None:
                 from lrta_mav.planner.lrta import lrta_compiled
 

@@ -18,7 +18,6 @@ and ``trials`` and obey its limits.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -26,7 +25,7 @@ from lrta_mav.planner.clock import SearchClock
 from lrta_mav.planner.hvalue import HeuristicParams
 from lrta_mav.planner.kernels import Kernels
 from lrta_mav.planner.kernels.records import NodeState
-from lrta_mav.planner.result import NO_PAIR_BOUNDS, Limits
+from lrta_mav.planner.result import NO_PAIR_BOUNDS
 from lrta_mav.planner.scenario import Scenario
 from lrta_mav.planner.tree import TreeParams, child_pose, encode_moves, next_since, sense, turn_allowed
 
@@ -102,13 +101,13 @@ def prefix_node(tree: TreeParams, scenario: Scenario, prefix: str,
     return out
 
 
-def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initial_moves: str, limits: Limits,
+def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initial_moves: str,
               clock: SearchClock, kernels: Kernels | None, prefixes: tuple[str, ...] | None = None,
               ni_trials: int = SEED_NI_TRIALS) -> Seed:
     """Seed NILRTA*: the shortest of ``initial_moves`` and the loop seeds' branches (see the module's docs).
 
     ``kernels`` ``None``: the plain-Python engine (:func:`~lrta_mav.planner.reference.lrta_reference`,
-    same branches and counters). Stops seeding as soon as a limit of ``limits`` is reached (the
+    same branches and counters). Stops seeding as soon as a limit of ``clock.limits`` is reached (the
     seeds' visits and trials count against it). ``prefixes`` default: :func:`seed_prefixes` of the tree's step.
     """
     if prefixes is None:
@@ -129,13 +128,8 @@ def loop_seed(scenario: Scenario, tree: TreeParams, heur: HeuristicParams, initi
         if root.sensed == tree.all_bits:
             best, v2b, t_best = prefix, visits, clock.elapsed()
             continue
-        if limits.node_visits is None and limits.trials is None:
-            sub, sub_clock = limits, clock  # time limits only: the search's own clock (t0 and all)
-        else:  # what the seeds so far left of the visit and trial limits
-            sub = dataclasses.replace(limits, node_visits=None if limits.node_visits is None
-                                      else limits.node_visits - visits,
-                                      trials=None if limits.trials is None else limits.trials - trials)
-            sub_clock = SearchClock(sub, clock.t0)
+        sub_clock = clock.after(visits, trials)  # what the seeds so far left of the limits
+        sub = sub_clock.limits
         dummy = "S" * bound  # only its length is used: the bound a seed's branch must beat
         if kernels is not None:
             from lrta_mav.planner.lrta import lrta_compiled

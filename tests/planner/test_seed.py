@@ -45,7 +45,7 @@ def test_seeds_are_feasible_and_no_longer(seed):
     init = initial_path(scn, kernels=p.kernels)
     lim = Limits(clock=time.process_time)
     clock = SearchClock(lim, lim.clock())
-    s = loop_seed(scn, p.tree, p.heur, init, lim, clock, p.kernels)
+    s = loop_seed(scn, p.tree, p.heur, init, clock, p.kernels)
     assert replay_moves(scn, s.moves).all_sensed
     assert len(s.moves) <= len(init)
     assert s.node_visits > 0 and s.trials >= SEED_NI_TRIALS  # one seed at least ran to its stop
