@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import pytest
+
+if TYPE_CHECKING:
+    from lrta_mav.mission import PlannedMission
 
 # the first-sensing tables are cached per user; tests use a private cache so they never depend on
 # (or pollute) the user's
@@ -51,3 +55,12 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     if reporter is not None:
         reporter.write_line(f"built the compiled planner kernels ({', '.join(modes)}) in "
                             f"{time.monotonic() - t0:.0f} s before the tests")
+
+
+@pytest.fixture(scope="session")
+def planned_examples(tmp_path_factory: pytest.TempPathFactory) -> dict[str, PlannedMission]:
+    """``name -> PlannedMission`` of every example mission, planned once in the whole session
+    (shared by the workers: tests/helpers/planned.py)."""
+    from tests.helpers.planned import PlannedOnFirstUse, session_root
+
+    return PlannedOnFirstUse(session_root(tmp_path_factory.getbasetemp()) / "planned-examples")

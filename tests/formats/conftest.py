@@ -1,21 +1,18 @@
-"""Fixtures for the format tests: one planned example mission (planned once per session)."""
+"""Fixtures for the format tests: two planned example missions (planned once per session, for
+all workers: tests/helpers/planned.py)."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from lrta_mav.mission import PlannedMission, plan_mission_file
-
-MISSIONS = Path(__file__).resolve().parents[2] / "missions"
+from lrta_mav.mission import PlannedMission
 
 
 @pytest.fixture(scope="session")
-def planned_three() -> PlannedMission:
-    return plan_mission_file(MISSIONS / "three_targets.yaml", time_limit_s=10)
+def planned_three(planned_examples: dict[str, PlannedMission]) -> PlannedMission:
+    return planned_examples["three_targets.yaml"]
 
 
 @pytest.fixture(scope="session")
-def planned_camera() -> PlannedMission:
-    return plan_mission_file(MISSIONS / "camera_survey.yaml", time_limit_s=10)
+def planned_camera(planned_examples: dict[str, PlannedMission]) -> PlannedMission:
+    return planned_examples["camera_survey.yaml"]

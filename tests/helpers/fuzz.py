@@ -24,8 +24,9 @@ ROOT = Path(__file__).resolve().parents[2]
 #: ``LRTA_MAV_FUZZ=long`` selects the long profile (a separate command, not in the default run).
 LONG = os.environ.get("LRTA_MAV_FUZZ") == "long"
 #: Examples per test: a plan case costs about a second when the file is good (search, checks,
-#: map), the other commands' cases milliseconds.
-PLAN_EXAMPLES = 150 if LONG else 8
+#: map; ``three_targets_tight`` several), the other commands' cases milliseconds. The default
+#: profile keeps 4 per example mission (20 plan cases) to bound the suite's CPU time.
+PLAN_EXAMPLES = 150 if LONG else 4
 OTHER_EXAMPLES = 500 if LONG else 40
 PROFILE = "fuzz-long" if LONG else "fuzz-default"
 

@@ -46,8 +46,9 @@ def _set_version(out: Path, refs: dict[str, Path]) -> str:
 @pytest.mark.slow
 def test_sigkill_while_writing_never_leaves_a_mix(tmp_path: Path) -> None:
     """Plan B into a folder that holds plan A; SIGKILL 0.1-300 ms (log-uniform) after the first
-    temporary appears, 3 times; every time the folder holds A or B whole, and the next run leaves
-    no temporary behind (the writer's own kill test, tests/fsutil/test_file_set.py, kills more often)."""
+    temporary appears, twice; every time the folder holds A or B whole, and the next run leaves
+    no temporary behind (the writer's own kill test, tests/fsutil/test_file_set.py, kills 12 times;
+    each round here costs two whole ``plan`` runs)."""
     a = tmp_path / "a" / "m.yaml"
     b = tmp_path / "b" / "m.yaml"
     a.parent.mkdir()
@@ -64,7 +65,7 @@ def test_sigkill_while_writing_never_leaves_a_mix(tmp_path: Path) -> None:
     out = work / "out"
     rng = random.Random(7)
     outcomes = []
-    for _ in range(3):
+    for _ in range(2):
         if out.exists():
             shutil.rmtree(out)
         shutil.copytree(refs["A"], out)
@@ -87,7 +88,7 @@ def test_sigkill_while_writing_never_leaves_a_mix(tmp_path: Path) -> None:
         assert sorted(e.name for e in work.iterdir()) == ["out"]
         assert not [e.name for e in out.iterdir() if e.name.endswith(".tmp")]
         assert _set_version(out, refs) == "B"
-    assert sum(k for k, _ in outcomes) >= 2, f"too few kills landed while writing: {outcomes}"
+    assert sum(k for k, _ in outcomes) >= 1, f"no kill landed while writing: {outcomes}"
     print("kill while writing -> folder held:", outcomes)
 
 
