@@ -14,22 +14,32 @@ if TYPE_CHECKING:
 # (or pollute) the user's
 os.environ.setdefault("XDG_CACHE_HOME", os.path.join(os.path.dirname(__file__), "..", ".pytest_cache", "xdg"))
 
-#: Longest the kernel builds before the first test may take [s] (each, both at once).
+#: Longest the kernel builds may take [s] (each, both at once); the session's end waits for them.
 PREBUILD_TIMEOUT_S = 900.0
+#: Test folders (and files) that never load the compiled kernels, or only in a handful of tests:
+#: collected first, so that on a fresh checkout the workers run them while the kernels build.
+KERNEL_FREE_FIRST = ("tests/uplink/", "tests/mock/", "tests/sim/", "tests/geo/", "tests/dubins/", "tests/fsutil/",
+                     "tests/cli/", "tests/docload/", "tests/test_doc_references.py")
+
+_prebuild: dict[str, object] = {}
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:
-    """On a fresh checkout, build both kinds of compiled kernels at once before any test starts.
+    """On a fresh checkout, start building both kinds of compiled kernels at once, beside the tests.
 
-    The ahead-of-time build (about a minute, one core) runs under a lock: left to the tests, one
-    worker builds while the other waits for it, and the just-in-time compile that
-    ``tests/planner/test_kernels.py`` needs comes later, alone. Here the two run side by side in
-    child processes, one per core, in the controller (before pytest-xdist starts its workers) or in
-    the only process with ``-n 0``. Nothing runs when both caches exist; a failed build is left
-    for the tests to report (they load the kernels themselves and say why).
+    The ahead-of-time build (about 47 CPU s) and the just-in-time compile that
+    ``tests/planner/test_kernels.py`` needs (about 41 CPU s) run side by side in two child processes
+    of the controller (or of the only process with ``-n 0``), started before pytest-xdist starts its
+    workers. The tests do not wait for them: the kernel-free tests come first
+    (:data:`KERNEL_FREE_FIRST`; the uplink tests mostly wait on real peers' timers), and a test that
+    needs a kernel meanwhile waits on the build's lock (both builds take one, in
+    lrta_mav/planner/kernels/__init__.py) and then loads what was built. Nothing runs when both
+    caches exist; a failed build is left for the tests to report (they load the kernels themselves
+    and say why).
     """
     import subprocess
     import sys
+    import time
 
     if os.environ.get("PYTEST_XDIST_WORKER"):
         return
@@ -38,23 +48,43 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     modes = [m for m in ("jit", "aot") if not is_cached(m) and (m == "jit" or aot_buildable() is None)]
     if not modes:
         return
+    code = "import sys; from lrta_mav.planner.kernels import load; load(sys.argv[1])"
+    _prebuild["t0"] = time.monotonic()
+    _prebuild["modes"] = modes
+    _prebuild["procs"] = [subprocess.Popen([sys.executable, "-c", code, m], stdout=subprocess.DEVNULL,
+                                           stderr=subprocess.DEVNULL) for m in modes]
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Kernel-free tests first (:data:`KERNEL_FREE_FIRST`), each group in collection order. The order
+    is the same in every worker (pytest-xdist requires it), with or without a build running."""
+
+    def late(item: pytest.Item) -> bool:
+        return not item.nodeid.startswith(KERNEL_FREE_FIRST)
+
+    items.sort(key=late)  # stable
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    """Wait for the kernel builds started at the session's start and say how long they took."""
+    import subprocess
     import time
 
-    t0 = time.monotonic()
-    code = "import sys; from lrta_mav.planner.kernels import load; load(sys.argv[1])"
-    procs = [subprocess.Popen([sys.executable, "-c", code, m], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-             for m in modes]
+    procs = _prebuild.pop("procs", None)
+    if not isinstance(procs, list):
+        return
     for p in procs:
         try:
             p.wait(timeout=PREBUILD_TIMEOUT_S)
         except subprocess.TimeoutExpired:
             p.kill()
             p.wait()
-    # said apart, because pytest's own "passed in" time starts after this hook
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
     if reporter is not None:
-        reporter.write_line(f"built the compiled planner kernels ({', '.join(modes)}) in "
-                            f"{time.monotonic() - t0:.0f} s before the tests")
+        t0 = _prebuild["t0"]
+        assert isinstance(t0, float)
+        reporter.write_line(f"built the compiled planner kernels ({', '.join(map(str, _prebuild['modes']))}) "
+                            f"beside the tests, in {time.monotonic() - t0:.0f} s wall")
 
 
 @pytest.fixture(scope="session")
