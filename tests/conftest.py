@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import subprocess
 from typing import TYPE_CHECKING
 
 import pytest
@@ -21,7 +22,8 @@ PREBUILD_TIMEOUT_S = 900.0
 KERNEL_FREE_FIRST = ("tests/uplink/", "tests/mock/", "tests/sim/", "tests/geo/", "tests/dubins/", "tests/fsutil/",
                      "tests/cli/", "tests/docload/", "tests/test_doc_references.py")
 
-_prebuild: dict[str, object] = {}
+#: The kernel builds running beside the tests: (mode, child process).
+_prebuild: list[tuple[str, subprocess.Popen[str]]] = []
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:
@@ -37,9 +39,7 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     caches exist; a failed build is left for the tests to report (they load the kernels themselves
     and say why).
     """
-    import subprocess
     import sys
-    import time
 
     if os.environ.get("PYTEST_XDIST_WORKER"):
         return
@@ -48,11 +48,10 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     modes = [m for m in ("jit", "aot") if not is_cached(m) and (m == "jit" or aot_buildable() is None)]
     if not modes:
         return
-    code = "import sys; from lrta_mav.planner.kernels import load; load(sys.argv[1])"
-    _prebuild["t0"] = time.monotonic()
-    _prebuild["modes"] = modes
-    _prebuild["procs"] = [subprocess.Popen([sys.executable, "-c", code, m], stdout=subprocess.DEVNULL,
-                                           stderr=subprocess.DEVNULL) for m in modes]
+    code = ("import sys, time; t0 = time.monotonic(); from lrta_mav.planner.kernels import load; "
+            "load(sys.argv[1]); print(f'{time.monotonic() - t0:.0f}')")
+    _prebuild.extend((m, subprocess.Popen([sys.executable, "-c", code, m], stdout=subprocess.PIPE,
+                                          stderr=subprocess.DEVNULL, text=True)) for m in modes)
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -67,24 +66,21 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 def pytest_sessionfinish(session: pytest.Session) -> None:
     """Wait for the kernel builds started at the session's start and say how long they took."""
-    import subprocess
-    import time
-
-    procs = _prebuild.pop("procs", None)
-    if not isinstance(procs, list):
+    if not _prebuild:
         return
-    for p in procs:
+    took = []
+    for mode, p in _prebuild:
         try:
-            p.wait(timeout=PREBUILD_TIMEOUT_S)
+            out, _ = p.communicate(timeout=PREBUILD_TIMEOUT_S)
+            took.append(f"{mode} {out.strip() or '?'} s" if p.returncode == 0 else f"{mode} failed")
         except subprocess.TimeoutExpired:
             p.kill()
             p.wait()
+            took.append(f"{mode} timed out")
+    _prebuild.clear()
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
     if reporter is not None:
-        t0 = _prebuild["t0"]
-        assert isinstance(t0, float)
-        reporter.write_line(f"built the compiled planner kernels ({', '.join(map(str, _prebuild['modes']))}) "
-                            f"beside the tests, in {time.monotonic() - t0:.0f} s wall")
+        reporter.write_line(f"built the compiled planner kernels beside the tests ({', '.join(took)} of wall time)")
 
 
 @pytest.fixture(scope="session")
