@@ -39,7 +39,15 @@ from lrta_mav.planner.result import (
     SearchStats,
 )
 from lrta_mav.planner.scenario import Scenario, scenario_from_dict
-from lrta_mav.planner.seed import SEED_NI_TRIALS, Seed, loop_seed, seed_prefixes
+from lrta_mav.planner.seed import (
+    COARSE_NI_TRIALS,
+    SEED_NI_TRIALS,
+    CoarseTree,
+    Seed,
+    coarse_scenario,
+    loop_seed,
+    seed_prefixes,
+)
 from lrta_mav.planner.tree import TreeParams, decode_moves, encode_moves, replay_moves, sense, tree_params
 
 ALGORITHMS = ("lrta", "nilrta", "astar")
@@ -80,6 +88,10 @@ class PreparedSearch:
         NILRTA*'s loop prefixes (:mod:`.seed`; empty: none, as for the other algorithms).
     seed_trials : int
         Non-improving trials of each seed's run.
+    coarse : CoarseTree or None
+        NILRTA*'s coarse tree for its coarse seed (:mod:`.seed`; ``None``: no coarse seed).
+    coarse_trials : int
+        Non-improving trials of the coarse seed's run.
     prepare_s : float
         Wall time the preparation took [s] (kernels, tables).
     """
@@ -98,6 +110,8 @@ class PreparedSearch:
     prepare_s: float
     seeds: tuple[str, ...] = ()
     seed_trials: int = SEED_NI_TRIALS
+    coarse: CoarseTree | None = None
+    coarse_trials: int = COARSE_NI_TRIALS
 
     @property
     def admissible(self) -> bool:
@@ -126,12 +140,16 @@ def _check_limits(limits: Limits) -> None:
 def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None = None,
             engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS, initial_moves: str | None = None,
             pair_bounds: bool | PairBounds = True, kernels: str | None = None,
-            seeds: tuple[str, ...] | None = None, seed_trials: int = SEED_NI_TRIALS) -> PreparedSearch:
+            seeds: tuple[str, ...] | None = None, seed_trials: int = SEED_NI_TRIALS,
+            coarse_trials: int | None = None) -> PreparedSearch:
     """Do the one-off work of a search before its clock starts (see :func:`solve` for the parameters).
 
     ``seeds``: NILRTA*'s loop prefixes (default :func:`~lrta_mav.planner.seed.seed_prefixes` of the step for
     ``nilrta`` without ``initial_moves``, none otherwise; other algorithms ignore them), each searched
     by a short NILRTA* run of ``seed_trials`` non-improving trials before NILRTA* proper (:mod:`.seed`).
+    ``coarse_trials``: non-improving trials of NILRTA*'s coarse seed, which runs before them (default
+    :data:`~lrta_mav.planner.seed.COARSE_NI_TRIALS` when the seeds are the default ones, else 0: none;
+    none either when twice the step is above the step's range). Its coarse tree's heuristic is built here.
 
     ``kernels`` chooses the compiled kernels' mode (``auto``, ``aot``, ``jit``; default
     ``$LRTA_MAV_KERNELS`` or ``auto``, see :mod:`lrta_mav.planner.kernels`).
@@ -173,16 +191,25 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
             pairs = pair_bounds
         else:  # the defaults: LRTA* proves the best depth cheaper (cull_first); NILRTA* as before
             pairs = LRTA_PAIR_BOUNDS if algorithm == "lrta" else PairBounds()
+    seeds_default = seeds is None and initial_moves is None
     if algorithm != "nilrta":
         seeds = ()
     elif seeds is None:
         seeds = seed_prefixes(scenario.step) if initial_moves is None else ()
     for s in seeds:
         encode_moves(s)  # a letter other than L, S, R is a MoveError now, not in the search
+    if coarse_trials is None:
+        coarse_trials = COARSE_NI_TRIALS if algorithm == "nilrta" and seeds_default else 0
+    coarse = None
+    if algorithm == "nilrta" and coarse_trials > 0:
+        cs = coarse_scenario(scenario)
+        if cs is not None:
+            coarse = CoarseTree(scenario=cs, tree=tree_params(cs), heur=prepare_heuristic(cs, heuristic, k))
     return PreparedSearch(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
                           tree=tree_params(scenario), heur=heur, bound=bound, kernels=k, ni_trials=int(ni_trials),
                           pair_bounds=pairs, initial_moves=initial_moves, prepare_s=time.perf_counter() - t0,
-                          seeds=tuple(seeds), seed_trials=int(seed_trials))
+                          seeds=tuple(seeds), seed_trials=int(seed_trials), coarse=coarse,
+                          coarse_trials=int(coarse_trials))
 
 
 def _validate(scenario: Scenario) -> None:
@@ -234,15 +261,17 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
     else:
         ni = p.ni_trials if p.algorithm == "nilrta" else 0
         seed = Seed(moves=initial_moves)
-        if p.seeds:
-            seed = loop_seed(scenario, tree, p.heur, initial_moves, clock, p.kernels, p.seeds, p.seed_trials)
-        why = clock.exceeded(seed.node_visits, seed.trials) if p.seeds else None
+        seeding = bool(p.seeds) or p.coarse is not None
+        if seeding:
+            seed = loop_seed(scenario, tree, p.heur, initial_moves, clock, p.kernels, p.seeds, p.seed_trials,
+                             p.coarse, p.coarse_trials)
+        why = clock.exceeded(seed.node_visits, seed.trials) if seeding else None
         if why:  # the seeds used up a limit: their best branch, the root's initial value as the bound
             res = LrtaOutcome(moves=seed.moves, root_h=_root_bound(p, root_sensed), status=why,
                               node_visits=0, node_visits_to_best=0, trials=0, nodes_created=0, peak_nodes=0,
                               bound_visits=0, bound_nodes=0, time_to_best_s=0.0)
         else:
-            if p.seeds:  # the seeds' work counts against the search's visit and trial limits
+            if seeding:  # the seeds' work counts against the search's visit and trial limits
                 clock = clock.after(seed.node_visits, seed.trials)
             main = clock.limits
             if p.kernels is not None:
@@ -302,7 +331,7 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
           heuristic: str | None = None, engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS,
           initial_moves: str | None = None, pair_bounds: bool | PairBounds = True,
           kernels: str | None = None, seeds: tuple[str, ...] | None = None,
-          seed_trials: int = SEED_NI_TRIALS) -> SearchResult:
+          seed_trials: int = SEED_NI_TRIALS, coarse_trials: int | None = None) -> SearchResult:
     """Search the scenario's tree for the shortest branch that senses every target.
 
     Parameters
@@ -353,6 +382,11 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         counted in the result's and obey ``limits``.
     seed_trials : int
         Non-improving trials of each seed's run.
+    coarse_trials : int, optional
+        NILRTA* only: non-improving trials of the coarse seed, a NILRTA* run in the tree of twice the
+        step whose branch (as moves of this tree) and its first moves are seeded before ``seeds``
+        (:mod:`.seed`; default :data:`~lrta_mav.planner.seed.COARSE_NI_TRIALS` with the default seeds,
+        else 0: none). Counted and limited like the seeds.
 
     Returns
     -------
@@ -370,4 +404,4 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
     """
     return prepare(scenario, algorithm, heuristic=heuristic, engine=engine, ni_trials=ni_trials,
                    initial_moves=initial_moves, pair_bounds=pair_bounds, kernels=kernels, seeds=seeds,
-                   seed_trials=seed_trials).run(limits)
+                   seed_trials=seed_trials, coarse_trials=coarse_trials).run(limits)
