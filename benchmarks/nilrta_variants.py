@@ -46,8 +46,11 @@ SEEDS_12 = ("L" * 12, "R" * 12)
 SEEDS_8_12_16 = ("L" * 8, "L" * 12, "L" * 16, "R" * 8, "R" * 12, "R" * 16)
 SEEDS_SSS = ("L" * 8, "L" * 12, "R" * 8, "R" * 12, "SSS" + "L" * 12, "SSS" + "R" * 12)
 VARIANTS: dict[str, dict[str, Any]] = {
-    # today's default: mhp-reach and the loop seeds (L/R x 8, 12; 200 non-improving trials each)
+    # today's default: mhp-reach, the coarse seed, then the loop seeds (lrta_mav/planner/seed.py)
     "default": {},
+    # the loop seeds only (L/R x 8, 12; 200 non-improving trials each): the default when
+    # results/nilrta_variants.md was made (its "default" rows)
+    "loops": {"coarse_trials": 0},
     # NILRTA* before the loop seeds (mhp-reach, no seeds), and the settings measured against it then
     "before": {"heuristic": "mhp-reach", **NO_SEEDS},
     "mhp-pair": {"heuristic": "mhp-pair", **NO_SEEDS},

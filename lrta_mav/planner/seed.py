@@ -18,9 +18,10 @@ reaches, and NILRTA* from the root does not find it in 40,000 trials either. So 
 comes the *coarse seed* (:func:`coarse_seed`): NILRTA* in the tree of twice the step
 (:func:`coarse_scenario`), whose every move is two equal moves of this tree, so each of its branches,
 replayed move by move here and cut where every target is sensed, is a branch of this tree. That tree
-is half as deep, so a short NILRTA* run there settles the branch's coarse shape (loop direction,
-where the straights go) far better than one here; its branch is a candidate for the initial path,
-and its first :data:`COARSE_PREFIX_MOVES` moves are seeded like the loop prefixes, before them.
+is half as deep, so a short NILRTA* run there can settle a coarse shape of the branch (loop
+direction, where the straights go) that runs here miss (60016: 51 -> 41 moves, ``k*`` 37; not
+always: benchmarks/results/nilrta_heldout.md); its branch is a candidate for the initial path, and
+its first :data:`COARSE_PREFIX_MOVES` moves are seeded like the loop prefixes, before them.
 
 The seeds' node visits and trials (the coarse tree's too) are work of the search: they are counted in
 its ``node_visits`` and ``trials`` and obey its limits.

@@ -28,7 +28,8 @@ def test_a_reused_store_gives_the_results_of_a_fresh_one():
     lrta_driver.release_memory()
     fresh = {alg: _signature(solve(second, alg)) for alg in ("nilrta", "lrta")}
     for alg in ("nilrta", "lrta"):
-        solve(first, "nilrta")
+        # without the coarse seed (its tighter first bound keeps this store within its first size)
+        solve(first, "nilrta", coarse_trials=0)
         kept = lrta_driver._pool[0]
         assert kept.px.shape[0] > lrta_driver.FIRST_SLOTS  # the grown store was kept, with first's nodes in it
         assert int(kept.ctr[2]) > 0
