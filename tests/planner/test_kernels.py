@@ -104,3 +104,38 @@ def test_is_cached_looks_in_the_cache_folder_of_todays_sources(tmp_path, monkeyp
     assert not kernels.is_cached("jit")  # numba's own folder: not known
     with pytest.raises(ValueError, match="unknown kernel mode"):
         kernels.is_cached("auto")
+
+
+def test_two_jit_loads_at_once_compile_one_after_the_other(tmp_path, monkeypatch):
+    """The just-in-time compile holds a lock per source digest: a second process (here a thread
+    with its own open file, which ``flock`` treats alike) waits instead of compiling alongside."""
+    import threading
+    import time
+
+    import lrta_mav.planner.kernels as kernels
+    import lrta_mav.planner.kernels.jit as jit
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    inside, overlaps, done = [0], [], []
+    guard = threading.Lock()
+
+    def fake_compile(cache_dir):
+        with guard:
+            inside[0] += 1
+            overlaps.append(inside[0])
+        time.sleep(0.3)
+        with guard:
+            inside[0] -= 1
+        return {}
+
+    monkeypatch.setattr(jit, "compile_entry_points", fake_compile)
+    monkeypatch.setattr(kernels, "_entry", lambda ns, mode, t0, warm: done.append(mode))
+    threads = [threading.Thread(target=kernels._load_jit, args=(source_digest(), 0.0)) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=30)
+    assert done == ["jit", "jit"]
+    assert overlaps == [1, 1], overlaps  # never two compiles at once
+    assert (tmp_path / "lrta-mav" / f"jit-{source_digest()[:16]}.lock").exists()
