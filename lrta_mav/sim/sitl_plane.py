@@ -287,6 +287,16 @@ class SitlPlaneParams:
     tecs : TecsParams or None
         ``AP_TECS``'s parameters (:class:`Tecs` holds speed and height); ``None`` = the PI stand-in
         of earlier versions (a PI of true airspeed by throttle and of height by pitch).
+    tecs_rate_hz : float
+        Rate of ``AP_TECS::update_pitch_throttle`` [Hz]: ArduPlane calls it from ``Plane::update_alt``,
+        a 10 Hz task of its scheduler (``ArduPlane/ArduPlane.cpp`` ``scheduler_tasks``), while
+        ``update_50hz`` runs from the 50 Hz ``update_speed_height``; the pitch and throttle demands
+        are held between calls and TECS's filters step by 0.1 s. 0 = every main loop (earlier versions).
+    airspeed_rate_hz : float
+        Rate of ``AP_Airspeed::update`` [Hz] (10: ``AP_Vehicle.cpp`` ``scheduler_tasks``). Each read
+        low-passes the differential pressure, ``filtered = 0.7 filtered + 0.3 pressure``, and the
+        airspeed the controllers and TECS use is ``sqrt(filtered * ARSPD_RATIO)``, held until the
+        next read (``AP_Airspeed::read``). 0 = the instantaneous reading every loop (earlier versions).
     """
 
     airframe: PlaneCoefficients = field(default_factory=PlaneCoefficients)
@@ -311,6 +321,8 @@ class SitlPlaneParams:
     pitot_tas_per_eas: float | None = None
     ins_filter_hz: float = 20.0
     tecs: TecsParams | None = field(default_factory=TecsParams)
+    tecs_rate_hz: float = 10.0
+    airspeed_rate_hz: float = 10.0
 
 
 def sitl_pitot_tas_per_eas(pressure_pa: float, temperature_c: float, sim_ratio: float = 1.99,
@@ -322,6 +334,11 @@ def sitl_pitot_tas_per_eas(pressure_pa: float, temperature_c: float, sim_ratio: 
     ``SIM_ARSPD_RATIO`` (1.99); ``AP_Airspeed`` reads it back with ``ARSPD_RATIO`` (2.0)."""
     rho = pressure_pa / (287.26 * (temperature_c + 273.15))
     return math.sqrt(_RHO0 / rho) * math.sqrt(sim_ratio / arspd_ratio)
+
+
+def _every(rate_hz: float, dt: float) -> int:
+    # main loops per run of a task scheduled at rate_hz (0 = every loop)
+    return 1 if rate_hz <= 0.0 else max(1, round(1.0 / (rate_hz * dt)))
 
 
 def _lowpass_alpha(dt: float, hz: float) -> float:
@@ -937,6 +954,9 @@ class ArduPlaneControl:
         self.tecs = None if params.tecs is None else Tecs(params.tecs, params.pitch_min_deg, params.pitch_max_deg,
                                                           params.airspeed_min_m_s)
         self._tecs_out: tuple[float, float] | None = None
+        self._loops = 0  # main loops run (the 10 Hz tasks run on every n-th)
+        self._eas_sq_f: float | None = None  # AP_Airspeed's filtered pressure, as EAS^2 [m^2/s^2]
+        self._eas_read = 0.0
 
     def _axis(self, pid: _Pid, desired_deg_s: float, rate_rad_s: float, scaler: float, eas2tas: float,
               last: float, dt: float, underspeed: bool) -> float:
@@ -963,9 +983,12 @@ class ArduPlaneControl:
         out = self._tecs_out
         d = body.dcm
         self.tecs.update_50hz(h, hdot, eas, eas2tas, body.accel_f[0], d[6], dt)
+        every = _every(p.tecs_rate_hz, dt)
+        if self._loops % every:
+            return out
         load = 1.0 / math.sqrt(math.cos(min(abs(nav_roll_rad), math.radians(85.0))))
         pd, thr = self.tecs.update_pitch_throttle(target_alt_m, eas_dem_m_s, eas2tas, load,
-                                                  math.sqrt(d[1] * d[1] + d[4] * d[4]), dt)
+                                                  math.sqrt(d[1] * d[1] + d[4] * d[4]), dt * every)
         # Attitude.cpp calc_nav_pitch: the demand within PTCH_LIM_MIN/MAX_DEG
         self._tecs_out = (max(math.radians(p.pitch_min_deg), min(math.radians(p.pitch_max_deg), pd)), thr)
         return out
@@ -999,7 +1022,7 @@ class ArduPlaneControl:
             pitot = sitl_pitot_tas_per_eas(isa_pressure(body.home_amsl_m - body.pos[2]), p.pitot_temperature_c)
         else:
             pitot = self.tas_per_eas or eas2tas
-        eas = tas / pitot
+        eas = self._read_airspeed(tas / pitot, dt)
         scaler = max(0.5, min(2.0, p.scaling_speed_m_s / max(eas, 1.0)))
         under = eas <= p.airspeed_min_m_s
         # roll (AP_RollController::get_servo_out)
@@ -1048,7 +1071,27 @@ class ArduPlaneControl:
             yaw_cd = max(-4500.0, min(4500.0, self._yaw_last * 100.0))
         rud_cd = max(-4500.0, min(4500.0, yaw_cd + ail_cd * p.rudder_mix))
         k = p.servo_throw / 4500.0
+        self._loops += 1
         return ail_cd * k, elev_cd * k, rud_cd * k, thr
+
+    def _read_airspeed(self, eas_sensor_m_s: float, dt: float) -> float:
+        """The airspeed the autopilot uses this loop [m/s] for the sensor's present reading
+        ``eas_sensor_m_s``: ``AP_Airspeed::read`` at ``airspeed_rate_hz`` (the pressure, proportional
+        to the reading squared, through ``0.7 filtered + 0.3 new``; the first read starts the
+        filter), held between reads and used from the loop after the read; the instantaneous reading
+        when the rate is 0."""
+        if self.p.airspeed_rate_hz <= 0.0:
+            return eas_sensor_m_s
+        if self._eas_sq_f is None:
+            self._eas_sq_f = eas_sensor_m_s * eas_sensor_m_s
+            self._eas_read = eas_sensor_m_s
+        used = self._eas_read
+        if self._loops % _every(self.p.airspeed_rate_hz, dt) == 0:
+            # AP_Airspeed::update runs after this loop's attitude loops and update_speed_height
+            # (scheduler priority 41 against FAST_TASK and 12): the new reading is used from the next loop
+            self._eas_sq_f = 0.7 * self._eas_sq_f + 0.3 * eas_sensor_m_s * eas_sensor_m_s
+            self._eas_read = math.sqrt(max(self._eas_sq_f, 0.0))
+        return used
 
 
 class SitlPlaneVehicle:

@@ -77,7 +77,8 @@ def test_level_trim_matches_the_recorded_sitl_plane() -> None:
 def test_trim_holds_in_level_flight() -> None:
     v = _vehicle(COORDINATED)
     run = _fly(v, 20.0, 0.0)
-    assert max(abs(h - 100.0) for *_, h in run) < 0.05
+    # TECS at 10 Hz and the 10 Hz airspeed reading leave a 5 cm settling wobble (under 5 cm run every loop)
+    assert max(abs(h - 100.0) for *_, h in run) < 0.08
     assert max(abs(r) for _, r, _, _ in run) < 0.01
     assert v.true_airspeed_m_s == pytest.approx(TAS, abs=0.01)
 
@@ -258,3 +259,44 @@ def test_mission_flights_use_sitls_home_altitude_for_the_air() -> None:
     cl_ratio = (k.c_lift_0 + k.c_lift_a * high.alpha_rad) / (k.c_lift_0 + k.c_lift_a * low.alpha_rad)
     assert cl_ratio == pytest.approx(isa_density(100.0) / isa_density(684.0), rel=0.01)
     assert cl_ratio > 1.05
+
+
+def test_tecs_pitch_and_throttle_demands_change_at_10_hz() -> None:
+    # ArduPlane runs AP_TECS::update_pitch_throttle from the 10 Hz update_alt task: with the 50 Hz
+    # main loop the pitch and throttle demands the attitude loops get change on every fifth loop only
+    assert SitlPlaneParams().tecs_rate_hz == 10.0
+    v = _vehicle(COORDINATED)
+    outs = []
+    for _ in range(40):
+        v.step(math.radians(40.0), 110.0, TAS)  # a climb in a bank keeps TECS busy
+        outs.append(v.control._tecs_out)
+    changes = [k for k in range(1, len(outs)) if outs[k] != outs[k - 1]]
+    assert len(changes) >= 6
+    assert all((b - a) % 5 == 0 for a, b in zip(changes[:-1], changes[1:], strict=True))
+    # every loop (tecs_rate_hz 0, the earlier port): a new demand on (nearly) every loop
+    w = _vehicle(COORDINATED, params=SitlPlaneParams(tecs_rate_hz=0.0))
+    outs = []
+    for _ in range(40):
+        w.step(math.radians(40.0), 110.0, TAS)
+        outs.append(w.control._tecs_out)
+    assert sum(outs[k] != outs[k - 1] for k in range(1, len(outs))) > 30
+
+
+def test_airspeed_reading_is_filtered_at_10_hz_and_used_a_loop_later() -> None:
+    # AP_Airspeed::read at 10 Hz: filtered pressure = 0.7 old + 0.3 new, airspeed = sqrt(pressure);
+    # held between reads; the read runs after the attitude loops, so it is used from the next loop
+    assert SitlPlaneParams().airspeed_rate_hz == 10.0
+    c = _vehicle(COORDINATED).control
+    used = []
+    for _ in range(11):
+        used.append(c._read_airspeed(24.0 if c._loops >= 1 else 20.0, 0.02))
+        c._loops += 1
+    assert used[0] == 20.0 and used[1] == 20.0  # first read (loop 0) starts the filter at 20
+    first = math.sqrt(0.7 * 20.0 ** 2 + 0.3 * 20.0 ** 2)
+    assert used[1:6] == [pytest.approx(first)] * 5  # loop 5 reads 24 m/s; loop 6 uses it
+    step = math.sqrt(0.7 * 20.0 ** 2 + 0.3 * 24.0 ** 2)
+    assert used[6:11] == [pytest.approx(step)] * 5
+    assert 20.0 < step < 24.0
+    # rate 0: the instantaneous reading, as before
+    d = _vehicle(COORDINATED, params=SitlPlaneParams(airspeed_rate_hz=0.0)).control
+    assert d._read_airspeed(24.0, 0.02) == 24.0
