@@ -47,11 +47,22 @@ copies of the file found by text search):
   (:func:`sitl_pitot_tas_per_eas`), not the ISA one the controllers and TECS use.
 - ``libraries/AP_L1_Control/AP_L1_Control.cpp`` ``nav_roll_cd``: the bank demand is
   ``cos(pitch) atan(a / g)`` (applied in :mod:`lrta_mav.sim.autopilot` for this vehicle only).
+- ``ArduPlane/ArduPlane.cpp`` (``scheduler_tasks``, ``update_speed_height``, ``update_alt``) and
+  ``libraries/AP_Vehicle/AP_Vehicle.cpp`` (``scheduler_tasks``): TECS's ``update_50hz`` runs in the
+  50 Hz ``update_speed_height`` task but its ``update_pitch_throttle`` in the 10 Hz ``update_alt``
+  task (demands held for 0.1 s, its filters stepped by 0.1 s); ``AP_Airspeed::update`` runs at
+  10 Hz after the attitude loops (priority 41), and ``AP_Airspeed::read`` low-passes the pressure
+  (``0.7 filtered + 0.3 new``) before ``airspeed = sqrt(filtered * ARSPD_RATIO)``. That the SITL
+  binary filters its reading shows in the kept flights: VFR_HUD's airspeed changes by 0.056 m/s
+  RMS from one 10 Hz message to the next where the unfiltered pressure (AIRSPEED_AUTOCAL) scatters
+  by 0.2 m/s, about what the 0.7/0.3 filter gives (0.065 m/s; unfiltered, 0.28 m/s).
 
-Not ported: TECS's take-off, landing, gliding and no-airspeed branches; the EKF and sensor
-noise (the controllers see the true attitude, position and velocity, and the gyro and
-accelerometer through AP_InertialSensor's 20 Hz filters), the slew limiter of ``AC_PID``, the
-ground, and wind turbulence (the wind is steady and uniform). Gains
+Not ported: TECS's take-off, landing, gliding and no-airspeed branches and the ground (the
+port starts airborne in cruise trim and climbs out under TECS's cruise branch, where SITL rolls
+on the ground and climbs out at full throttle); the EKF and sensor noise (the controllers see
+the true attitude, position and velocity, and the gyro and accelerometer through
+AP_InertialSensor's 20 Hz filters; SITL's airspeed sensor noise, ``SIM_ARSPD_RND``, is left
+out), the slew limiter of ``AC_PID``, and wind turbulence (the wind is steady and uniform). Gains
 are plane.parm's (``RLL_RATE_*``, ``PTCH_RATE_*``, ``*_TCONST`` 0.25, ``RLL2SRV_RMAX`` 90,
 ``KFF_RDDRMIX`` 0.5, ``AIRSPEED_MIN`` 10); the servos' 1100-1900 us throw (``SERVOn_MIN/MAX``
 defaults) is 0.8 of the 1000-2000 us the simulator reads.
@@ -148,6 +159,11 @@ class RateLoopGains:
         ``*_RATE_IMAX`` [-] (AC_PID units).
     filt_t_hz, filt_d_hz : float
         AC_PID target and derivative filters [Hz] (``FLTT``, ``FLTD``).
+    smax, smax_tau_s : float
+        ``*_RATE_SMAX`` [1/s] and its time constant [s]: AC_PID's slew limiter on the P and D
+        terms (:class:`_SlewLimiter`; the defaults of ``AP_RollController`` /
+        ``AP_PitchController``'s ``AC_PID::Defaults``, 150 and 1 s, which plane.parm leaves as they
+        are; 0 = off, the earlier port).
     """
 
     tau_s: float
@@ -159,6 +175,8 @@ class RateLoopGains:
     imax: float = 0.666
     filt_t_hz: float = 3.0
     filt_d_hz: float = 12.0
+    smax: float = 150.0
+    smax_tau_s: float = 1.0
 
 
 #: The roll and pitch loops of plane.parm (ArduPilot Tools/autotest/models/plane.parm, the defaults file SITL ran with).
@@ -377,8 +395,76 @@ class _Biquad:
         return out
 
 
+class _SlewLimiter:
+    """``SlewLimiter::modifier`` (``libraries/Filter/SlewLimiter.cpp``, with ``N_EVENTS`` 2,
+    ``WINDOW_MS`` 300, ``MODIFIER_GAIN`` 1.5 and the 25 Hz slew filter of ``SlewLimiter.h``): the
+    factor in (0, 1] on AC_PID's P and D terms once their output slews faster than ``smax`` back
+    and forth (two exceedances each way within about 0.9 s); 1 for a single fast change."""
+
+    N_EVENTS = 2
+    WINDOW_MS = 300
+    MODIFIER_GAIN = 1.5
+    CUTOFF_HZ = 25.0
+
+    def __init__(self, smax: float, tau_s: float) -> None:
+        self.smax, self.tau = smax, tau_s
+        self.filtered = 0.0
+        self.last = 0.0
+        self.max_pos = self.max_neg = 0.0
+        old = -10 ** 9  # the autopilot has run long before (SITL boots 30-50 s ahead): no recent event
+        self.max_pos_ms = self.max_neg_ms = old
+        self.pos_ms = [old] * self.N_EVENTS
+        self.neg_ms = [old] * self.N_EVENTS
+        self.pos_i = self.neg_i = 0
+        self.pos_stored = self.neg_stored = False
+        self.mod_rate = 0.0
+        self.now_ms = 0
+
+    def modifier(self, sample: float, dt: float) -> float:
+        self.now_ms += round(dt * 1000.0)
+        if self.smax <= 0.0 or dt <= 0.0:
+            return 1.0
+        now = self.now_ms
+        self.filtered += _lowpass_alpha(dt, self.CUTOFF_HZ) * ((sample - self.last) / dt - self.filtered)
+        rate = self.filtered
+        self.last = sample
+        decay = min(dt, self.tau) / self.tau
+        if not self.pos_stored and rate > self.smax:
+            self.pos_i %= self.N_EVENTS
+            self.pos_ms[self.pos_i] = now
+            self.pos_i += 1
+            self.pos_stored, self.neg_stored = True, False
+        if not self.neg_stored and rate < -self.smax:
+            self.neg_i %= self.N_EVENTS
+            self.neg_ms[self.neg_i] = now
+            self.neg_i += 1
+            self.neg_stored, self.pos_stored = True, False
+        oldest = min(now, *self.pos_ms, *self.neg_ms)
+        if rate > self.max_pos:
+            self.max_pos, self.max_pos_ms = min(rate, 10.0 * self.smax), now
+        elif now - self.max_pos_ms > self.WINDOW_MS:
+            self.max_pos *= 1.0 - decay
+        if rate < -self.max_neg:
+            self.max_neg, self.max_neg_ms = min(-rate, 10.0 * self.smax), now
+        elif now - self.max_neg_ms > self.WINDOW_MS:
+            self.max_neg *= 1.0 - decay
+        raw = 0.5 * (self.max_pos + self.max_neg)
+        mod_in = raw
+        window_ms = (self.N_EVENTS + 1) * self.WINDOW_MS
+        if now - oldest > window_ms:
+            mod_in *= math.exp(-0.001 * (now - oldest - window_ms) / self.tau)
+        attack = min(2.0 * decay, 1.0)
+        self.mod_rate = min((1.0 - attack) * self.mod_rate + attack * mod_in, mod_in)
+        if self.mod_rate > self.smax:
+            return self.smax / (self.smax + self.MODIFIER_GAIN * (self.mod_rate - self.smax))
+        return 1.0
+
+
 class _Pid:
-    """AC_PID's ``update_all`` (target / error / derivative filters, I with anti-wind-up)."""
+    """AC_PID's ``update_all`` (target / error / derivative filters, I with anti-wind-up, the slew
+    limiter on P and D with ``set_slew_limit_scale(45)`` as the fixed-wing controllers set it)."""
+
+    SLEW_LIMIT_SCALE = 45.0
 
     def __init__(self, g: RateLoopGains) -> None:
         self.g = g
@@ -387,6 +473,9 @@ class _Pid:
         self.deriv = 0.0
         self.integ = 0.0
         self.reset = True
+        self.slew = _SlewLimiter(g.smax, g.smax_tau_s)
+        self.last_pd = 0.0  # the P + D output of the update before (what AC_PID feeds the limiter)
+        self.dmod = 1.0
 
     def update(self, target: float, measured: float, dt: float, limit: bool) -> tuple[float, float, float]:
         """One update; returns (P, I, D) [radian units]."""
@@ -406,7 +495,10 @@ class _Pid:
                 self.integ = max(-g.imax, min(g.imax, self.integ + self.error * g.i * dt))
         else:
             self.integ = 0.0
-        return self.error * g.p, self.integ, self.deriv * g.d
+        self.dmod = self.slew.modifier(self.last_pd * self.SLEW_LIMIT_SCALE, dt)
+        pp, dd = self.error * g.p * self.dmod, self.deriv * g.d * self.dmod
+        self.last_pd = pp + dd
+        return pp, self.integ, dd
 
 
 class SitlPlane:

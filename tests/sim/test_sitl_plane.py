@@ -300,3 +300,22 @@ def test_airspeed_reading_is_filtered_at_10_hz_and_used_a_loop_later() -> None:
     # rate 0: the instantaneous reading, as before
     d = _vehicle(COORDINATED, params=SitlPlaneParams(airspeed_rate_hz=0.0)).control
     assert d._read_airspeed(24.0, 0.02) == 24.0
+
+
+def test_ac_pid_slew_limiter_cuts_p_and_d_only_when_they_oscillate() -> None:
+    # SlewLimiter::modifier (SMAX 150, tau 1 s, AC_PID's slew scale 45): one fast change of the
+    # P + D output leaves the gains alone; the same change back and forth twice within a window
+    # (an oscillation) cuts them, never below 10 %, and they recover once it stops
+    from lrta_mav.sim.sitl_plane import _SlewLimiter
+
+    one = _SlewLimiter(150.0, 1.0)
+    mods = [one.modifier(s, 0.02) for s in [0.0] * 10 + [20.0] * 40]  # a 1000/s step, once
+    assert min(mods) == 1.0
+    osc = _SlewLimiter(150.0, 1.0)
+    mods = [osc.modifier(20.0 if (k // 10) % 2 else 0.0, 0.02) for k in range(100)]  # 2.5 Hz square wave
+    assert 0.1 < min(mods) < 0.5
+    calm = [osc.modifier(0.0, 0.02) for _ in range(300)]
+    assert calm[-1] == 1.0
+    assert _SlewLimiter(0.0, 1.0).modifier(1e6, 0.02) == 1.0
+    # the plane.parm loops carry the AC_PID default, 150
+    assert SitlPlaneParams().roll.smax == 150.0 and SitlPlaneParams().pitch.smax == 150.0
