@@ -24,7 +24,8 @@ Reads the logs ``benchmarks/sitl_flights.py --keep DIR`` kept for the tight exam
     python benchmarks/sitl_dynamics.py KEEP_DIR --port-only [--markdown FILE]
 
 ``--port-only`` runs part 4 for the SITL physics port's settings alone (:data:`PORT_SETTINGS`:
-the defaults, and one change at a time), with the per-flight smallest-margin gaps, and writes
+the defaults, and one change at a time), with the per-flight smallest-margin gaps, also scored with
+both windows ending at the start and end lines themselves (``sitl_model_gap.dense_window``), and writes
 that section only (about 6 CPU s per flight and setting, and 110 CPU s of planning).
 
 CPU time is printed; the closed-loop part flies 15 flights per setting (about 20 CPU s each).
@@ -47,7 +48,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from sitl_model_gap import MISSIONS, WINDS, best_margin, window  # noqa: E402
+from sitl_model_gap import MISSIONS, WINDS, best_margin, dense_window, window  # noqa: E402
 
 from lrta_mav.formats.wpl import format_wpl, read_wpl  # noqa: E402
 from lrta_mav.geo import LocalFrame  # noqa: E402
@@ -355,12 +356,15 @@ def plan_cases(keep: Path) -> list[dict[str, Any]]:
             pm = plan_mission(replace(m0, wind=MissionWind(w[0], w[1] % 360.0)), turn_radius="tight")
             items = read_wpl(keep / f"{tag}.waypoints")
             plan = plan_from_planned(pm, mission)
-            s_win = window(read_tlog(keep / f"{tag}.sitl.tlog"), plan)
+            s_track = read_tlog(keep / f"{tag}.sitl.tlog")
+            s_win = window(s_track, plan)
+            s_dense = dense_window(s_track, plan)
             cfg = replace(mission_config(pm.mission, guidance=pm.guidance), wind=Wind(*w),
                           start_heading_deg=pm.mission.start.heading_deg)
             out.append({"tag": tag, "wind": w, "items": items, "plan": plan, "cfg": cfg, "S": s_win,
                         "same": format_wpl(pm.items) == (keep / f"{tag}.waypoints").read_text(),
-                        "sitl": {t.name: best_margin(s_win, t, plan) for t in plan.targets}})
+                        "sitl": {t.name: best_margin(s_win, t, plan) for t in plan.targets},
+                        "sitl_dense": {t.name: best_margin(s_dense, t, plan) for t in plan.targets}})
     return out
 
 
@@ -382,6 +386,8 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
     """Fly every case in the model with ``aircraft`` (and SimConfig ``config``) overrides;
     agreement with SITL's margins, or with ``against`` (per case, another model run's margins)."""
     small, gaps, hd, pos, diverged, margins, other = [], [], [], [], 0, [], []
+    small_dense: list[float] = []  # the same with both windows ending at the lines (dense_window)
+    gaps_dense: list[float] = []
     same_path: list[float] = []
     xt: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -389,9 +395,15 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
             cfg = replace(c["cfg"], aircraft=replace(c["cfg"].aircraft, **aircraft), **(config or {}))
             p = Path(tmp) / f"{c['tag']}.tlog"
             p.write_bytes(tlog_bytes(simulate(c["items"], cfg, source=c["tag"])))
-            m_win = window(read_tlog(p), c["plan"])
+            m_track = read_tlog(p)
+            m_win = window(m_track, c["plan"])
             mm = {t.name: best_margin(m_win, t, c["plan"]) for t in c["plan"].targets}
             margins.append(mm)
+            if against is None:
+                m_dense = dense_window(m_track, c["plan"])
+                md = {t.name: best_margin(m_dense, t, c["plan"]) for t in c["plan"].targets}
+                gaps_dense += [md[k] - c["sitl_dense"][k] for k in md]
+                small_dense.append(min(md.values()) - min(c["sitl_dense"].values()))
             ref = c["sitl"] if against is None else against[i]
             gaps += [mm[k] - ref[k] for k in mm]
             case_gaps = [mm[k] - ref[k] for k in mm]
@@ -415,25 +427,24 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
             "heading_rms": float(np.median(hd)), "position_rms": float(np.median(pos)), "diverged": diverged,
             "gap_max": float(np.max(np.abs(gaps))), "margins": margins, "other": other,
             "gap_rms_same_path": _rms(np.array(same_path)), "xtrack_rms": float(np.median(xt)),
-            "small": [float(x) for x in sm]}
+            "small": [float(x) for x in sm], "small_dense": small_dense,
+            "within_1m_dense": int(np.sum(np.abs(np.array(small_dense)) <= 1.0)),
+            "small_max_dense": float(np.max(np.abs(small_dense))) if small_dense else math.nan,
+            "gap_rms_dense": _rms(np.array(gaps_dense))}
 
 
 #: The port's settings for ``--port-only``: (name, AircraftParams overrides); the first is the default.
 PORT_SETTINGS: list[tuple[str, dict[str, Any]]] = [
-    ("port: AP_TECS, home 584 m AMSL, SITL's pitot, nav_roll cos(pitch), INS filters 20 Hz (the defaults)",
+    ("port: TECS pitch/throttle at 10 Hz, AP_Airspeed read at 10 Hz and filtered (the defaults)",
      {"dynamics": "sitl_plane"}),
-    ("port as before this change: PI stand-in for TECS, home from the mission (0 m), reading TAS / "
-     "tas_ratio (1.073), no INS filters",
-     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(tecs=None, pitot_temperature_c=None, home_amsl_m=None,
-                                                              ins_filter_hz=0.0)}),
-    ("port: AP_TECS only (home 0 m, reading TAS / tas_ratio, no INS filters)",
-     {"dynamics": "sitl_plane",
-      "sitl_plane": SitlPlaneParams(pitot_temperature_c=None, home_amsl_m=None, ins_filter_hz=0.0)}),
-    ("port defaults, home from the mission (0 m: sea-level air)",
-     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(home_amsl_m=None)}),
+    ("port as before this change (port20): TECS pitch/throttle and the airspeed every 50 Hz loop",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(tecs_rate_hz=0.0, airspeed_rate_hz=0.0)}),
+    ("port: TECS pitch/throttle at 10 Hz only (airspeed every loop, unfiltered)",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(airspeed_rate_hz=0.0)}),
+    ("port: AP_Airspeed at 10 Hz and filtered only (TECS pitch/throttle every loop)",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(tecs_rate_hz=0.0)}),
     ("port defaults without the INS filters",
      {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(ins_filter_hz=0.0)}),
-    ("port defaults, rigid body at 1200 Hz (SITL's rate)", {"dynamics": "sitl_plane", "physics_rate_hz": 1200.0}),
 ]
 
 
@@ -441,22 +452,29 @@ def port_section(cases: list[dict[str, Any]]) -> list[str]:
     """Part 4 for :data:`PORT_SETTINGS`: the summary row and the per-flight smallest-margin gaps
     [m] (model minus SITL) of each setting."""
     lines = ["| port setting | smallest margin within 1 m | within 2.6 m | largest gap m | per-target gap RMS m | "
+             "at the lines: within 1 m / largest gap m / per-target gap RMS m | "
              "heading RMS deg (median) | position RMS m (median) | cross-track to SITL's track RMS m (median) | "
-             "flights that flew another path | CPU s |", "|---|---|---|---|---|---|---|---|---|---|"]
-    gaps = []
+             "flights that flew another path | CPU s |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    gaps: list[list[float]] = []
+    dense: list[list[float]] = []
     for name, kw in PORT_SETTINGS:
         t1 = time.process_time()
         r = closed_loop(cases, **kw)
         lines.append(f"| {name} | {r['within_1m']}/{r['flights']} | {r['within_2_6m']}/{r['flights']} | "
-                     f"{r['small_max']:.2f} | {r['gap_rms']:.2f} | {r['heading_rms']:.2f} | {r['position_rms']:.2f} | "
+                     f"{r['small_max']:.2f} | {r['gap_rms']:.2f} | {r['within_1m_dense']}/{r['flights']} / "
+                     f"{r['small_max_dense']:.2f} / {r['gap_rms_dense']:.2f} | "
+                     f"{r['heading_rms']:.2f} | {r['position_rms']:.2f} | "
                      f"{r['xtrack_rms']:.2f} | {r['diverged']} | {time.process_time() - t1:.0f} |")
         print(lines[-1], flush=True)
         gaps.append(r["small"])
-    lines += ["", "Smallest-margin gap per flight (model minus SITL, m), settings in the order above:", "",
+        dense.append(r["small_dense"])
+    lines += ["", "Smallest-margin gap per flight (model minus SITL, m), settings in the order above; in brackets "
+              "with both windows ending at the lines (`dense_window`):", "",
               "| flight | " + " | ".join(str(i + 1) for i in range(len(PORT_SETTINGS))) + " |",
               "|---|" + "---|" * len(PORT_SETTINGS)]
     for i, c in enumerate(cases):
-        lines.append(f"| {c['tag']} | " + " | ".join(f"{g[i]:+.2f}" for g in gaps) + " |")
+        cells = [f"{g[i]:+.2f} ({d[i]:+.2f})" for g, d in zip(gaps, dense, strict=True)]
+        lines.append(f"| {c['tag']} | " + " | ".join(cells) + " |")
     return lines
 
 

@@ -36,7 +36,7 @@ from lrta_mav.formats.wpl import format_wpl  # noqa: E402
 from lrta_mav.mission import load_mission, plan_mission  # noqa: E402
 from lrta_mav.mission.coverage import target_coverage  # noqa: E402
 from lrta_mav.mission.schema import MissionWind  # noqa: E402
-from lrta_mav.replay.analysis import path_cross_track  # noqa: E402
+from lrta_mav.replay.analysis import _line_side, path_cross_track  # noqa: E402
 from lrta_mav.replay.plan import plan_from_planned  # noqa: E402
 from lrta_mav.telemetry.resample import local_track  # noqa: E402
 from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
@@ -60,6 +60,32 @@ def window(track: Any, plan: Any) -> dict[str, np.ndarray]:
     return {"x": x, "y": y, "psi": lt.heading_rad[inw], "roll_deg": np.degrees(roll[inw]),
             "s": np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))]),
             "course": np.unwrap(np.arctan2(np.gradient(x), np.gradient(y)))}
+
+
+def dense_window(track: Any, plan: Any, sub: int = 10) -> dict[str, np.ndarray]:
+    """The planned window with its ends at the lines themselves: the samples of :func:`window`
+    plus the one before and the one after, linearly interpolated ``sub`` times per telemetry
+    period (x, y, unwrapped heading) and cut where the interpolated track crosses the lines
+    through the first and the last path waypoint (``replay``'s own line test). :func:`window`
+    ends at the last 10 Hz sample short of the end line, up to one sample (2.3 m at 23 m/s) before
+    it; this takes the telemetry's sampling phase out of a target sensed at the window's end."""
+    lt = local_track(track, plan.frame)
+    _, inw, _ = path_cross_track(track, plan, lt.x_m, lt.y_m, lt.t_s, [])
+    pos = np.flatnonzero(inw)
+    i0, i1 = max(int(pos[0]) - 1, 0), min(int(pos[-1]) + 1, lt.x_m.size - 1)
+    k = np.arange(i0, i1 + 1)
+    u = np.linspace(float(i0), float(i1), (i1 - i0) * sub + 1)
+    x, y = np.interp(u, k, lt.x_m[k]), np.interp(u, k, lt.y_m[k])
+    psi = np.interp(u, k, np.unwrap(lt.heading_rad[k]))
+    path = plan.path_waypoints
+    keep = np.ones(u.size, dtype=bool)
+    head = u < pos[0]  # only the stretch from the sample before the window may fall short of its start line
+    keep[head] = _line_side(x[head], y[head], plan, path[0]) >= 0.0
+    tail = u > pos[-1]
+    keep[tail] = _line_side(x[tail], y[tail], plan, path[-1]) < 0.0
+    x, y, psi = x[keep], y[keep], psi[keep]
+    return {"x": x, "y": y, "psi": psi,
+            "s": np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])}
 
 
 def best_margin(w: dict[str, np.ndarray], t: Any, plan: Any) -> float:
