@@ -9,6 +9,10 @@
   scored inside the **planned window** (the cross-track window below: from reaching the start
   waypoint to reaching the last path waypoint), so take-off, lead-in, exit, RTL or a loiter do
   not count; a sighting outside the window is reported beside it (``seen_outside``, its margin).
+  The window's two ends are scored at the lines themselves (:func:`window_edges`: the pose
+  interpolated where the track crosses the line through the start and the last path waypoint),
+  so a target the plan senses right at the path's end is not scored up to one sample (2.3 m)
+  short of it, by the telemetry's sampling phase.
   Max roll is taken over the same window (the whole flight's beside it).
 - **Wind**: estimated from the log (:func:`lrta_mav.telemetry.resample.estimate_wind`).
 - **Achieved**: every target seen inside the window and every path waypoint reached.
@@ -301,6 +305,54 @@ def _at_the_lines(in_win: np.ndarray, legs: np.ndarray, x: np.ndarray, y: np.nda
     return out
 
 
+def window_edges(x: np.ndarray, y: np.ndarray, psi: np.ndarray, t: np.ndarray, in_win: np.ndarray,
+                 plan: ReplayPlan) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The poses where the track crosses the window's lines, between the samples either side.
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray
+        Sample positions East/North of the plan's origin [m].
+    psi : numpy.ndarray
+        Sample headings [rad].
+    t : numpy.ndarray
+        Sample times [s].
+    in_win : numpy.ndarray of bool
+        The planned window (:func:`path_cross_track`, cut at the lines).
+
+    Returns
+    -------
+    start, end : numpy.ndarray ``(x, y, psi, t)`` or None
+        Linearly interpolated (heading the short way round) where the line through the first
+        (last) path waypoint is crossed between the sample before (after) the window and its first
+        (last) sample; ``None`` where the window does not end at that line (the log begins or ends
+        in it, or the legs changed first).
+    """
+    path = plan.path_waypoints
+    pos = np.flatnonzero(in_win)
+    if len(path) < 2 or pos.size == 0:
+        return None, None
+
+    def cross(a: int, sa: float, sb: float) -> np.ndarray:
+        """The pose where the side goes from ``sa`` < 0 (sample ``a``) to ``sb`` >= 0 (``a + 1``)."""
+        f = -sa / (sb - sa)
+        dpsi = (float(psi[a + 1]) - float(psi[a]) + math.pi) % (2.0 * math.pi) - math.pi
+        return np.array([x[a] + f * (x[a + 1] - x[a]), y[a] + f * (y[a + 1] - y[a]), float(psi[a]) + f * dpsi,
+                         t[a] + f * (t[a + 1] - t[a])])
+
+    i0, i1 = int(pos[0]), int(pos[-1])
+    lo, hi = max(i0 - 1, 0), min(i1 + 1, x.size - 1)
+    s0 = _line_side(x[lo:hi + 1], y[lo:hi + 1], plan, path[0])
+    s1 = _line_side(x[lo:hi + 1], y[lo:hi + 1], plan, path[-1])
+    up0 = np.flatnonzero((s0[:-1] < 0.0) & (s0[1:] >= 0.0))  # crossings of each line, forwards
+    up1 = np.flatnonzero((s1[:-1] < 0.0) & (s1[1:] >= 0.0))
+    # the first crossing of the start line and the last of the end line: the window's own ends, or
+    # inside it where the autopilot reported the last waypoint after its line
+    start = cross(lo + int(up0[0]), float(s0[up0[0]]), float(s0[up0[0] + 1])) if up0.size else None
+    end = cross(lo + int(up1[-1]), float(s1[up1[-1]]), float(s1[up1[-1] + 1])) if up1.size else None
+    return start, end
+
+
 def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarray, t_rel: np.ndarray,
                      warnings: list[str]) -> tuple[np.ndarray, np.ndarray, PathWindow]:
     """Cross-track distance [m] of the samples flown on the planned path (module docstring).
@@ -388,10 +440,14 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
     # the planned window (from leaving the start waypoint to reaching the last path waypoint)
     d, in_win, win = path_cross_track(track, plan, x, y, t_rel, warnings)
     score = in_win.copy()
+    edges = np.empty((0, 4))
     if not score.any():
         score[:] = True
         if plan.targets:
             warnings.append("no planned window in the log: targets and roll scored over the whole log")
+    elif win.method != "closest approach":
+        start, end = window_edges(x, y, psi, t_rel, in_win, plan)
+        edges = np.array([e for e in (start, end) if e is not None]).reshape(-1, 4)
     # targets
     results: list[TargetResult] = []
     if plan.targets and plan.footprint_length_m and plan.footprint_width_m:
@@ -408,13 +464,17 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
             for j in range(len(plan.targets)):
                 inside[j, i] = bool((b >> j) & 1)
         poses = np.column_stack([x, y, psi])
+        # the window's samples with its edges at the lines, in time order
+        t_sc = np.concatenate([t_rel[score], edges[:, 3]])
+        order = np.argsort(t_sc, kind="stable")
+        p_sc, t_sc = np.vstack([poses[score], edges[:, :3]])[order], t_sc[order]
         outside = ~score
         for j, tgt in enumerate(plan.targets):
-            cov = target_coverage(poses[score], t_rel[score], (tgt.x_m, tgt.y_m), plan.footprint_length_m,
+            cov = target_coverage(p_sc, t_sc, (tgt.x_m, tgt.y_m), plan.footprint_length_m,
                                   plan.footprint_width_m, plan.turn_radius_m)
             in_j = inside[j] & score
-            seen = bool(in_j.any())
-            first = float(t_rel[int(np.argmax(in_j))]) if seen else None
+            seen = bool(in_j.any()) or cov.first_seen_along_m is not None
+            first = cov.first_seen_along_m
             out_j = inside[j] & outside
             out_margin = None
             if outside.any():
