@@ -12,27 +12,26 @@ SITL and for the point mass; then how many point-mass smallest margins are withi
 
 import math
 import sys
-from dataclasses import replace
 from pathlib import Path
+
 import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "benchmarks")); sys.path.insert(0, str(ROOT))
-from sitl_model_gap import MISSIONS, WINDS, window, best_margin
-from lrta_mav.mission import load_mission, plan_mission
-from lrta_mav.mission.schema import MissionWind
-from lrta_mav.replay.plan import plan_from_planned
-from lrta_mav.replay.analysis import replay
-from lrta_mav.telemetry.tlog import read_tlog
+sys.path.insert(0, str(ROOT / "benchmarks"))
+sys.path.insert(0, str(ROOT))
+from sitl_model_gap import MISSIONS, WINDS, best_margin, kept_plan, window  # noqa: E402
+
+from lrta_mav.replay.analysis import replay  # noqa: E402
+from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
+
 keep = Path(sys.argv[1])
 rows = []
 for mission in MISSIONS:
     for wind in WINDS:
-        tag = f"{mission}_tight_w{wind[0]:g}_{wind[1]:g}"
-        if not (keep / f"{tag}.sitl.tlog").exists():
+        kept = kept_plan(keep, mission, wind)
+        if kept is None:
             continue
-        m0 = load_mission(ROOT / "missions" / f"{mission}.yaml")
-        pm = plan_mission(replace(m0, wind=MissionWind(wind[0], wind[1] % 360.0)), turn_radius="tight")
-        plan = plan_from_planned(pm, mission)
+        tag, _pm, plan = kept
         out = {"tag": tag}
         for who in ("sitl", "model"):
             tr = read_tlog(keep / f"{tag}.{who}.tlog")
@@ -45,6 +44,8 @@ old_gap = np.array([r["model"][0] - r["sitl"][0] for r in rows])
 new_gap = np.array([r["model"][1] - r["sitl"][1] for r in rows])
 d_sitl = np.array([r["sitl"][1] - r["sitl"][0] for r in rows])
 print("flights", len(rows))
-print("SITL smallest margin, new - old replay: min %.2f max %.2f, changed in %d" % (d_sitl.min(), d_sitl.max(), int(np.sum(np.abs(d_sitl) > 0.05))))
+changed = int(np.sum(np.abs(d_sitl) > 0.05))
+print(f"SITL smallest margin, new - old replay: min {d_sitl.min():.2f} max {d_sitl.max():.2f}, changed in {changed}")
 for name, g in (("old", old_gap), ("new", new_gap)):
-    print(name, "point mass - SITL smallest margin: within 1 m %d/%d, largest |gap| %.2f, RMS %.2f" % (int(np.sum(np.abs(g) <= 1.0)), g.size, np.abs(g).max(), math.sqrt(np.mean(g*g))))
+    print(name, f"point mass - SITL smallest margin: within 1 m {int(np.sum(np.abs(g) <= 1.0))}/{g.size}, "
+          f"largest |gap| {np.abs(g).max():.2f}, RMS {math.sqrt(np.mean(g * g)):.2f}")

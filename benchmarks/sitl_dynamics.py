@@ -48,16 +48,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from sitl_model_gap import MISSIONS, WINDS, best_margin, dense_window, window  # noqa: E402
+from sitl_model_gap import MISSIONS, WINDS, best_margin, dense_window, kept_plan, window  # noqa: E402
 
 from lrta_mav.formats.wpl import format_wpl, read_wpl  # noqa: E402
 from lrta_mav.geo import LocalFrame  # noqa: E402
 from lrta_mav.guidance import GRAVITY_M_S2  # noqa: E402
 from lrta_mav.items import MAV_CMD_NAV_WAYPOINT, mission_home  # noqa: E402
-from lrta_mav.mission import load_mission, plan_mission  # noqa: E402
 from lrta_mav.mission.flightmodel import mission_config  # noqa: E402
-from lrta_mav.mission.schema import MissionWind  # noqa: E402
-from lrta_mav.replay.plan import plan_from_planned  # noqa: E402
 from lrta_mav.sim.config import AircraftParams, Wind  # noqa: E402
 from lrta_mav.sim.l1 import L1Controller  # noqa: E402
 from lrta_mav.sim.run import simulate  # noqa: E402
@@ -349,13 +346,11 @@ def plan_cases(keep: Path) -> list[dict[str, Any]]:
     out = []
     for mission in MISSIONS:
         for w in WINDS:
-            tag = f"{mission}_tight_w{w[0]:g}_{w[1]:g}"
-            if not (keep / f"{tag}.sitl.tlog").exists():
+            kept = kept_plan(keep, mission, w)
+            if kept is None:
                 continue
-            m0 = load_mission(ROOT / "missions" / f"{mission}.yaml")
-            pm = plan_mission(replace(m0, wind=MissionWind(w[0], w[1] % 360.0)), turn_radius="tight")
+            tag, pm, plan = kept
             items = read_wpl(keep / f"{tag}.waypoints")
-            plan = plan_from_planned(pm, mission)
             s_track = read_tlog(keep / f"{tag}.sitl.tlog")
             s_win = window(s_track, plan)
             s_dense = dense_window(s_track, plan)

@@ -96,14 +96,23 @@ def best_margin(w: dict[str, np.ndarray], t: Any, plan: Any) -> float:
                                  plan.turn_radius_m).margin_m)
 
 
-def compare(keep: Path, mission: str, wind: tuple[float, float]) -> dict[str, Any] | None:
+def kept_plan(keep: Path, mission: str, wind: tuple[float, float]) -> tuple[str, Any, Any] | None:
+    """``(tag, PlannedMission, ReplayPlan)`` of a kept SITL flight, planned with this checkout at the
+    tight radius in its wind (speed [m/s], from [deg]); ``None`` when ``keep`` has no such flight."""
     tag = f"{mission}_tight_w{wind[0]:g}_{wind[1]:g}"
     if not (keep / f"{tag}.sitl.tlog").exists():
         return None
     m0 = load_mission(ROOT / "missions" / f"{mission}.yaml")
     pm = plan_mission(replace(m0, wind=MissionWind(wind[0], wind[1] % 360.0)), turn_radius="tight")
+    return tag, pm, plan_from_planned(pm, mission)
+
+
+def compare(keep: Path, mission: str, wind: tuple[float, float]) -> dict[str, Any] | None:
+    kept = kept_plan(keep, mission, wind)
+    if kept is None:
+        return None
+    tag, pm, plan = kept
     same = format_wpl(pm.items) == (keep / f"{tag}.waypoints").read_text()
-    plan = plan_from_planned(pm, mission)
     S = window(read_tlog(keep / f"{tag}.sitl.tlog"), plan)
     M = window(read_tlog(keep / f"{tag}.model.tlog"), plan)
     at = S["s"]

@@ -473,8 +473,8 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
             cov = target_coverage(p_sc, t_sc, (tgt.x_m, tgt.y_m), plan.footprint_length_m,
                                   plan.footprint_width_m, plan.turn_radius_m)
             in_j = inside[j] & score
-            seen = bool(in_j.any()) or cov.first_seen_along_m is not None
-            first = cov.first_seen_along_m
+            first = cov.first_seen_along_m  # the first window pose (edges included) that senses it
+            seen = first is not None
             out_j = inside[j] & outside
             out_margin = None
             if outside.any():

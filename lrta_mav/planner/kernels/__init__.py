@@ -228,21 +228,22 @@ def _load_jit(digest: str, t0: float) -> Kernels:
 
     from lrta_mav.planner.kernels.jit import compile_entry_points
 
+    def compiled(cache: Path | None) -> Kernels:
+        return _entry(SimpleNamespace(**compile_entry_points(cache)), "jit", t0, warm=True)
+
     if os.environ.get("NUMBA_CACHE_DIR"):
-        # the user chose numba's cache folder; numba stamps by source file there
-        return _entry(SimpleNamespace(**compile_entry_points(None)), "jit", t0, warm=True)
-    cache = _jit_folder(digest)
+        return compiled(None)  # the user chose numba's cache folder; numba stamps by source file there
     try:
         import fcntl
         cache_root().mkdir(parents=True, exist_ok=True)
         lock = open(cache_root() / f"jit-{digest[:16]}.lock", "w")
     except (ImportError, OSError):  # not POSIX, or a read-only cache: compile unlocked
-        return _entry(SimpleNamespace(**compile_entry_points(cache)), "jit", t0, warm=True)
+        return compiled(_jit_folder(digest))
     with lock:
         # one process compiles (about 40 s of CPU) while another that starts meanwhile waits, then
         # loads numba's cache instead of compiling the same code again
         fcntl.flock(lock, fcntl.LOCK_EX)
-        return _entry(SimpleNamespace(**compile_entry_points(cache)), "jit", t0, warm=True)
+        return compiled(_jit_folder(digest))
 
 
 def load(mode: str | None = None) -> Kernels:
