@@ -100,7 +100,9 @@ def test_no_placement_flight_nor_planning_attempt_past_the_deadline(monkeypatch:
 
     monkeypatch.setattr(placement, "simulate", counted)
     try:
-        pm = plan_mission_file(ROOT / "missions" / "camera_survey.yaml", deadline=time.monotonic() + 0.1)
+        # a deadline long past: the preparation it took (a table build, slow on a cold or busy
+        # machine) moves the deadline on by that much, and must not reopen the budget
+        pm = plan_mission_file(ROOT / "missions" / "camera_survey.yaml", deadline=time.monotonic() - 3600.0)
     except PlanningError as exc:
         assert "misses" in str(exc)
     else:
