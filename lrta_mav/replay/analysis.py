@@ -6,19 +6,21 @@
   at least. Its *margin* is the mission layer's (:func:`lrta_mav.mission.coverage.target_coverage`):
   how much the footprint could shrink on every side and still see it (negative: by how much it
   was missed). Telemetry at 10 Hz and 23 m/s samples the track every ~2.3 m. Targets are
-  scored inside the **planned window** (the cross-track window below: from reaching the start
-  waypoint to reaching the last path waypoint), so take-off, lead-in, exit, RTL or a loiter do
+  scored inside the **planned window** (the cross-track window below: from crossing the start
+  waypoint's line to crossing the last path waypoint's), so take-off, lead-in, exit, RTL or a loiter do
   not count; a sighting outside the window is reported beside it (``seen_outside``, its margin).
-  The window's two ends are scored at the lines themselves (:func:`window_edges`: the pose
-  interpolated where the track crosses the line through the start and the last path waypoint),
-  so a target the plan senses right at the path's end is not scored up to one sample (2.3 m)
-  short of it, by the telemetry's sampling phase.
+  The window is cut at the lines through the start and the last path waypoint (across the
+  path), not where the autopilot reported them reached: samples past the end line are *after*
+  the window even where ArduPlane reported the last waypoint a sample or two later. Its two ends
+  are scored at the lines themselves (:func:`window_edges`: the pose interpolated where the track
+  crosses each line), so a target the plan senses right at the path's end is scored neither up
+  to one sample (2.3 m) short of the line nor past it, whatever the telemetry's sampling phase.
   Max roll is taken over the same window (the whole flight's beside it).
 - **Wind**: estimated from the log (:func:`lrta_mav.telemetry.resample.estimate_wind`).
 - **Achieved**: every target seen inside the window and every path waypoint reached.
-- **Cross-track**: measured only while the vehicle flies the planned path: from reaching its
-  first waypoint (``start``) to reaching its last one (the last sensing node; the lead-in, the
-  exit leg, RTL or a loiter are outside). At every sample the leg being flown is known from the
+- **Cross-track**: measured only while the vehicle flies the planned path: from its first
+  waypoint (``start``) to its last one (the last sensing node; the lead-in, the exit leg, RTL or
+  a loiter are outside), each end where the track crosses the waypoint's line (above). At every sample the leg being flown is known from the
   log (the latest ``MISSION_CURRENT``, or ``MISSION_ITEM_REACHED`` of the previous waypoint,
   whichever came last), and the sample's distance is taken to the planned path between the
   waypoint before the leg's start and the leg's target (the leg and the one just completed: the
@@ -284,8 +286,11 @@ def _at_the_lines(in_win: np.ndarray, legs: np.ndarray, x: np.ndarray, y: np.nda
                   path: tuple[PlanWaypoint, ...]) -> np.ndarray:
     """The planned window cut where the track crosses the lines through the first and the last
     path waypoint (across the path), not where the autopilot reported them reached: ArduPlane
-    accepts a waypoint early (its acceptance radius), which would make the window, and a target
-    sensed right at its end, depend on that radius. Limited to the leg before / after."""
+    accepts a waypoint early (its acceptance radius), or reports it a sample or two after its
+    line (its own finish line runs across the last leg's chord, not the path's tangent, and it
+    navigates at 10 Hz), which would make the window, and a target sensed right at its end,
+    depend on when it said so. Limited to the first / last leg and the leg before / after; at the
+    end the last crossing counts (the trailing run of samples past the line is cut)."""
     out = in_win.copy()
     pos = np.flatnonzero(in_win)
     i0, i1 = int(pos[0]), int(pos[-1])
@@ -296,12 +301,17 @@ def _at_the_lines(in_win: np.ndarray, legs: np.ndarray, x: np.ndarray, y: np.nda
     while j <= i1 and legs[j] == 1 and side0[j] < 0.0:
         out[j] = False
         j += 1
-    # end: add the samples after the report until the last waypoint's line is crossed
+    # end: add the samples after the report until the last waypoint's line is crossed, or, where
+    # the report came after the line, drop the last leg's samples already past it (after the window)
     side1 = _line_side(x, y, plan, last)
     j = i1 + 1
     while j < x.size and legs[j] == len(path) and side1[j] < 0.0:
         out[j] = True
         j += 1
+    j = i1
+    while j > i0 and legs[j] == len(path) - 1 and side1[j] >= 0.0:
+        out[j] = False
+        j -= 1
     return out
 
 
@@ -346,8 +356,7 @@ def window_edges(x: np.ndarray, y: np.ndarray, psi: np.ndarray, t: np.ndarray, i
     s1 = _line_side(x[lo:hi + 1], y[lo:hi + 1], plan, path[-1])
     up0 = np.flatnonzero((s0[:-1] < 0.0) & (s0[1:] >= 0.0))  # crossings of each line, forwards
     up1 = np.flatnonzero((s1[:-1] < 0.0) & (s1[1:] >= 0.0))
-    # the first crossing of the start line and the last of the end line: the window's own ends, or
-    # inside it where the autopilot reported the last waypoint after its line
+    # the first crossing of the start line and the last of the end line: the window's own ends
     start = cross(lo + int(up0[0]), float(s0[up0[0]]), float(s0[up0[0] + 1])) if up0.size else None
     end = cross(lo + int(up1[-1]), float(s1[up1[-1]]), float(s1[up1[-1] + 1])) if up1.size else None
     return start, end

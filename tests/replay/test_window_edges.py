@@ -1,7 +1,8 @@
-"""The planned window's ends scored at the lines (``lrta_mav.replay.analysis.window_edges``), on a
-real ArduPlane SITL flight (``sitl_fixtures/flights/three_targets_tight.*``): the edge poses lie on
-the lines between the samples either side, and a target sensed at the path's end no longer loses
-up to one telemetry sample of margin to the sampling phase."""
+"""The planned window's ends at the lines (``lrta_mav.replay.analysis.window_edges``), on a real
+ArduPlane SITL flight (``sitl_fixtures/flights/three_targets_tight.*``): the window is cut at the
+end line even where ArduPlane reported the last waypoint after it (samples past the line are after
+the window), the edge poses lie on the lines between the samples either side, and a target sensed
+at the path's end no longer loses up to one telemetry sample of margin to the sampling phase."""
 
 from __future__ import annotations
 
@@ -11,8 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from lrta_mav.mission.coverage import target_coverage
-from lrta_mav.replay.analysis import _line_side, path_cross_track, replay, window_edges
-from lrta_mav.replay.plan import load_plan
+from lrta_mav.planner.tree import SENSE_EPS, sensed_bits
+from lrta_mav.replay.analysis import _line_side, active_legs, path_cross_track, replay, window_edges
+from lrta_mav.replay.plan import PlanTarget, load_plan
 from lrta_mav.telemetry.resample import local_track
 from lrta_mav.telemetry.tlog import read_tlog
 
@@ -74,3 +76,50 @@ def test_margins_at_the_lines_do_not_depend_on_the_sampling_phase() -> None:
         alone = target_coverage(poses, None, (t.x_m, t.y_m), plan.footprint_length_m, plan.footprint_width_m,
                                 plan.turn_radius_m).margin_m
         assert r.margin_m >= alone - 0.02 and r.seen
+
+
+def test_window_is_cut_at_the_end_line_where_the_report_came_after_it() -> None:
+    """In this flight ArduPlane reported the last path waypoint a sample after the track crossed
+    its line: that sample is flown on the last leg but is after the window."""
+    plan, track, lt = _load()
+    path = plan.path_waypoints
+    legs, _ = active_legs(track, path)
+    _, in_win, win = path_cross_track(track, plan, lt.x_m, lt.y_m, lt.t_s, [])
+    side = _line_side(lt.x_m, lt.y_m, plan, path[-1])
+    last = int(np.flatnonzero(in_win)[-1])
+    assert side[last] < 0.0 <= side[last + 1]  # the window's last sample is the last short of the line
+    past = np.flatnonzero((legs == len(path) - 1) & (side >= 0.0) & (np.arange(legs.size) > last))
+    assert past.size >= 1 and not in_win[past].any()  # reported later, still outside the window
+    assert win.complete and win.end_s == lt.t_s[last]
+    _, end = window_edges(lt.x_m, lt.y_m, lt.heading_rad, lt.t_s, in_win, plan)
+    assert end is not None and lt.t_s[last] < end[3] < lt.t_s[last + 1]  # the end edge: on the line, between
+
+
+def test_a_target_sensed_only_past_the_end_line_is_seen_after_the_window() -> None:
+    """A target just inside the front of the footprint at the first sample past the end line (and
+    outside it at the end edge, on the line): not seen in the window, seen outside it."""
+    plan, track, lt = _load()
+    path = plan.path_waypoints
+    legs, _ = active_legs(track, path)
+    side = _line_side(lt.x_m, lt.y_m, plan, path[-1])
+    on_last = np.flatnonzero(legs == len(path) - 1)
+    k = int(on_last[-1])  # the last sample before ArduPlane's report ...
+    while side[k - 1] >= 0.0:
+        k -= 1  # ... back to the first one past the line
+    assert side[k] >= 0.0
+    _, in_win, _ = path_cross_track(track, plan, lt.x_m, lt.y_m, lt.t_s, [])
+    hl, hw = plan.footprint_length_m / 2.0, plan.footprint_width_m / 2.0
+    psi = float(lt.heading_rad[k])
+    ahead = hl - 0.3
+    tgt = PlanTarget("ahead", float(lt.x_m[k]) + ahead * np.sin(psi), float(lt.y_m[k]) + ahead * np.cos(psi))
+    eps = SENSE_EPS * plan.turn_radius_m
+    tx, ty = np.array([tgt.x_m]), np.array([tgt.y_m])
+    assert sensed_bits(float(lt.x_m[k]), float(lt.y_m[k]), psi, tx, ty, hl, hw, eps) == 1
+    _, end = window_edges(lt.x_m, lt.y_m, lt.heading_rad, lt.t_s, in_win, plan)
+    assert end is not None and sensed_bits(*(float(v) for v in end[:3]), tx, ty, hl, hw, eps) == 0
+    r = replay(track, replace(plan, targets=(*plan.targets, tgt)))
+    ahead_r = r.targets[-1]
+    assert not ahead_r.seen and ahead_r.margin_m is not None and ahead_r.margin_m < 0.0
+    assert ahead_r.seen_outside and ahead_r.margin_outside_m is not None and ahead_r.margin_outside_m > 0.0
+    assert not r.achieved
+    assert [t.seen for t in r.targets[:-1]] == [True] * len(plan.targets)
