@@ -16,17 +16,19 @@ Reads the logs ``benchmarks/sitl_flights.py --keep DIR`` kept for the tight exam
    its air course 5 s ahead from SITL's state (beside the model's bank lag + turn law driven the
    same way).
 4. *Closed loop*: the model flown on the same waypoints with the defaults, with the fitted parts,
-   and with small changes of them, scored against SITL as ``benchmarks/sitl_model_gap.py`` does
-   (flights whose smallest margin agrees within 1 m, per-target margin gap RMS, heading and
-   position RMS at the same distance flown).
+   and with small changes of them, both logs scored by ``lrta-mav replay``'s own code
+   (``sitl_model_gap.replay_margins``: the window cut at the start and end lines, its ends scored
+   at the lines): flights whose smallest margin agrees within 1 m, per-target margin gap RMS; and
+   heading and position RMS at the same distance flown (``sitl_model_gap.window``'s samples).
 
     python benchmarks/sitl_dynamics.py KEEP_DIR [--markdown benchmarks/results/sitl_dynamics.md]
     python benchmarks/sitl_dynamics.py KEEP_DIR --port-only [--markdown FILE]
 
-``--port-only`` runs part 4 for the SITL physics port's settings alone (:data:`PORT_SETTINGS`:
-the defaults, and one change at a time), with the per-flight smallest-margin gaps, also scored with
-both windows ending at the start and end lines themselves (``sitl_model_gap.dense_window``), and writes
-that section only (about 6 CPU s per flight and setting, and 110 CPU s of planning).
+``--port-only`` runs part 4 for the point mass's defaults and the SITL physics port's settings
+alone (:data:`PORT_SETTINGS`: the defaults, and one change at a time; ``--settings K``: the first K),
+with the per-flight smallest-margin gaps, also scored on the window's samples alone (without the
+edge poses on the lines, how ``replay`` scored before ``window_edges``), and writes that section
+only (about 6 CPU s per flight and port setting, and 110 CPU s of planning).
 
 CPU time is printed; the closed-loop part flies 15 flights per setting (about 20 CPU s each).
 """
@@ -48,7 +50,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from sitl_model_gap import MISSIONS, WINDS, best_margin, dense_window, kept_plan, window  # noqa: E402
+from sitl_model_gap import MISSIONS, WINDS, best_margin, kept_plan, replay_margins, window  # noqa: E402
 
 from lrta_mav.formats.wpl import format_wpl, read_wpl  # noqa: E402
 from lrta_mav.geo import LocalFrame  # noqa: E402
@@ -342,7 +344,8 @@ def _lag_from(t: np.ndarray, dem_deg: np.ndarray, phi0_deg: float, tau_s: float,
 
 # ------------------------------------------------------------------ 4. closed loop
 def plan_cases(keep: Path) -> list[dict[str, Any]]:
-    """Plan every kept case with this checkout; SITL's window and margins."""
+    """Plan every kept case with this checkout; SITL's window and margins (as ``replay`` scores
+    them, and over the window's samples alone)."""
     out = []
     for mission in MISSIONS:
         for w in WINDS:
@@ -353,13 +356,12 @@ def plan_cases(keep: Path) -> list[dict[str, Any]]:
             items = read_wpl(keep / f"{tag}.waypoints")
             s_track = read_tlog(keep / f"{tag}.sitl.tlog")
             s_win = window(s_track, plan)
-            s_dense = dense_window(s_track, plan)
             cfg = replace(mission_config(pm.mission, guidance=pm.guidance), wind=Wind(*w),
                           start_heading_deg=pm.mission.start.heading_deg)
             out.append({"tag": tag, "wind": w, "items": items, "plan": plan, "cfg": cfg, "S": s_win,
                         "same": format_wpl(pm.items) == (keep / f"{tag}.waypoints").read_text(),
-                        "sitl": {t.name: best_margin(s_win, t, plan) for t in plan.targets},
-                        "sitl_dense": {t.name: best_margin(s_dense, t, plan) for t in plan.targets}})
+                        "sitl": replay_margins(s_track, plan),
+                        "sitl_samples": {t.name: best_margin(s_win, t, plan) for t in plan.targets}})
     return out
 
 
@@ -379,10 +381,11 @@ def track_distance(px: np.ndarray, py: np.ndarray, qx: np.ndarray, qy: np.ndarra
 def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = None,
                 against: list[dict[str, float]] | None = None, **aircraft: Any) -> dict[str, Any]:
     """Fly every case in the model with ``aircraft`` (and SimConfig ``config``) overrides;
-    agreement with SITL's margins, or with ``against`` (per case, another model run's margins)."""
+    agreement with SITL's margins, or with ``against`` (per case, another model run's margins),
+    both as ``replay`` scores them; ``*_samples``: the same over the window's samples alone."""
     small, gaps, hd, pos, diverged, margins, other = [], [], [], [], 0, [], []
-    small_dense: list[float] = []  # the same with both windows ending at the lines (dense_window)
-    gaps_dense: list[float] = []
+    small_samples: list[float] = []  # the same over both windows' samples alone (no edge poses)
+    gaps_samples: list[float] = []
     same_path: list[float] = []
     xt: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -392,13 +395,12 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
             p.write_bytes(tlog_bytes(simulate(c["items"], cfg, source=c["tag"])))
             m_track = read_tlog(p)
             m_win = window(m_track, c["plan"])
-            mm = {t.name: best_margin(m_win, t, c["plan"]) for t in c["plan"].targets}
+            mm = replay_margins(m_track, c["plan"])
             margins.append(mm)
             if against is None:
-                m_dense = dense_window(m_track, c["plan"])
-                md = {t.name: best_margin(m_dense, t, c["plan"]) for t in c["plan"].targets}
-                gaps_dense += [md[k] - c["sitl_dense"][k] for k in md]
-                small_dense.append(min(md.values()) - min(c["sitl_dense"].values()))
+                ms = {t.name: best_margin(m_win, t, c["plan"]) for t in c["plan"].targets}
+                gaps_samples += [ms[k] - c["sitl_samples"][k] for k in ms]
+                small_samples.append(min(ms.values()) - min(c["sitl_samples"].values()))
             ref = c["sitl"] if against is None else against[i]
             gaps += [mm[k] - ref[k] for k in mm]
             case_gaps = [mm[k] - ref[k] for k in mm]
@@ -422,10 +424,11 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
             "heading_rms": float(np.median(hd)), "position_rms": float(np.median(pos)), "diverged": diverged,
             "gap_max": float(np.max(np.abs(gaps))), "margins": margins, "other": other,
             "gap_rms_same_path": _rms(np.array(same_path)), "xtrack_rms": float(np.median(xt)),
-            "small": [float(x) for x in sm], "small_dense": small_dense,
-            "within_1m_dense": int(np.sum(np.abs(np.array(small_dense)) <= 1.0)),
-            "small_max_dense": float(np.max(np.abs(small_dense))) if small_dense else math.nan,
-            "gap_rms_dense": _rms(np.array(gaps_dense))}
+            "small": [float(x) for x in sm], "small_rms": _rms(sm), "small_samples": small_samples,
+            "within_1m_samples": int(np.sum(np.abs(np.array(small_samples)) <= 1.0)),
+            "small_max_samples": float(np.max(np.abs(small_samples))) if small_samples else math.nan,
+            "small_rms_samples": _rms(np.array(small_samples)),
+            "gap_rms_samples": _rms(np.array(gaps_samples))}
 
 
 #: The port's settings for ``--port-only``: (name, AircraftParams overrides); the first is the default.
@@ -443,33 +446,39 @@ PORT_SETTINGS: list[tuple[str, dict[str, Any]]] = [
 ]
 
 
-def port_section(cases: list[dict[str, Any]]) -> list[str]:
-    """Part 4 for :data:`PORT_SETTINGS`: the summary row and the per-flight smallest-margin gaps
-    [m] (model minus SITL) of each setting."""
-    lines = ["| port setting | smallest margin within 1 m | within 2.6 m | largest gap m | per-target gap RMS m | "
-             "at the lines: within 1 m / largest gap m / per-target gap RMS m | "
+#: The point mass's row of ``--port-only`` (the default flight model), beside the port's.
+POINT_MASS = ("point mass (the default flight model)", {})
+
+
+def port_section(cases: list[dict[str, Any]], n_settings: int | None = None) -> list[str]:
+    """Part 4 for the point mass's defaults and :data:`PORT_SETTINGS` (the first ``n_settings``):
+    the summary row and the per-flight smallest-margin gaps [m] (model minus SITL) of each, as
+    ``replay`` scores both logs and, in brackets, over the window's samples alone."""
+    lines = ["| setting | smallest margin within 1 m | within 2.6 m | largest gap m | RMS of the smallest-margin "
+             "gaps m | per-target gap RMS m | samples alone: within 1 m / largest gap m / RMS m | "
              "heading RMS deg (median) | position RMS m (median) | cross-track to SITL's track RMS m (median) | "
-             "flights that flew another path | CPU s |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "flights that flew another path | CPU s |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     gaps: list[list[float]] = []
-    dense: list[list[float]] = []
-    for name, kw in PORT_SETTINGS:
+    alone: list[list[float]] = []
+    settings = [POINT_MASS, *PORT_SETTINGS[:n_settings]]
+    for name, kw in settings:
         t1 = time.process_time()
         r = closed_loop(cases, **kw)
         lines.append(f"| {name} | {r['within_1m']}/{r['flights']} | {r['within_2_6m']}/{r['flights']} | "
-                     f"{r['small_max']:.2f} | {r['gap_rms']:.2f} | {r['within_1m_dense']}/{r['flights']} / "
-                     f"{r['small_max_dense']:.2f} / {r['gap_rms_dense']:.2f} | "
-                     f"{r['heading_rms']:.2f} | {r['position_rms']:.2f} | "
+                     f"{r['small_max']:.2f} | {r['small_rms']:.2f} | {r['gap_rms']:.2f} | "
+                     f"{r['within_1m_samples']}/{r['flights']} / {r['small_max_samples']:.2f} / "
+                     f"{r['small_rms_samples']:.2f} | {r['heading_rms']:.2f} | {r['position_rms']:.2f} | "
                      f"{r['xtrack_rms']:.2f} | {r['diverged']} | {time.process_time() - t1:.0f} |")
         print(lines[-1], flush=True)
         gaps.append(r["small"])
-        dense.append(r["small_dense"])
-    lines += ["", "Smallest-margin gap per flight (model minus SITL, m), settings in the order above; in brackets "
-              "with both windows ending at the lines (`dense_window`):", "",
-              "| flight | " + " | ".join(str(i + 1) for i in range(len(PORT_SETTINGS))) + " |",
-              "|---|" + "---|" * len(PORT_SETTINGS)]
+        alone.append(r["small_samples"])
+    lines += ["", "Smallest-margin gap per flight (model minus SITL, m, both as `replay` scores them), settings in "
+              "the order above; in brackets over both windows' samples alone:", "",
+              "| flight | SITL's smallest margin m | " + " | ".join(str(i + 1) for i in range(len(settings))) + " |",
+              "|---|---|" + "---|" * len(settings)]
     for i, c in enumerate(cases):
-        cells = [f"{g[i]:+.2f} ({d[i]:+.2f})" for g, d in zip(gaps, dense, strict=True)]
-        lines.append(f"| {c['tag']} | " + " | ".join(cells) + " |")
+        cells = [f"{g[i]:+.2f} ({d[i]:+.2f})" for g, d in zip(gaps, alone, strict=True)]
+        lines.append(f"| {c['tag']} | {min(c['sitl'].values()):.2f} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -503,7 +512,10 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("keep", type=Path, help="the folder benchmarks/sitl_flights.py --keep wrote")
     ap.add_argument("--markdown", type=Path)
-    ap.add_argument("--port-only", action="store_true", help="part 4 for the SITL physics port's settings only")
+    ap.add_argument("--port-only", action="store_true",
+                    help="part 4 for the point mass's defaults and the SITL physics port's settings only")
+    ap.add_argument("--settings", type=int, default=None, metavar="K",
+                    help="with --port-only: the first K of the port's settings only (the defaults first)")
     args = ap.parse_args()
     t0 = time.process_time()
     cases = plan_cases(args.keep)
@@ -512,7 +524,7 @@ def main() -> int:
         return 2
     if args.port_only:
         lines = [f"Logs: {len(cases)} kept tight flights; waypoints as flown in "
-                 f"{sum(c['same'] for c in cases)} of {len(cases)}.", "", *port_section(cases), "",
+                 f"{sum(c['same'] for c in cases)} of {len(cases)}.", "", *port_section(cases, args.settings), "",
                  f"CPU time: {time.process_time() - t0:.0f} s."]
         if args.markdown:
             args.markdown.write_text("\n".join(lines) + "\n")

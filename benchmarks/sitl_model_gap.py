@@ -13,7 +13,10 @@ window, at the same distance flown from the window's start:
   score minus SITL's margin, ``position part`` the model's margin minus that score.
 
 Margins are those of ``lrta_mav.mission.coverage.target_coverage`` (the largest ``m`` for which the
-footprint shrunk by ``m`` on every side still holds the target at some sample of the window).
+footprint shrunk by ``m`` on every side still holds the target at some sample of the window), over
+the window's samples alone here (so that the heading and position parts add up to the gap);
+``replay_margins`` gives them as ``lrta-mav replay`` reports them (ends scored at the lines), which
+``benchmarks/sitl_dynamics.py`` and ``benchmarks/replay_edges.py`` use.
 
     python benchmarks/sitl_model_gap.py KEEP_DIR [--markdown benchmarks/results/sitl_model_gap.md]
 """
@@ -36,7 +39,7 @@ from lrta_mav.formats.wpl import format_wpl  # noqa: E402
 from lrta_mav.mission import load_mission, plan_mission  # noqa: E402
 from lrta_mav.mission.coverage import target_coverage  # noqa: E402
 from lrta_mav.mission.schema import MissionWind  # noqa: E402
-from lrta_mav.replay.analysis import _line_side, path_cross_track  # noqa: E402
+from lrta_mav.replay.analysis import path_cross_track, replay  # noqa: E402
 from lrta_mav.replay.plan import plan_from_planned  # noqa: E402
 from lrta_mav.telemetry.resample import local_track  # noqa: E402
 from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
@@ -51,8 +54,10 @@ def _wrap_deg(a: np.ndarray) -> np.ndarray:
 
 
 def window(track: Any, plan: Any) -> dict[str, np.ndarray]:
-    """The samples of the planned window: x, y [m], heading, ground course [rad], roll [deg] and
-    distance flown from the window's start [m]."""
+    """The samples of ``replay``'s planned window (:func:`lrta_mav.replay.analysis.path_cross_track`,
+    cut at the start and end lines) without the edge poses on the lines: x, y [m], heading, ground
+    course [rad], roll [deg] and distance flown from the window's start [m]. Used to compare two
+    tracks sample by sample; target margins as ``replay`` reports them: :func:`replay_margins`."""
     lt = local_track(track, plan.frame)
     _, inw, _ = path_cross_track(track, plan, lt.x_m, lt.y_m, lt.t_s, [])
     roll = np.interp(track.idx, track.att_idx, track.att_roll_rad)
@@ -62,30 +67,12 @@ def window(track: Any, plan: Any) -> dict[str, np.ndarray]:
             "course": np.unwrap(np.arctan2(np.gradient(x), np.gradient(y)))}
 
 
-def dense_window(track: Any, plan: Any, sub: int = 10) -> dict[str, np.ndarray]:
-    """The planned window with its ends at the lines themselves: the samples of :func:`window`
-    plus the one before and the one after, linearly interpolated ``sub`` times per telemetry
-    period (x, y, unwrapped heading) and cut where the interpolated track crosses the lines
-    through the first and the last path waypoint (``replay``'s own line test). :func:`window`
-    ends at the last 10 Hz sample short of the end line, up to one sample (2.3 m at 23 m/s) before
-    it; this takes the telemetry's sampling phase out of a target sensed at the window's end."""
-    lt = local_track(track, plan.frame)
-    _, inw, _ = path_cross_track(track, plan, lt.x_m, lt.y_m, lt.t_s, [])
-    pos = np.flatnonzero(inw)
-    i0, i1 = max(int(pos[0]) - 1, 0), min(int(pos[-1]) + 1, lt.x_m.size - 1)
-    k = np.arange(i0, i1 + 1)
-    u = np.linspace(float(i0), float(i1), (i1 - i0) * sub + 1)
-    x, y = np.interp(u, k, lt.x_m[k]), np.interp(u, k, lt.y_m[k])
-    psi = np.interp(u, k, np.unwrap(lt.heading_rad[k]))
-    path = plan.path_waypoints
-    keep = np.ones(u.size, dtype=bool)
-    head = u < pos[0]  # only the stretch from the sample before the window may fall short of its start line
-    keep[head] = _line_side(x[head], y[head], plan, path[0]) >= 0.0
-    tail = u > pos[-1]
-    keep[tail] = _line_side(x[tail], y[tail], plan, path[-1]) < 0.0
-    x, y, psi = x[keep], y[keep], psi[keep]
-    return {"x": x, "y": y, "psi": psi,
-            "s": np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])}
+def replay_margins(track: Any, plan: Any) -> dict[str, float]:
+    """Each target's margin [m] as ``lrta-mav replay`` scores it
+    (:func:`lrta_mav.replay.analysis.replay`: the planned window cut at the lines through the
+    start and the last path waypoint, its ends scored at the lines with the interpolated poses).
+    The one window every figure of the closed-loop comparisons is read from."""
+    return {t.name: float(t.margin_m) for t in replay(track, plan).targets if t.margin_m is not None}
 
 
 def best_margin(w: dict[str, np.ndarray], t: Any, plan: Any) -> float:
