@@ -18,17 +18,17 @@
   Max roll is taken over the same window (the whole flight's beside it).
 - **Wind**: estimated from the log (:func:`lrta_mav.telemetry.resample.estimate_wind`).
 - **Achieved**: every target seen inside the window and every path waypoint reached.
-- **Cross-track**: measured only while the vehicle flies the planned path: from its first
-  waypoint (``start``) to its last one (the last sensing node; the lead-in, the exit leg, RTL or
-  a loiter are outside), each end where the track crosses the waypoint's line (above). At every sample the leg being flown is known from the
-  log (the latest ``MISSION_CURRENT``, or ``MISSION_ITEM_REACHED`` of the previous waypoint,
-  whichever came last), and the sample's distance is taken to the planned path between the
-  waypoint before the leg's start and the leg's target (the leg and the one just completed: the
-  autopilot switches legs early by its acceptance radius), so where the path crosses itself a
-  sample is never measured against a branch flown at another time. RMS, 95th percentile and
-  maximum, with the window (sequence numbers, times, how the legs were known) in the report.
-  Only a log with neither message falls back to the nearest point of the whole path, between
-  the closest approaches to its start and end (with a warning).
+- **Cross-track**: measured only while the vehicle flies the planned path: from its first waypoint
+  (``start``) to its last one (the last sensing node; the lead-in, the exit leg, RTL or a loiter
+  are outside), each end where the track crosses the waypoint's line (above). At every sample the
+  leg being flown is known from the log (the latest ``MISSION_CURRENT``, or
+  ``MISSION_ITEM_REACHED`` of the previous waypoint, whichever came last), and the sample's
+  distance is taken to the planned path between the waypoint before the leg's start and the leg's
+  target (the leg and the one just completed: the autopilot switches legs early by its acceptance
+  radius), so where the path crosses itself a sample is never measured against a branch flown at
+  another time. RMS, 95th percentile and maximum, with the window (sequence numbers, times, how
+  the legs were known) in the report. Only a log with neither message falls back to the nearest
+  point of the whole path, between the closest approaches to its start and end (with a warning).
 - **Waypoints**: each planned waypoint's ``MISSION_ITEM_REACHED`` (time), *skipped* when a later
   one was reached but not it, *not reached* when the log ends before it.
 - **Length**: flown length over the same window against the planned path length.
