@@ -290,17 +290,25 @@ def _at_the_lines(in_win: np.ndarray, legs: np.ndarray, x: np.ndarray, y: np.nda
     line (its own finish line runs across the last leg's chord, not the path's tangent, and it
     navigates at 10 Hz), which would make the window, and a target sensed right at its end,
     depend on when it said so. Limited to the first / last leg and the leg before / after; at the
-    end the last crossing counts (the trailing run of samples past the line is cut)."""
+    end the last crossing counts (the trailing run of samples past the line is cut), at the start
+    the run of lead-in samples just before the report."""
     out = in_win.copy()
     pos = np.flatnonzero(in_win)
     i0, i1 = int(pos[0]), int(pos[-1])
     first, last = path[0], path[-1]
-    # start: drop samples of the first leg still short of the start waypoint's line
+    # start: drop samples of the first leg still short of the start waypoint's line, or, where the
+    # report came after the line, add the lead-in's samples already past it (within R of the
+    # waypoint: a lead-in that passes the line elsewhere first is not the path)
     side0 = _line_side(x, y, plan, first)
     j = i0
     while j <= i1 and legs[j] == 1 and side0[j] < 0.0:
         out[j] = False
         j += 1
+    j = i0 - 1
+    while (j >= 0 and legs[j] == 0 and side0[j] >= 0.0
+           and math.hypot(float(x[j]) - first.x_m, float(y[j]) - first.y_m) <= plan.turn_radius_m):
+        out[j] = True
+        j -= 1
     # end: add the samples after the report until the last waypoint's line is crossed, or, where
     # the report came after the line, drop the last leg's samples already past it (after the window)
     side1 = _line_side(x, y, plan, last)
@@ -389,7 +397,9 @@ def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarra
     if method != "none":
         d = np.empty(int(np.sum(in_win)))
         pos = np.flatnonzero(in_win)
-        lv = np.minimum(legs[in_win], len(path) - 1)  # past the last waypoint, before its line
+        # before the start waypoint's report but past its line: the first leg; past the last
+        # waypoint, before its line: the last leg
+        lv = np.clip(legs[in_win], 1, len(path) - 1)
         pad = LEG_SLACK_R * plan.turn_radius_m if plan.kind != "waypoints" else 0.0
         for leg in np.unique(lv):
             sel = lv == leg

@@ -10,9 +10,11 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from lrta_mav.mission.coverage import target_coverage
 from lrta_mav.planner.tree import SENSE_EPS, sensed_bits
+from lrta_mav.replay import analysis
 from lrta_mav.replay.analysis import _line_side, active_legs, path_cross_track, replay, window_edges
 from lrta_mav.replay.plan import PlanTarget, load_plan
 from lrta_mav.telemetry.resample import local_track
@@ -123,3 +125,28 @@ def test_a_target_sensed_only_past_the_end_line_is_seen_after_the_window() -> No
     assert ahead_r.seen_outside and ahead_r.margin_outside_m is not None and ahead_r.margin_outside_m > 0.0
     assert not r.achieved
     assert [t.seen for t in r.targets[:-1]] == [True] * len(plan.targets)
+
+
+def test_a_start_reported_after_its_line_gives_the_same_window(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where the autopilot reports the start waypoint after the track crossed its line, the
+    samples between the line and the report are the path's, not the lead-in's: the window, its
+    start edge and every margin are those of the log that reported it in time. Made from the real
+    flight by moving the start's report 3 samples past the line."""
+    plan, track, lt = _load()
+    path = plan.path_waypoints
+    legs, _ = active_legs(track, path)
+    _, in_win, _ = path_cross_track(track, plan, lt.x_m, lt.y_m, lt.t_s, [])
+    first = int(np.flatnonzero(in_win)[0])
+    side = _line_side(lt.x_m, lt.y_m, plan, path[0])
+    assert side[first - 1] < 0.0 <= side[first]  # in time: the window starts at the line
+    late = legs.copy()
+    late[(np.arange(late.size) < first + 3) & (late == 1)] = 0  # reported 3 samples (0.3 s) after the line
+    assert np.flatnonzero(late == 1)[0] == first + 3
+    assert np.all(side[first:first + 3] >= 0.0)
+    r = replay(track, plan)
+    monkeypatch.setattr(analysis, "active_legs", lambda _track, _path: (late, "MISSION_CURRENT"))
+    _, in_late, win = path_cross_track(track, plan, lt.x_m, lt.y_m, lt.t_s, [])
+    r_late = replay(track, plan)
+    assert np.array_equal(in_late, in_win) and win.start_s == lt.t_s[first]
+    assert [t.margin_m for t in r_late.targets] == [t.margin_m for t in r.targets]
+    assert r_late.xtrack_rms_m == r.xtrack_rms_m
