@@ -2,7 +2,7 @@
 """NILRTA* before its seeds, with the loop seeds only, and with the coarse and loop seeds (issue 13's NILRTA* row).
 
     python benchmarks/nilrta_heldout.py [--blocks 20000,60000,70000] [--count 50] [--targets 8] [--step 0.25]
-        [--settings before,loops,default] [--kstar-cache /tmp/nilrta_heldout_kstar] [--kstar-only]
+        [--settings before,loops,default] [--kstar-cache TMPDIR/nilrta_heldout_kstar] [--kstar-only]
 
 Each block of seeds ``B`` gives the scenarios ``paper_scenario(B + i, TARGETS, STEP)``, i < COUNT:
 20000 is series B (whose misses chose the loop seeds' prefixes), 60000 the block the coarse seed
@@ -37,6 +37,7 @@ import math
 import os
 import statistics as st
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -252,7 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--targets", type=int, default=8)
     ap.add_argument("--step", type=float, default=0.25)
     ap.add_argument("--exact-limit", type=float, default=10.0, help="IDA*'s CPU limit per scenario [s]")
-    ap.add_argument("--kstar-cache", default="/tmp/nilrta_heldout_kstar",
+    ap.add_argument("--kstar-cache", default=os.path.join(tempfile.gettempdir(), "nilrta_heldout_kstar"),
                     help="folder of the per-block k* caches (JSON; '' for none): IDA* runs once per scenario")
     ap.add_argument("--settings", default=",".join(BASE_SETTINGS),
                     help=f"settings to run, comma-separated, the first the CPU base (of {', '.join(SETTINGS)})")
