@@ -37,9 +37,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--roll-limit", type=float, metavar="DEG", help="ROLL_LIMIT_DEG [deg]")
     parser.add_argument("--navl1-period", type=float, metavar="S", help="NAVL1_PERIOD [s]")
     parser.add_argument("--wp-radius", type=float, metavar="M", help="WP_RADIUS [m]")
-    parser.add_argument("--dynamics", choices=("point_mass", "sitl_plane"), default="point_mass",
-                        help="vehicle model: the calibrated point mass (default) or the port of ArduPilot "
-                             "SITL's plane physics under ArduPlane's attitude loops (docs/FLIGHT_MODEL.md)")
+    from lrta_mav.sim.config import DYNAMICS, PREDICTION_DYNAMICS
+
+    parser.add_argument("--dynamics", choices=DYNAMICS, default=PREDICTION_DYNAMICS,
+                        help=f"vehicle model (default {PREDICTION_DYNAMICS}): sitl_plane, the port of ArduPilot "
+                             "SITL's plane physics under ArduPlane's attitude loops and TECS, whose thinnest "
+                             "margins agree with real SITL's as closely as SITL repeats itself; or point_mass, "
+                             "the faster model plan's own checks fly (docs/FLIGHT_MODEL.md)")
     parser.add_argument("--max-time", type=float, default=7200.0, metavar="S",
                         help="stop the flight after this long [s] (default 7200)")
     parser.add_argument("--json", action="store_true", help="print the flight summary as JSON")

@@ -50,7 +50,7 @@ from lrta_mav.items import (
     has_home_item,
     mission_home,
 )
-from lrta_mav.sim.config import SimConfig
+from lrta_mav.sim.config import DYNAMICS, SimConfig
 from lrta_mav.sim.l1 import L1Controller, past_finish_line, turn_distance
 from lrta_mav.sim.sitl_plane import SitlPlaneParams, SitlPlaneVehicle
 
@@ -235,7 +235,7 @@ class Simulator:
                 self.home.alt_amsl_m if sp.home_amsl_m is None else sp.home_amsl_m, self.alt, self.yaw,
                 ac.airspeed_m_s, self._wind, self.config.dt_s, tas_per_eas=ac.tas_ratio)
         elif ac.dynamics != "point_mass":
-            raise InputError(f"unknown dynamics {ac.dynamics!r} (point_mass, sitl_plane)", source=source)
+            raise InputError(f"unknown dynamics {ac.dynamics!r} ({', '.join(DYNAMICS)})", source=source)
         self._start = 1 if has_home_item(items) else 0
         self._begin(self._start)
 

@@ -62,3 +62,21 @@ def test_the_flight_model_agrees_with_sitl_on_the_same_waypoints(plan) -> None: 
     # the margins: what is measured, not what was hoped (issue 12 part 4 asks for 1 m)
     d = np.array([a.margin_m - b.margin_m for a, b in zip(model.targets, sitl.targets, strict=True)])
     assert np.all(np.abs(d) < 6.0)
+
+
+def test_the_prediction_model_agrees_with_sitl_on_every_margin_within_1_m(plan) -> None:  # type: ignore[no-untyped-def]
+    """The model ``lrta-mav simulate`` flies by default (``PREDICTION_DYNAMICS``, the SITL physics
+    port) scores every target of this real flight within 1 m of SITL's margin, as ``replay``
+    scores both (issue 12 part 4; measured: +0.06, -0.31, -0.48 m). The point mass, the mission
+    layer's own model, does not on this flight (T3 +1.42 m), so the test knows which one it flies."""
+    from lrta_mav.sim.config import PREDICTION_DYNAMICS
+
+    items = read_wpl(FIX / "three_targets_tight.waypoints")
+    m = load_mission(ROOT / "missions" / "three_targets_tight.yaml")
+    cfg = replace(mission_config(m), start_heading_deg=m.start.heading_deg)
+    cfg = replace(cfg, aircraft=replace(cfg.aircraft, dynamics=PREDICTION_DYNAMICS))
+    model = replay(track_from_flight(simulate(items, cfg)), plan)
+    sitl = replay(read_tlog(FIX / "three_targets_tight.tlog"), plan)
+    gaps = {t.name: t.margin_m - s.margin_m for t, s in zip(model.targets, sitl.targets, strict=True)}
+    assert all(abs(g) <= 1.0 for g in gaps.values()), gaps
+    assert abs(model.xtrack_rms_m - sitl.xtrack_rms_m) < 0.5

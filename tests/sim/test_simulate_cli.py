@@ -15,23 +15,27 @@ def test_simulate_waypoints_with_overrides_and_wind(tmp_path: Path) -> None:
     out = tmp_path / "f.tlog"
     r = subprocess.run([sys.executable, "-m", "lrta_mav", "simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"),
                         "--out", str(out), "--navl1-period", "10", "--wp-radius", "30", "--roll-limit", "45",
-                        "--airspeed", "23.6", "--wind-speed", "5", "--wind-from", "630", "--json"],
+                        "--airspeed", "23.6", "--wind-speed", "5", "--wind-from", "630", "--dynamics", "point_mass",
+                        "--json"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     info = json.loads(r.stdout)
     assert info["kind"] == "waypoints" and info["end"] == "rtl"
     assert info["navl1_period_s"] == 10.0 and info["wind"] == {"speed_m_s": 5.0, "from_deg": 270.0}
+    assert info["dynamics"] == "point_mass"
     assert info["items_reached"] == 53  # takeoff + 52 waypoints, as ArduPlane reported in the recording
     tr = read_tlog(out)
     assert tr.warnings == [] and tr.n_samples == info["samples"]
     assert [s for _k, _t, s in tr.reached] == list(range(1, 54))
 
 
-def test_simulate_with_the_sitl_plane_port(tmp_path: Path) -> None:
+def test_simulate_flies_the_sitl_plane_port_by_default(tmp_path: Path) -> None:
+    """No ``--dynamics``: the prediction model, the port of SITL's plane physics
+    (``lrta_mav.sim.config.PREDICTION_DYNAMICS``); the point mass only when asked for (above)."""
     out = tmp_path / "f.tlog"
     r = subprocess.run([sys.executable, "-m", "lrta_mav", "simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"),
                         "--out", str(out), "--navl1-period", "10", "--wp-radius", "30", "--roll-limit", "45",
-                        "--airspeed", "23.6", "--dynamics", "sitl_plane", "--json"],
+                        "--airspeed", "23.6", "--json"],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     info = json.loads(r.stdout)
