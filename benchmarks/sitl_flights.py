@@ -4,8 +4,10 @@ For every (mission, wind) case: plan the mission (``--turn-radius``), start the 
 private network namespace (``unshare -n``, loopback only) with its home at the mission's home
 and heading, set the mission's autopilot parameters and the wind (PARAM_SET, read back), upload
 the mission with lrta-mav's own uploader, arm in AUTO, record the telemetry until RTL (or the
-loiter) has flown ``--tail`` seconds, kill the SITL; then fly the same items in the flight model
-with the same settings, and score both logs with ``lrta-mav replay``'s code against the plan:
+loiter) has flown ``--tail`` seconds, kill the SITL; then fly the same items in both flight models
+with the same settings (``model``: the point mass the mission layer's own checks fly; ``port``:
+the SITL physics port ``lrta-mav simulate`` flies by default, ``PREDICTION_DYNAMICS``), and score
+the logs with ``lrta-mav replay``'s code against the plan:
 targets seen inside the planned window, smallest margin, flown and planned length, cross-track,
 max roll (window / whole log), course error at the start waypoint, and the estimated wind.
 
@@ -16,7 +18,8 @@ max roll (window / whole log), course error at the start waypoint, and the estim
 The SITL binary is found at ``$LRTA_MAV_SITL`` or ``../shared/sitl/arduplane`` (with
 ``plane.parm`` beside it). One SITL instance at a time; run under ``nice``. Times printed are
 CPU seconds of this process (the SITL runs in its own process). Recorded logs are kept with
-``--keep DIR`` (each with a ``.json`` of its provenance).
+``--keep DIR`` (each with a ``.json`` of its provenance); ``--rescore DIR`` scores such kept SITL
+logs again with this checkout (their ``.waypoints`` must be what it plans) instead of flying SITL.
 """
 
 from __future__ import annotations
@@ -37,7 +40,7 @@ sys.path.insert(0, str(ROOT))
 from lrta_mav.formats.wpl import format_wpl  # noqa: E402
 from lrta_mav.mission.flightmodel import mission_config  # noqa: E402
 from lrta_mav.replay.analysis import ReplayReport, replay  # noqa: E402
-from lrta_mav.sim.config import Wind  # noqa: E402
+from lrta_mav.sim.config import PREDICTION_DYNAMICS, Wind  # noqa: E402
 from lrta_mav.sim.run import simulate  # noqa: E402
 from lrta_mav.sim.telemetry import tlog_bytes  # noqa: E402
 from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
@@ -123,9 +126,11 @@ def start_course_rad(pm: Any) -> float:
 
 def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup: float, keep: Path | None,
              model_only: bool, plan_wind: tuple[float, float] | None = None,
-             wind_margin: tuple[float, float] = (0.0, 0.0)) -> dict[str, Any]:
+             wind_margin: tuple[float, float] = (0.0, 0.0), rescore: Path | None = None) -> dict[str, Any]:
     """Plan ``mission`` for ``plan_wind`` (default: the wind it flies in, ``wind``) with the wind
-    margins ``wind_margin`` (deg, m/s), and fly it in ``wind`` in the model and on SITL."""
+    margins ``wind_margin`` (deg, m/s), and fly it in ``wind`` in both flight models (the point
+    mass the mission layer flies, ``model``; the prediction model ``simulate`` flies, ``port``) and
+    on SITL, or, with ``rescore``, score that folder's kept SITL log of the same waypoints again."""
     from lrta_mav.mission import load_mission, plan_mission
     from lrta_mav.mission.schema import MissionWind
     from lrta_mav.replay.plan import plan_from_planned
@@ -165,19 +170,31 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
                             if pm.wind_range else None,
                             "placement_max_offset_m": None if pm.placement is None
                             else round(pm.placement.check.max_offset_m, 2)}
-    # flight model
+    # the flight models: the point mass (the mission layer's) and the prediction model (simulate's)
     cfg = replace(mission_config(pm.mission, guidance=pm.guidance), wind=Wind(*wind), start_heading_deg=home[3])
-    t0 = time.process_time()
-    log = simulate(pm.items, cfg, source=tag)
     mdir = keep or Path(tempfile.mkdtemp())
-    mlog = mdir / f"{tag}.model.tlog"
-    mlog.write_bytes(tlog_bytes(log))
-    mtrack = read_tlog(mlog)
-    case["model"] = score(replay(mtrack, plan))
-    case["model"]["start_heading_error_deg"] = start_heading_error_deg(mtrack, plan, start_seq, float(pm.poses_m[0, 2]),
-                                                                        course0, start_xy)
-    case["model"]["cpu_s"] = round(time.process_time() - t0, 2)
-    if not model_only:
+    for who, dynamics in (("model", cfg.aircraft.dynamics), ("port", PREDICTION_DYNAMICS)):
+        t0 = time.process_time()
+        log = simulate(pm.items, replace(cfg, aircraft=replace(cfg.aircraft, dynamics=dynamics)), source=tag)
+        mlog = mdir / f"{tag}.{who}.tlog"
+        mlog.write_bytes(tlog_bytes(log))
+        mtrack = read_tlog(mlog)
+        case[who] = score(replay(mtrack, plan))
+        case[who]["dynamics"] = dynamics
+        case[who]["start_heading_error_deg"] = start_heading_error_deg(mtrack, plan, start_seq,
+                                                                       float(pm.poses_m[0, 2]), course0, start_xy)
+        case[who]["cpu_s"] = round(time.process_time() - t0, 2)
+    if rescore is not None:
+        kept = rescore / f"{tag}.sitl.tlog"
+        if (rescore / f"{tag}.waypoints").read_text() != format_wpl(pm.items):
+            raise ValueError(f"{rescore / (tag + '.waypoints')} is not the waypoints this checkout plans")
+        strack = read_tlog(kept)
+        case["sitl"] = score(replay(strack, plan))
+        case["sitl"]["start_heading_error_deg"] = start_heading_error_deg(strack, plan, start_seq,
+                                                                        float(pm.poses_m[0, 2]), course0, start_xy)
+        prov = json.loads((rescore / f"{tag}.json").read_text()).get("sitl", {}).get("provenance", {})
+        case["sitl"]["provenance"] = {**prov, "rescored_from": f"{tag}.sitl.tlog"}
+    elif not model_only:
         slog = (keep or Path(tempfile.mkdtemp())) / f"{tag}.sitl.tlog"
         prov = fly_sitl(list(pm.items), params, home, slog, end_seq, speedup)
         strack = read_tlog(slog)
@@ -201,7 +218,7 @@ def markdown(cases: list[dict[str, Any]]) -> str:
             lines.append(f"| {c['mission']} | - | {w['speed_m_s']:g}@{w['from_deg']:g} | - | error: {c['error']} "
                          "| | | | | | |")
             continue
-        for who in ("sitl", "model"):
+        for who in ("sitl", "model", "port"):
             r = c.get(who)
             if r is None:
                 continue
@@ -232,6 +249,8 @@ def main() -> int:
     ap.add_argument("--speedup", type=float, default=8.0)
     ap.add_argument("--model-only", action="store_true")
     ap.add_argument("--keep", type=Path)
+    ap.add_argument("--rescore", type=Path, metavar="KEEP_DIR",
+                    help="score the SITL logs an earlier --keep run kept (same waypoints) instead of flying SITL")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--markdown", type=Path)
     ap.add_argument("--plan-wind", metavar="SPEED@FROM_DEG",
@@ -254,7 +273,7 @@ def main() -> int:
             sp, _, dr = w.partition("@")
             try:
                 c = run_case(mission, (float(sp), float(dr or 0.0)), args.turn_radius, args.speedup, args.keep,
-                             args.model_only, plan_wind, wind_margin)
+                             args.model_only, plan_wind, wind_margin, args.rescore)
             except Exception as exc:  # noqa: BLE001 - one failed case must not lose the others
                 c = {"mission": mission.stem, "wind": {"speed_m_s": float(sp), "from_deg": float(dr or 0.0)},
                      "error": f"{type(exc).__name__}: {exc}"}

@@ -192,8 +192,9 @@ DEFAULT_TURN_RADIUS = PlannerOptions().turn_radius
 #: achieved turn rate at the bank limit and its true airspeed, flight model): the track needs
 #: spare bank to follow the path within 0.1 R. The SITL plane with its sideslip controller on
 #: (turn efficiency 1.0, 23.5 m/s true airspeed: 56 m at 45 deg) followed three_targets at 74.0 m
-#: = 1.31 x that within 5.3 m (0.072 R) on ArduPlane SITL in still air and at 10 m/s from four
-#: directions (benchmarks/results/sitl_flights_tight.md); without it (turn efficiency 0.8: 71 m)
+#: = 1.31 x that within 7.3 m (0.098 R) on ArduPlane SITL in still air and at 10 m/s from
+#: four directions, in two sets of flights (benchmarks/results/sitl_flights_tight.md and
+#: sitl_dynamics.md); without it (turn efficiency 0.8: 71 m)
 #: 1.3 x is 92 m.
 TRACK_BANK_HEADROOM = 1.3
 
