@@ -2,10 +2,14 @@
 
 - **Targets**: at every position sample the footprint is placed at the vehicle position with the
   vehicle heading (``ATTITUDE.yaw``) and tested with the planner's own
-  :func:`lrta_mav.planner.tree.sensed_bits`; a target is *seen* when it is inside at one sample
-  at least. Its *margin* is the mission layer's (:func:`lrta_mav.mission.coverage.target_coverage`):
-  how much the footprint could shrink on every side and still see it (negative: by how much it
-  was missed). Telemetry at 10 Hz and 23 m/s samples the track every ~2.3 m. Targets are
+  :func:`lrta_mav.planner.tree.sensed_bits`; a target is *seen* when it is inside at one pose
+  of the flown track at least. Its *margin* is the mission layer's
+  (:func:`lrta_mav.mission.coverage.target_coverage`): how much the footprint could shrink on
+  every side and still see it (negative: by how much it was missed). Telemetry at 10 Hz and
+  23 m/s samples the track every ~2.3 m and, in a 45 deg turn, every 2.4 deg of heading, which
+  moves a long footprint's far corner by several metres; so the track *between* samples is
+  scored too (:func:`between_samples`: poses interpolated at most 0.5 m and 0.25 deg apart, not
+  across a telemetry gap), and the margins do not depend on the telemetry's rate or phase. Targets are
   scored inside the **planned window** (the cross-track window below: from crossing the start
   waypoint's line to crossing the last path waypoint's), so take-off, lead-in, exit, RTL or a loiter do
   not count; a sighting outside the window is reported beside it (``seen_outside``, its margin).
@@ -55,6 +59,17 @@ LEG_SLACK_R = 0.5
 #: A waypoint reported reached this far from the vehicle [m] suggests a log of another mission
 #: (ArduPlane accepted waypoints up to 87 m away in the recorded cut arcs, docs/FLIGHT_MODEL.md).
 MISMATCH_M = 250.0
+#: Targets are scored on the track between telemetry samples too, poses interpolated at most this
+#: far apart [m] and this many degrees of heading apart (:func:`between_samples`): at 10 Hz and
+#: 23 m/s in a 45 deg turn the samples are 2.3 m and 2.4 deg apart, which moves a long
+#: footprint's far corner by several metres, so a margin scored on the samples alone depends on
+#: the telemetry's rate and phase (two SITL flights of the same waypoints: every target's margin
+#: within 1 m in 75 of 80 on the samples, 78 of 80 between them; benchmarks/results/sitl_dynamics.md).
+BETWEEN_SAMPLES_M = 0.5
+BETWEEN_SAMPLES_DEG = 0.25
+#: ... but not across a gap in the telemetry longer than this many median sample intervals (a
+#: dropout: the track flown in it is not known).
+MAX_GAP_INTERVALS = 2.5
 
 
 @dataclass(frozen=True)
@@ -370,6 +385,43 @@ def window_edges(x: np.ndarray, y: np.ndarray, psi: np.ndarray, t: np.ndarray, i
     return start, end
 
 
+def between_samples(poses: np.ndarray, t: np.ndarray, max_gap_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """The poses with the track between consecutive ones filled in.
+
+    Parameters
+    ----------
+    poses : numpy.ndarray, shape (n, 3)
+        ``x, y`` [m] and heading [rad], in time order.
+    t : numpy.ndarray
+        Their times [s].
+    max_gap_s : float
+        Consecutive poses further apart in time than this [s] are not joined (a telemetry gap).
+
+    Returns
+    -------
+    poses, t : numpy.ndarray
+        The poses and times with, between every two consecutive poses no more than ``max_gap_s``
+        apart, poses interpolated linearly (heading the short way round) at most
+        :data:`BETWEEN_SAMPLES_M` and :data:`BETWEEN_SAMPLES_DEG` apart; the given poses are kept.
+    """
+    if poses.shape[0] < 2:
+        return poses, t
+    step = np.hypot(np.diff(poses[:, 0]), np.diff(poses[:, 1]))
+    dpsi = (np.diff(poses[:, 2]) + math.pi) % (2.0 * math.pi) - math.pi
+    k = np.maximum(np.ceil(step / BETWEEN_SAMPLES_M), np.ceil(np.abs(np.degrees(dpsi)) / BETWEEN_SAMPLES_DEG))
+    k = np.where(np.diff(t) <= max_gap_s, np.clip(k, 1, 1000), 1).astype(np.int64)
+    seg = np.repeat(np.arange(k.size), k)  # the interval of each output pose after the first
+    f = (np.arange(seg.size) - np.repeat(np.cumsum(k) - k, k) + 1) / np.repeat(k, k)
+    a = poses[seg]
+    out = np.column_stack([a[:, 0] + f * (poses[seg + 1, 0] - a[:, 0]), a[:, 1] + f * (poses[seg + 1, 1] - a[:, 1]),
+                           a[:, 2] + f * dpsi[seg]])
+    end = f == 1.0
+    out[end] = poses[seg[end] + 1]  # the given poses exactly
+    ts = t[seg] + f * (t[seg + 1] - t[seg])
+    ts[end] = t[seg[end] + 1]
+    return np.vstack([poses[:1], out]), np.concatenate([t[:1], ts])
+
+
 def path_cross_track(track: Track, plan: ReplayPlan, x: np.ndarray, y: np.ndarray, t_rel: np.ndarray,
                      warnings: list[str]) -> tuple[np.ndarray, np.ndarray, PathWindow]:
     """Cross-track distance [m] of the samples flown on the planned path (module docstring).
@@ -483,10 +535,12 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
             for j in range(len(plan.targets)):
                 inside[j, i] = bool((b >> j) & 1)
         poses = np.column_stack([x, y, psi])
-        # the window's samples with its edges at the lines, in time order
+        # the window's samples with its edges at the lines, in time order, and the track between
         t_sc = np.concatenate([t_rel[score], edges[:, 3]])
         order = np.argsort(t_sc, kind="stable")
         p_sc, t_sc = np.vstack([poses[score], edges[:, :3]])[order], t_sc[order]
+        gap_s = MAX_GAP_INTERVALS * float(np.median(np.diff(t_rel))) if track.n_samples > 1 else 0.0
+        p_sc, t_sc = between_samples(p_sc, t_sc, gap_s)
         outside = ~score
         for j, tgt in enumerate(plan.targets):
             cov = target_coverage(p_sc, t_sc, (tgt.x_m, tgt.y_m), plan.footprint_length_m,
