@@ -42,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dynamics", choices=DYNAMICS, default=PREDICTION_DYNAMICS,
                         help=f"vehicle model (default {PREDICTION_DYNAMICS}): sitl_plane, the port of ArduPilot "
                              "SITL's plane physics under ArduPlane's attitude loops and TECS, whose thinnest "
-                             "margins agree with real SITL's as closely as SITL repeats itself; or point_mass, "
+                             "margins agree with real SITL's nearly as closely as SITL repeats itself; or point_mass, "
                              "the faster model plan's own checks fly (docs/FLIGHT_MODEL.md)")
     parser.add_argument("--max-time", type=float, default=7200.0, metavar="S",
                         help="stop the flight after this long [s] (default 7200)")
