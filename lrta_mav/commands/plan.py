@@ -187,7 +187,7 @@ def _report(pm: object, out: Path, names: list[str]) -> None:
         at_m = pm.first_sensed_depth[i] * pm.step_length_m
         print(f"  {tg.name:>8}: seen at {at_m:7.0f} m / {at_m / m.vehicle.airspeed_m_s:5.0f} s,"
               f" margin planned {pm.planned_coverage[i].margin_m:6.1f} m, "
-              f"{'flight model' if t.track_following else 'along the legs'} "
+              f"{'point-mass model' if t.track_following else 'along the legs'} "
               f"{pm.flown_coverage[i].margin_m:6.1f} m")
     for n in pm.notes:
         print(f"note: {n}")
