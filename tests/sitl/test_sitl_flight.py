@@ -57,3 +57,18 @@ def test_tight_mission_on_sitl_follows_the_path_and_sees_every_target(sitl_ready
     while i < track.n_samples - 1 and along[i] < 0:
         i += 1
     assert abs(math.degrees(math.remainder(float(lt.heading_rad[i]) - psi0, 2 * math.pi))) < 5.0
+    # simulate's prediction model on the same items scores every target close to SITL (issue 12
+    # part 4; measured on two such flights: gaps up to 1.07-1.32 m, where the point mass, plan's own
+    # model, is 7.2 m optimistic on T1)
+    from dataclasses import replace
+
+    from lrta_mav.mission.flightmodel import mission_config
+    from lrta_mav.sim.config import PREDICTION_DYNAMICS
+    from lrta_mav.sim.run import simulate
+    from lrta_mav.sim.track import track_from_flight
+
+    cfg = replace(mission_config(m, guidance=pm.guidance), start_heading_deg=m.start.heading_deg)
+    cfg = replace(cfg, aircraft=replace(cfg.aircraft, dynamics=PREDICTION_DYNAMICS))
+    model = replay(track_from_flight(simulate(pm.items, cfg)), plan)
+    gaps = {t.name: round(t.margin_m - s.margin_m, 2) for t, s in zip(model.targets, rep.targets, strict=True)}
+    assert all(abs(g) <= 2.0 for g in gaps.values()), gaps
