@@ -70,6 +70,9 @@ BETWEEN_SAMPLES_DEG = 0.25
 #: ... but not across a gap in the telemetry longer than this many median sample intervals (a
 #: dropout: the track flown in it is not known).
 MAX_GAP_INTERVALS = 2.5
+#: ... and with at most this many poses per interval (a damaged log's jump or spin between two
+#: samples is not worth more, and a long log's poses stay bounded).
+MAX_POSES_BETWEEN = 50
 
 
 @dataclass(frozen=True)
@@ -402,14 +405,16 @@ def between_samples(poses: np.ndarray, t: np.ndarray, max_gap_s: float) -> tuple
     poses, t : numpy.ndarray
         The poses and times with, between every two consecutive poses no more than ``max_gap_s``
         apart, poses interpolated linearly (heading the short way round) at most
-        :data:`BETWEEN_SAMPLES_M` and :data:`BETWEEN_SAMPLES_DEG` apart; the given poses are kept.
+        :data:`BETWEEN_SAMPLES_M` and :data:`BETWEEN_SAMPLES_DEG` apart (at most
+        :data:`MAX_POSES_BETWEEN` per interval); the given poses are kept.
     """
     if poses.shape[0] < 2:
         return poses, t
     step = np.hypot(np.diff(poses[:, 0]), np.diff(poses[:, 1]))
     dpsi = (np.diff(poses[:, 2]) + math.pi) % (2.0 * math.pi) - math.pi
     k = np.maximum(np.ceil(step / BETWEEN_SAMPLES_M), np.ceil(np.abs(np.degrees(dpsi)) / BETWEEN_SAMPLES_DEG))
-    k = np.where(np.diff(t) <= max_gap_s, np.clip(k, 1, 1000), 1).astype(np.int64)
+    k = np.where(np.diff(t) <= max_gap_s, np.clip(np.nan_to_num(k, nan=1.0), 1, MAX_POSES_BETWEEN), 1)
+    k = k.astype(np.int64)
     seg = np.repeat(np.arange(k.size), k)  # the interval of each output pose after the first
     f = (np.arange(seg.size) - np.repeat(np.cumsum(k) - k, k) + 1) / np.repeat(k, k)
     a = poses[seg]

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from lrta_mav.replay import analysis
-from lrta_mav.replay.analysis import BETWEEN_SAMPLES_DEG, BETWEEN_SAMPLES_M, between_samples, replay
+from lrta_mav.replay.analysis import BETWEEN_SAMPLES_DEG, BETWEEN_SAMPLES_M, MAX_POSES_BETWEEN, between_samples, replay
 from lrta_mav.replay.plan import load_plan
 from lrta_mav.telemetry.tlog import read_tlog
 
@@ -40,6 +40,14 @@ def test_no_track_is_invented_across_a_telemetry_gap() -> None:
     p, ts = between_samples(poses, t, max_gap_s=0.25)
     assert np.all(p[ts > 0.1] == poses[2]) and np.sum(ts > 0.1) == 1
     assert p.shape[0] == 1 + 4 + 1  # 2 m at 0.5 m, then the sample after the gap alone
+
+
+def test_a_damaged_log_s_jump_gets_a_bounded_number_of_poses() -> None:
+    """A 5 km jump and a NaN heading between samples 0.1 s apart: at most MAX_POSES_BETWEEN each."""
+    poses = np.array([[0.0, 0.0, 0.0], [5000.0, 0.0, 3.0], [5000.0, 1.0, float("nan")], [5000.0, 2.0, 0.0]])
+    t = np.array([0.0, 0.1, 0.2, 0.3])
+    p, ts = between_samples(poses, t, max_gap_s=0.25)
+    assert p.shape[0] <= 1 + 3 * MAX_POSES_BETWEEN and np.all(np.diff(ts) > 0.0)
 
 
 def _records(raw: bytes) -> list[tuple[int, bytes]]:
