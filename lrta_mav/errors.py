@@ -124,6 +124,11 @@ def _short_repr(value: Any) -> str:
     return r if len(r) <= MAX_VALUE_REPR else r[: MAX_VALUE_REPR - 25] + f"... ({len(r)} characters)"
 
 
+class EnvelopeError(InputError):
+    """A vehicle model cannot fly the given settings (the SITL plane port has no trim at the
+    mission's airspeed, say); the caller may fly another model instead."""
+
+
 class PlanningError(LrtaMavError):
     """The planner could not produce a feasible path (says why and within what depth)."""
 

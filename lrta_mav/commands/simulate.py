@@ -39,11 +39,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--wp-radius", type=float, metavar="M", help="WP_RADIUS [m]")
     from lrta_mav.sim.config import DYNAMICS, PREDICTION_DYNAMICS
 
-    parser.add_argument("--dynamics", choices=DYNAMICS, default=PREDICTION_DYNAMICS,
-                        help=f"vehicle model (default {PREDICTION_DYNAMICS}): sitl_plane, the port of ArduPilot "
-                             "SITL's plane physics under ArduPlane's attitude loops and TECS, whose thinnest "
-                             "margins agree with real SITL's nearly as closely as SITL repeats itself; or point_mass, "
-                             "the faster model plan's own checks fly (docs/FLIGHT_MODEL.md)")
+    parser.add_argument("--dynamics", choices=DYNAMICS, default=None,
+                        help=f"vehicle model (default {PREDICTION_DYNAMICS}, or point_mass with a warning where "
+                             "it cannot fly the airspeed): sitl_plane, the port of ArduPilot SITL's plane physics "
+                             "under ArduPlane's attitude loops and TECS, whose thinnest margins agree with real "
+                             "SITL's nearly as closely as SITL repeats itself; or point_mass, the faster model "
+                             "plan's own checks fly (docs/FLIGHT_MODEL.md)")
     parser.add_argument("--max-time", type=float, default=7200.0, metavar="S",
                         help="stop the flight after this long [s] (default 7200)")
     parser.add_argument("--json", action="store_true", help="print the flight summary as JSON")
@@ -51,10 +52,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import json
+    import sys
     from dataclasses import replace
 
+    from lrta_mav.errors import EnvelopeError
     from lrta_mav.mission.files import load_sim_mission
-    from lrta_mav.sim.config import Wind
+    from lrta_mav.sim.config import PREDICTION_DYNAMICS, Wind
     from lrta_mav.sim.run import simulate
     from lrta_mav.sim.telemetry import write_tlog
 
@@ -79,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     ac, g = cfg.aircraft, cfg.guidance
     if args.airspeed is not None:
         ac = replace(ac, airspeed_m_s=args.airspeed)
-    ac = replace(ac, dynamics=args.dynamics)
+    ac = replace(ac, dynamics=args.dynamics or PREDICTION_DYNAMICS)
     if args.roll_limit is not None:
         g = replace(g, roll_limit_deg=args.roll_limit)
     if args.navl1_period is not None:
@@ -88,7 +91,16 @@ def run(args: argparse.Namespace) -> int:
         g = replace(g, wp_radius_m=args.wp_radius)
     wind = cfg.wind if args.wind_speed is None else Wind(args.wind_speed, args.wind_from % 360.0)
     cfg = replace(cfg, aircraft=ac, guidance=g, wind=wind, max_time_s=args.max_time)
-    log = simulate(sm.items, cfg, source=args.mission)
+    try:
+        log = simulate(sm.items, cfg, source=args.mission)
+    except EnvelopeError as exc:
+        if args.dynamics is not None:  # asked for by name: say so, exit 2
+            raise
+        print(f"lrta-mav: warning: {exc}; flying the point mass instead (--dynamics point_mass)",
+              file=sys.stderr)
+        ac = replace(ac, dynamics="point_mass")
+        cfg = replace(cfg, aircraft=ac)
+        log = simulate(sm.items, cfg, source=args.mission)
     nbytes = write_tlog(args.out, log)
     reached = log.reached()
     info = {"mission": args.mission, "kind": sm.kind, "out": args.out, "bytes": nbytes,
@@ -108,8 +120,6 @@ def run(args: argparse.Namespace) -> int:
         print(f"  wrote {args.out} ({nbytes} bytes, {len(log.samples)} samples at "
               f"{cfg.telemetry_rate_hz:g} Hz)")
     if log.end_reason == "max_time":
-        import sys
-
         print(f"lrta-mav: warning: the flight was stopped at --max-time {args.max_time:g} s before the "
               "mission ended", file=sys.stderr)
     return 0

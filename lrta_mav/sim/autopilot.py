@@ -33,7 +33,7 @@ from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
-from lrta_mav.errors import InputError
+from lrta_mav.errors import EnvelopeError, InputError
 from lrta_mav.geo import LocalFrame
 from lrta_mav.guidance import GRAVITY_M_S2
 from lrta_mav.items import (
@@ -228,12 +228,16 @@ class Simulator:
         if ac.dynamics == "sitl_plane":
             g = self.config.guidance
             sp = ac.sitl_plane or SitlPlaneParams()
-            self._plane = SitlPlaneVehicle(
-                replace(sp, physics_rate_hz=ac.physics_rate_hz, climb_rate_m_s=ac.climb_rate_m_s,
-                        sink_rate_m_s=ac.sink_rate_m_s),
-                (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip),
-                self.home.alt_amsl_m if sp.home_amsl_m is None else sp.home_amsl_m, self.alt, self.yaw,
-                ac.airspeed_m_s, self._wind, self.config.dt_s, tas_per_eas=ac.tas_ratio)
+            try:
+                self._plane = SitlPlaneVehicle(
+                    replace(sp, physics_rate_hz=ac.physics_rate_hz, climb_rate_m_s=ac.climb_rate_m_s,
+                            sink_rate_m_s=ac.sink_rate_m_s),
+                    (g.yaw2srv_damp, g.yaw2srv_int, g.yaw2srv_slip),
+                    self.home.alt_amsl_m if sp.home_amsl_m is None else sp.home_amsl_m, self.alt, self.yaw,
+                    ac.airspeed_m_s, self._wind, self.config.dt_s, tas_per_eas=ac.tas_ratio)
+            except ValueError as exc:  # no trim: outside the SITL plane's envelope
+                raise EnvelopeError(f"the SITL plane port cannot fly {ac.airspeed_m_s:g} m/s: {exc}",
+                                    source=source, field="dynamics", value=ac.dynamics) from None
         elif ac.dynamics != "point_mass":
             raise InputError(f"unknown dynamics {ac.dynamics!r} ({', '.join(DYNAMICS)})", source=source)
         self._start = 1 if has_home_item(items) else 0

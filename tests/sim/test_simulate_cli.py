@@ -63,3 +63,21 @@ def test_a_bad_output_path_fails_before_the_flight(tmp_path: Path, monkeypatch, 
     monkeypatch.setattr(lrta_mav.sim.run, "simulate", never)
     code = main(["simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"), "-o", "/proc/x.tlog"])
     assert code == 2 and "--out" in capsys.readouterr().err
+
+
+def test_an_airspeed_the_sitl_plane_cannot_fly_falls_back_to_the_point_mass(tmp_path: Path) -> None:
+    """35 m/s: SITL's plane has no trim there (throttle above 1). By default simulate says so and
+    flies the point mass; asked for the port by name, it fails with one line and writes nothing."""
+    out = tmp_path / "f.tlog"
+    base = [sys.executable, "-m", "lrta_mav", "simulate", str(FIXTURES / "arc_roll45_wprad30.waypoints"),
+            "--out", str(out), "--airspeed", "35", "--max-time", "120"]
+    r = subprocess.run([*base, "--json"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["dynamics"] == "point_mass"
+    assert "cannot fly 35 m/s" in r.stderr and "flying the point mass instead" in r.stderr
+    assert out.exists()
+    out.unlink()
+    r = subprocess.run([*base, "--dynamics", "sitl_plane"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "cannot fly 35 m/s" in r.stderr
+    assert not out.exists()
