@@ -5,7 +5,6 @@ margins that no longer depend on the telemetry's rate and phase."""
 from __future__ import annotations
 
 import math
-import struct
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +14,7 @@ from lrta_mav.replay import analysis
 from lrta_mav.replay.analysis import BETWEEN_SAMPLES_DEG, BETWEEN_SAMPLES_M, MAX_POSES_BETWEEN, between_samples, replay
 from lrta_mav.replay.plan import load_plan
 from lrta_mav.telemetry.tlog import read_tlog
+from tests.helpers.tlog_records import join, msgid, records
 
 FIX = Path(__file__).resolve().parents[2] / "sitl_fixtures" / "flights"
 GLOBAL_POSITION_INT, ATTITUDE = 33, 30
@@ -50,30 +50,19 @@ def test_a_damaged_log_s_jump_gets_a_bounded_number_of_poses() -> None:
     assert p.shape[0] <= 1 + 3 * MAX_POSES_BETWEEN and np.all(np.diff(ts) > 0.0)
 
 
-def _records(raw: bytes) -> list[tuple[int, bytes]]:
-    out, i = [], 0
-    while i < len(raw):
-        (t,) = struct.unpack(">Q", raw[i:i + 8])
-        n = raw[i + 9]
-        flen = 12 + n + (13 if raw[i + 10] & 1 else 0)
-        out.append((t, raw[i + 8:i + 8 + flen]))
-        i += 8 + flen
-    return out
-
-
 def _at_5_hz(tmp_path: Path, phase: int) -> Path:
     """The SITL fixture's tlog with every other position and attitude message dropped."""
     count = {GLOBAL_POSITION_INT: 0, ATTITUDE: 0}
     out = []
-    for t, frame in _records((FIX / "three_targets_tight.tlog").read_bytes()):
-        msgid = frame[7] | frame[8] << 8 | frame[9] << 16
-        if msgid in count:
-            count[msgid] += 1
-            if count[msgid] % 2 != phase:
+    for t, frame in records((FIX / "three_targets_tight.tlog").read_bytes()):
+        m = msgid(frame)
+        if m in count:
+            count[m] += 1
+            if count[m] % 2 != phase:
                 continue
-        out.append(struct.pack(">Q", t) + frame)
+        out.append((t, frame))
     path = tmp_path / f"five_hz_{phase}.tlog"
-    path.write_bytes(b"".join(out))
+    path.write_bytes(join(out))
     return path
 
 

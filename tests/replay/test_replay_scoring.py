@@ -5,7 +5,6 @@ reads logs whose timestamps are all 0 / all 0xFF, and exits 8 when the mission w
 from __future__ import annotations
 
 import json
-import struct
 from pathlib import Path
 
 import pytest
@@ -15,6 +14,7 @@ from lrta_mav.errors import EXIT_MISSION_NOT_ACHIEVED, InputError
 from lrta_mav.replay.analysis import replay
 from lrta_mav.replay.plan import load_plan
 from lrta_mav.telemetry.tlog import read_tlog
+from tests.helpers.tlog_records import join, records
 
 ROOT = Path(__file__).resolve().parents[2]
 MISSION = ROOT / "missions" / "three_targets.yaml"
@@ -78,15 +78,8 @@ def test_replay_exits_8_when_no_target_was_seen(flown: tuple[Path, Path], tmp_pa
 def test_log_with_implausible_timestamps_still_has_its_positions(flown: tuple[Path, Path], tmp_path: Path,
                                                                   stamp: int) -> None:
     _summary, tlog = flown
-    raw = bytearray(tlog.read_bytes())
-    i = 0
-    while i < len(raw):  # every record: 8-byte stamp + one MAVLink 2 frame
-        n = raw[i + 9]
-        flen = 12 + n + (13 if raw[i + 10] & 1 else 0)
-        raw[i:i + 8] = struct.pack(">Q", stamp)
-        i += 8 + flen
     bad = tmp_path / "stamps.tlog"
-    bad.write_bytes(bytes(raw))
+    bad.write_bytes(join([(stamp, frame) for _t, frame in records(tlog.read_bytes())]))  # every record restamped
     track = read_tlog(bad)
     good = read_tlog(tlog)
     assert track.n_samples == good.n_samples

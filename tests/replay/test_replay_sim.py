@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -17,6 +16,7 @@ from lrta_mav.replay.plan import load_plan
 from lrta_mav.sim.run import simulate
 from lrta_mav.sim.telemetry import tlog_bytes
 from lrta_mav.telemetry.tlog import read_tlog
+from tests.helpers.tlog_records import join, msgid, records
 from tests.sim.helpers import square_mission
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -29,27 +29,6 @@ def flown(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("sim") / "three.tlog"
     assert main(["simulate", str(MISSION), "--out", str(out)]) == 0
     return out
-
-
-def _records(raw: bytes) -> list[tuple[int, bytes]]:
-    """Split tlog bytes into (timestamp, frame) records (MAVLink 2 frames only)."""
-    out = []
-    i = 0
-    while i < len(raw):
-        (t,) = struct.unpack(">Q", raw[i:i + 8])
-        n = raw[i + 9]
-        flen = 12 + n + (13 if raw[i + 10] & 1 else 0)
-        out.append((t, raw[i + 8:i + 8 + flen]))
-        i += 8 + flen
-    return out
-
-
-def _join(recs: list[tuple[int, bytes]]) -> bytes:
-    return b"".join(struct.pack(">Q", t) + f for t, f in recs)
-
-
-def _msgid(frame: bytes) -> int:
-    return frame[7] | frame[8] << 8 | frame[9] << 16
 
 
 def test_planned_mission_flown_in_the_model_sees_every_target(flown: Path, capsys: pytest.CaptureFixture[str]
@@ -118,11 +97,11 @@ def test_garbage_bytes_are_skipped_with_a_warning(tmp_path: Path, square_raw: by
     import random
 
     rng = random.Random(6)
-    recs = _records(square_raw)
+    recs = records(square_raw)
     junk = bytes(rng.randrange(256) for _ in range(300))
     mid = len(recs) // 2
     if where == "middle":
-        raw = _join(recs[:mid]) + junk + _join(recs[mid:])
+        raw = join(recs[:mid]) + junk + join(recs[mid:])
     elif where == "start":
         raw = junk + square_raw
     else:
@@ -149,11 +128,11 @@ def read_tlog_bytes(tmp_path: Path, raw: bytes):  # type: ignore[no-untyped-def]
 @pytest.mark.parametrize("jump_us, words", [(3_600_000_000, "jumps forward"), (-600_000_000, "backwards")])
 def test_time_jump_is_reported_and_file_order_kept(tmp_path: Path, square_raw: bytes, jump_us: int,
                                                    words: str) -> None:
-    recs = _records(square_raw)
+    recs = records(square_raw)
     mid = len(recs) // 2
     recs = recs[:mid] + [(t + jump_us, f) for t, f in recs[mid:]]  # +1 h / -10 min
     p = tmp_path / "jump.tlog"
-    p.write_bytes(_join(recs))
+    p.write_bytes(join(recs))
     tr = read_tlog(p)
     assert any(words in w for w in tr.warnings)
     rep = replay(tr, load_plan_for_square(tmp_path))
@@ -162,16 +141,16 @@ def test_time_jump_is_reported_and_file_order_kept(tmp_path: Path, square_raw: b
 
 
 def test_missing_message_types(tmp_path: Path, square_raw: bytes) -> None:
-    recs = _records(square_raw)
+    recs = records(square_raw)
     # no GLOBAL_POSITION_INT (33): the track comes from GPS_RAW_INT (24)
     p = tmp_path / "nogpi.tlog"
-    p.write_bytes(_join([r for r in recs if _msgid(r[1]) != 33]))
+    p.write_bytes(join([r for r in recs if msgid(r[1]) != 33]))
     tr = read_tlog(p)
     assert tr.position_source == "GPS_RAW_INT" and tr.n_samples > 100
     assert any("GPS_RAW_INT" in w for w in tr.warnings)
     # no ATTITUDE (30) and no MISSION_ITEM_REACHED (46): warnings, heading from hdg
     p2 = tmp_path / "noatt.tlog"
-    p2.write_bytes(_join([r for r in recs if _msgid(r[1]) not in (30, 46)]))
+    p2.write_bytes(join([r for r in recs if msgid(r[1]) not in (30, 46)]))
     tr2 = read_tlog(p2)
     assert any("ATTITUDE" in w for w in tr2.warnings) and any("MISSION_ITEM_REACHED" in w for w in tr2.warnings)
     plan = load_plan_for_square(tmp_path)
@@ -185,13 +164,13 @@ def test_missing_message_types(tmp_path: Path, square_raw: bytes) -> None:
     assert rep.xtrack_max_m == pytest.approx(full.xtrack_max_m, abs=0.5)
     # without MISSION_CURRENT (42) as well: closest approach to the path's ends, with a warning
     p2b = tmp_path / "nocur.tlog"
-    p2b.write_bytes(_join([r for r in recs if _msgid(r[1]) not in (30, 46, 42)]))
+    p2b.write_bytes(join([r for r in recs if msgid(r[1]) not in (30, 46, 42)]))
     rep2 = replay(read_tlog(p2b), plan)
     assert rep2.window.method == "closest approach"
     assert any("closest approach" in w for w in rep2.warnings)
     # no position at all: one clear error
     p3 = tmp_path / "nopos.tlog"
-    p3.write_bytes(_join([r for r in recs if _msgid(r[1]) not in (33, 24)]))
+    p3.write_bytes(join([r for r in recs if msgid(r[1]) not in (33, 24)]))
     with pytest.raises(InputError, match="no GLOBAL_POSITION_INT or GPS_RAW_INT"):
         read_tlog(p3)
 
