@@ -20,26 +20,21 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT))
-from sitl_model_gap import MISSIONS, WINDS, best_margin, kept_plan, replay_margins, window  # noqa: E402
+from sitl_model_gap import best_margin, kept_cases, replay_margins, window  # noqa: E402
 
 from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
 
 keep = Path(sys.argv[1])
 rows = []
-for mission in MISSIONS:
-    for wind in WINDS:
-        kept = kept_plan(keep, mission, wind)
-        if kept is None:
-            continue
-        tag, _pm, plan = kept
-        out = {"tag": tag}
-        for who in ("sitl", "model"):
-            tr = read_tlog(keep / f"{tag}.{who}.tlog")
-            old = min(best_margin(window(tr, plan), t, plan) for t in plan.targets)
-            new = min(replay_margins(tr, plan).values())
-            out[who] = (old, new)
-        rows.append(out)
-        print(tag, {k: tuple(round(v, 2) for v in out[k]) for k in ("sitl", "model")}, flush=True)
+for _wind, tag, _pm, plan in kept_cases(keep):
+    out = {"tag": tag}
+    for who in ("sitl", "model"):
+        tr = read_tlog(keep / f"{tag}.{who}.tlog")
+        old = min(best_margin(window(tr, plan), t, plan) for t in plan.targets)
+        new = min(replay_margins(tr, plan).values())
+        out[who] = (old, new)
+    rows.append(out)
+    print(tag, {k: tuple(round(v, 2) for v in out[k]) for k in ("sitl", "model")}, flush=True)
 old_gap = np.array([r["model"][0] - r["sitl"][0] for r in rows])
 new_gap = np.array([r["model"][1] - r["sitl"][1] for r in rows])
 d_sitl = np.array([r["sitl"][1] - r["sitl"][0] for r in rows])

@@ -50,7 +50,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from sitl_model_gap import MISSIONS, WINDS, best_margin, kept_plan, replay_margins, window  # noqa: E402
+from sitl_model_gap import MISSIONS, best_margin, kept_cases, replay_margins, window  # noqa: E402
 
 from lrta_mav.formats.wpl import format_wpl, read_wpl  # noqa: E402
 from lrta_mav.geo import LocalFrame  # noqa: E402
@@ -347,21 +347,16 @@ def plan_cases(keep: Path) -> list[dict[str, Any]]:
     """Plan every kept case with this checkout; SITL's window and margins (as ``replay`` scores
     them, and over the window's samples alone)."""
     out = []
-    for mission in MISSIONS:
-        for w in WINDS:
-            kept = kept_plan(keep, mission, w)
-            if kept is None:
-                continue
-            tag, pm, plan = kept
-            items = read_wpl(keep / f"{tag}.waypoints")
-            s_track = read_tlog(keep / f"{tag}.sitl.tlog")
-            s_win = window(s_track, plan)
-            cfg = replace(mission_config(pm.mission, guidance=pm.guidance), wind=Wind(*w),
-                          start_heading_deg=pm.mission.start.heading_deg)
-            out.append({"tag": tag, "wind": w, "items": items, "plan": plan, "cfg": cfg, "S": s_win,
-                        "same": format_wpl(pm.items) == (keep / f"{tag}.waypoints").read_text(),
-                        "sitl": replay_margins(s_track, plan),
-                        "sitl_samples": {t.name: best_margin(s_win, t, plan) for t in plan.targets}})
+    for w, tag, pm, plan in kept_cases(keep):
+        items = read_wpl(keep / f"{tag}.waypoints")
+        s_track = read_tlog(keep / f"{tag}.sitl.tlog")
+        s_win = window(s_track, plan)
+        cfg = replace(mission_config(pm.mission, guidance=pm.guidance), wind=Wind(*w),
+                      start_heading_deg=pm.mission.start.heading_deg)
+        out.append({"tag": tag, "wind": w, "items": items, "plan": plan, "cfg": cfg, "S": s_win,
+                    "same": format_wpl(pm.items) == (keep / f"{tag}.waypoints").read_text(),
+                    "sitl": replay_margins(s_track, plan),
+                    "sitl_samples": {t.name: best_margin(s_win, t, plan) for t in plan.targets}})
     return out
 
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -92,6 +93,16 @@ def kept_plan(keep: Path, mission: str, wind: tuple[float, float]) -> tuple[str,
     m0 = load_mission(ROOT / "missions" / f"{mission}.yaml")
     pm = plan_mission(replace(m0, wind=MissionWind(wind[0], wind[1] % 360.0)), turn_radius="tight")
     return tag, pm, plan_from_planned(pm, mission)
+
+
+def kept_cases(keep: Path) -> Iterator[tuple[tuple[float, float], str, Any, Any]]:
+    """``(wind, tag, PlannedMission, ReplayPlan)`` of every kept SITL flight in ``keep``
+    (:func:`kept_plan`), missions and winds in the order of :data:`MISSIONS` and :data:`WINDS`."""
+    for mission in MISSIONS:
+        for wind in WINDS:
+            kept = kept_plan(keep, mission, wind)
+            if kept is not None:
+                yield (wind, *kept)
 
 
 def compare(keep: Path, mission: str, wind: tuple[float, float]) -> dict[str, Any] | None:

@@ -25,7 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT))
-from sitl_model_gap import MISSIONS, WINDS, kept_plan, replay_margins  # noqa: E402
+from sitl_model_gap import kept_cases, replay_margins  # noqa: E402
 
 from lrta_mav.telemetry.tlog import read_tlog  # noqa: E402
 
@@ -42,26 +42,21 @@ def main(argv: list[str]) -> int:
         return 2
     keep_a, keep_b = (Path(a) for a in argv)
     smallest, every = [], []
-    for mission in MISSIONS:
-        for wind in WINDS:
-            kept = kept_plan(keep_a, mission, wind)
-            if kept is None:
-                continue
-            tag, _pm, plan = kept
-            wa, wb = keep_a / f"{tag}.waypoints", keep_b / f"{tag}.waypoints"
-            if not (keep_b / f"{tag}.sitl.tlog").exists():
-                print(f"{tag}: not in {keep_b}, left out")
-                continue
-            if wa.read_bytes() != wb.read_bytes():
-                print(f"{tag}: the two runs flew different waypoints, left out")
-                continue
-            ma = replay_margins(read_tlog(keep_a / f"{tag}.sitl.tlog"), plan)
-            mb = replay_margins(read_tlog(keep_b / f"{tag}.sitl.tlog"), plan)
-            smallest.append(min(mb.values()) - min(ma.values()))
-            every.extend(mb[k] - ma[k] for k in ma if k in mb)
-            print(f"{tag}: smallest margin A {min(ma.values()):+.2f} m, B {min(mb.values()):+.2f} m; "
-                  f"per target B - A {', '.join(f'{k} {mb[k] - ma[k]:+.2f}' for k in ma if k in mb)}",
-                  flush=True)
+    for _wind, tag, _pm, plan in kept_cases(keep_a):
+        wa, wb = keep_a / f"{tag}.waypoints", keep_b / f"{tag}.waypoints"
+        if not (keep_b / f"{tag}.sitl.tlog").exists():
+            print(f"{tag}: not in {keep_b}, left out")
+            continue
+        if wa.read_bytes() != wb.read_bytes():
+            print(f"{tag}: the two runs flew different waypoints, left out")
+            continue
+        ma = replay_margins(read_tlog(keep_a / f"{tag}.sitl.tlog"), plan)
+        mb = replay_margins(read_tlog(keep_b / f"{tag}.sitl.tlog"), plan)
+        smallest.append(min(mb.values()) - min(ma.values()))
+        every.extend(mb[k] - ma[k] for k in ma if k in mb)
+        print(f"{tag}: smallest margin A {min(ma.values()):+.2f} m, B {min(mb.values()):+.2f} m; "
+              f"per target B - A {', '.join(f'{k} {mb[k] - ma[k]:+.2f}' for k in ma if k in mb)}",
+              flush=True)
     if not smallest:
         print("no flight kept in both folders", file=sys.stderr)
         return 1
