@@ -511,8 +511,9 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
     lt = local_track(track, plan.frame)
     x, y, psi, t_rel = lt.x_m, lt.y_m, lt.heading_rad, lt.t_s
     dt = np.diff(t_rel, append=t_rel[-1])
+    sample_s = float(np.median(np.diff(t_rel))) if track.n_samples > 1 else 0.0  # the telemetry's interval
     if track.n_samples > 1:
-        dt[-1] = float(np.median(np.diff(t_rel)))
+        dt[-1] = sample_s
     # the planned window (from leaving the start waypoint to reaching the last path waypoint)
     d, in_win, win = path_cross_track(track, plan, x, y, t_rel, warnings)
     score = in_win.copy()
@@ -544,8 +545,7 @@ def replay(track: Track, plan: ReplayPlan) -> ReplayReport:
         t_sc = np.concatenate([t_rel[score], edges[:, 3]])
         order = np.argsort(t_sc, kind="stable")
         p_sc, t_sc = np.vstack([poses[score], edges[:, :3]])[order], t_sc[order]
-        gap_s = MAX_GAP_INTERVALS * float(np.median(np.diff(t_rel))) if track.n_samples > 1 else 0.0
-        p_sc, t_sc = between_samples(p_sc, t_sc, gap_s)
+        p_sc, t_sc = between_samples(p_sc, t_sc, MAX_GAP_INTERVALS * sample_s)
         outside = ~score
         for j, tgt in enumerate(plan.targets):
             cov = target_coverage(p_sc, t_sc, (tgt.x_m, tgt.y_m), plan.footprint_length_m,
