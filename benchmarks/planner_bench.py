@@ -167,7 +167,7 @@ def main(argv: list[str] | None = None) -> int:
     load = f"load average {load_start[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end"
     machine = (f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared with other jobs; "
                f"{load}), Python {platform.python_version()}")
-    result = {"command": "python benchmarks/planner_bench.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+    result = {"command": recorded_command(argv if argv is not None else sys.argv[1:]),
               "machine": machine, "rows": rows, "prepare": prep, "cli": cli}
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -196,6 +196,23 @@ def main(argv: list[str] | None = None) -> int:
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     return 0
 
+
+
+def recorded_command(args: list[str]) -> str:
+    """The command line as the results record it: an ``--out`` outside the repository is written
+    ``<out>``, so that no machine's path lands in ``benchmarks/results``."""
+    shown: list[str] = []
+    for i, arg in enumerate(args):
+        prev = args[i - 1] if i else ""
+        value = arg.split("=", 1)[1] if arg.startswith("--out=") else (arg if prev == "--out" else None)
+        if value is not None and Path(value).is_absolute():
+            try:
+                value = str(Path(value).resolve().relative_to(REPO))
+            except ValueError:
+                value = "<out>"
+            arg = "--out=" + value if arg.startswith("--out=") else value
+        shown.append(arg)
+    return "python benchmarks/planner_bench.py " + " ".join(shown)
 
 if __name__ == "__main__":
     sys.exit(main())
