@@ -43,6 +43,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-pair-bounds", action="store_true",
                    help="LRTA*/NILRTA*: the paper's plain LRTA*, without the exact IDA* bounds that start "
                         "after 1,000,000 node visits")
+    p.add_argument("--no-incumbent", action="store_true",
+                   help="astar: IDA* from the built-in initial path alone (default: NILRTA* runs first, within "
+                        "the same limits, and IDA* starts from its path: the upper bound it proves or improves, "
+                        "and the answer if it is stopped)")
     p.add_argument("--json", action="store_true", help="print one JSON object (the result format of docs/PLANNER.md)")
     p.add_argument("--out", "-o", default=None, metavar="FILE.json",
                    help="also write the JSON result to this file (atomically)")
@@ -75,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     assert algorithm is not None and engine is not None and max_nodes is not None and ni_trials is not None
     search = prepare(scenario, algorithm, heuristic=heuristic, engine=engine, ni_trials=ni_trials,
-                     pair_bounds=not args.no_pair_bounds)
+                     pair_bounds=not args.no_pair_bounds, incumbent=not args.no_incumbent)
     assert on_max_nodes is not None
     result = search.run(Limits(time_s=time_limit, node_visits=node_limit, trials=trial_limit, max_nodes=max_nodes,
                                on_max_nodes=on_max_nodes))

@@ -31,8 +31,13 @@ from lrta_mav.planner.lrta import LrtaOutcome
 from lrta_mav.planner.result import (
     LRTA_PAIR_BOUNDS,
     NO_PAIR_BOUNDS,
+    STATUS_CALLBACK,
     STATUS_CONVERGED,
+    STATUS_DEADLINE,
+    STATUS_NODE_VISITS,
     STATUS_PAPER_CONVERGED,
+    STATUS_TIME,
+    STATUS_TRIALS,
     Limits,
     PairBounds,
     SearchResult,
@@ -92,6 +97,9 @@ class PreparedSearch:
         NILRTA*'s coarse tree for its coarse seed (:mod:`.seed`; ``None``: no coarse seed).
     coarse_trials : int
         Non-improving trials of the coarse seed's run.
+    incumbent : PreparedSearch or None
+        ``astar`` only: the NILRTA* search whose path IDA* starts from (its upper bound and its answer
+        when stopped); ``None``: IDA* from the built-in initial path (or ``initial_moves``).
     prepare_s : float
         Wall time the preparation took [s] (kernels, tables).
     """
@@ -112,6 +120,7 @@ class PreparedSearch:
     seed_trials: int = SEED_NI_TRIALS
     coarse: CoarseTree | None = None
     coarse_trials: int = COARSE_NI_TRIALS
+    incumbent: PreparedSearch | None = None
 
     @property
     def admissible(self) -> bool:
@@ -141,7 +150,7 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
             engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS, initial_moves: str | None = None,
             pair_bounds: bool | PairBounds = True, kernels: str | None = None,
             seeds: tuple[str, ...] | None = None, seed_trials: int = SEED_NI_TRIALS,
-            coarse_trials: int | None = None) -> PreparedSearch:
+            coarse_trials: int | None = None, incumbent: bool = True) -> PreparedSearch:
     """Do the one-off work of a search before its clock starts (see :func:`solve` for the parameters).
 
     ``seeds``: NILRTA*'s loop prefixes (default :func:`~lrta_mav.planner.seed.seed_prefixes` of the step for
@@ -150,6 +159,11 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
     ``coarse_trials``: non-improving trials of NILRTA*'s coarse seed, which runs before them (default
     :data:`~lrta_mav.planner.seed.COARSE_NI_TRIALS` when the seeds are the default ones, else 0: none;
     none either when twice the step is above the step's range). Its coarse tree's heuristic is built here.
+
+    ``incumbent`` (``astar`` without ``initial_moves`` only): run NILRTA* (its defaults, ``ni_trials``
+    non-improving trials, the same engine) first, inside the same limits, and start IDA* from its
+    path: IDA* then proves that path optimal or finds a shorter one, and a stopped IDA* answers
+    with it rather than with the initial path. ``False``: IDA* alone from the initial path.
 
     ``kernels`` chooses the compiled kernels' mode (``auto``, ``aot``, ``jit``; default
     ``$LRTA_MAV_KERNELS`` or ``auto``, see :mod:`lrta_mav.planner.kernels`).
@@ -205,11 +219,14 @@ def prepare(scenario: Scenario, algorithm: str = "lrta", heuristic: str | None =
         cs = coarse_scenario(scenario)
         if cs is not None:
             coarse = CoarseTree(scenario=cs, tree=tree_params(cs), heur=prepare_heuristic(cs, heuristic, k))
+    inc = None
+    if algorithm == "astar" and incumbent and initial_moves is None:
+        inc = prepare(scenario, "nilrta", engine=engine, ni_trials=ni_trials, kernels=kernels)
     return PreparedSearch(scenario=scenario, algorithm=algorithm, heuristic=heuristic, engine=engine,
                           tree=tree_params(scenario), heur=heur, bound=bound, kernels=k, ni_trials=int(ni_trials),
                           pair_bounds=pairs, initial_moves=initial_moves, prepare_s=time.perf_counter() - t0,
                           seeds=tuple(seeds), seed_trials=int(seed_trials), coarse=coarse,
-                          coarse_trials=int(coarse_trials))
+                          coarse_trials=int(coarse_trials), incumbent=inc)
 
 
 def _validate(scenario: Scenario) -> None:
@@ -218,14 +235,24 @@ def _validate(scenario: Scenario) -> None:
     scenario_from_dict(scenario.to_dict(), source="scenario")
 
 
-def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
+#: The statuses of a search stopped by its limits (not by the memory cap).
+_LIMIT_STOPS = (STATUS_TIME, STATUS_DEADLINE, STATUS_NODE_VISITS, STATUS_TRIALS, STATUS_CALLBACK)
+
+
+def _run(p: PreparedSearch, limits: Limits, clock: SearchClock | None = None) -> SearchResult:
+    """Run ``p`` on ``limits``, or on ``clock`` (a search it is part of: same start, same limits)."""
     _check_limits(limits)
     scenario, tree = p.scenario, p.tree
-    t0 = limits.clock()
-    clock = SearchClock(limits, t0)
+    if clock is None:
+        clock = SearchClock(limits, limits.clock())
     s0 = scenario.start
     root_sensed = int(sense(tree, s0.x, s0.y, math.sin(s0.heading), math.cos(s0.heading)))
     initial_moves = p.initial_moves
+    before: SearchResult | None = None  # astar's NILRTA* incumbent
+    if p.incumbent is not None and root_sensed != tree.all_bits:
+        before = _run(p.incumbent, limits, clock)
+        initial_moves = before.moves
+        clock = clock.after(before.stats.node_visits, before.stats.trials)
     if initial_moves is None:
         from lrta_mav.planner.initial import initial_path
 
@@ -237,9 +264,18 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
         raise PlanningError(f"the initial feasible path has {initial_steps} moves, more than the depth "
                             f"limit max_depth={depth_limit}; raise max_depth")
     counters: dict[str, float] = {}
+    only_incumbent = False
     if initial_steps == 0:
         moves, lb, status = "", 0, STATUS_CONVERGED
         counters = dict(peak_nodes=1)
+    elif before is not None and (before.converged or before.status in _LIMIT_STOPS):
+        # NILRTA* proved its own path (its bound met its length), or used up the limits: no IDA*
+        only_incumbent = True
+        b = before.stats
+        moves, status, lb = before.moves, before.status, before.lower_bound_steps
+        counters = dict(node_visits=b.node_visits, trials=b.trials, nodes_created=b.nodes_created,
+                        peak_nodes=b.peak_nodes, node_visits_to_best=b.node_visits_to_best,
+                        time_to_best_s=b.time_to_best_s)
     elif p.algorithm == "astar":
         from lrta_mav.planner.exact import ida_compiled, ida_reference
 
@@ -248,16 +284,22 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
             out = ida_compiled(p.kernels, tree, p.heur, root, initial_steps, clock)
         else:
             out = ida_reference(tree, p.heur, root, initial_steps, clock)
-        counters = dict(node_visits=out.node_visits, trials=out.iterations, nodes_created=out.nodes_created,
-                        peak_nodes=out.peak_nodes)
+        b = before.stats if before is not None else SearchStats()
+        # the incumbent's work and IDA*'s, one search: visits, trials (NILRTA*'s and IDA*'s iterations)
+        counters = dict(node_visits=b.node_visits + out.node_visits, trials=b.trials + out.iterations,
+                        nodes_created=b.nodes_created + out.nodes_created, peak_nodes=max(b.peak_nodes, out.peak_nodes),
+                        node_visits_to_best=b.node_visits_to_best, time_to_best_s=b.time_to_best_s)
         status = out.status
         if out.moves is not None:
             moves = decode_moves(out.moves)
-            counters["node_visits_to_best"] = out.node_visits
+            counters["node_visits_to_best"] = b.node_visits + out.node_visits
             counters["time_to_best_s"] = clock.elapsed()
         else:
             moves = initial_moves
-        lb = len(moves) if status == STATUS_CONVERGED else out.lower_bound
+        if status == STATUS_CONVERGED:
+            lb = len(moves)
+        else:  # both searches' bounds are proven
+            lb = max(out.lower_bound, before.lower_bound_steps if before is not None else 0)
     else:
         ni = p.ni_trials if p.algorithm == "nilrta" else 0
         seed = Seed(moves=initial_moves)
@@ -299,7 +341,8 @@ def _run(p: PreparedSearch, limits: Limits) -> SearchResult:
             if status == STATUS_CONVERGED:
                 status = STATUS_PAPER_CONVERGED
             lb = min(len(moves), _root_bound(p, root_sensed))
-    elapsed = clock.elapsed()
+    # a search that was its incumbent alone ended at the incumbent's last reading of the clock
+    elapsed = before.stats.time_s if only_incumbent and before is not None else clock.elapsed()
     rp = replay_moves(scenario, moves)
     if not rp.all_sensed:  # a broken search must never hand out a path that misses a target
         raise PlanningError("internal error: the search returned a path that does not sense every target")
@@ -331,7 +374,8 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
           heuristic: str | None = None, engine: str = "compiled", ni_trials: int = DEFAULT_NI_TRIALS,
           initial_moves: str | None = None, pair_bounds: bool | PairBounds = True,
           kernels: str | None = None, seeds: tuple[str, ...] | None = None,
-          seed_trials: int = SEED_NI_TRIALS, coarse_trials: int | None = None) -> SearchResult:
+          seed_trials: int = SEED_NI_TRIALS, coarse_trials: int | None = None,
+          incumbent: bool = True) -> SearchResult:
     """Search the scenario's tree for the shortest branch that senses every target.
 
     Parameters
@@ -387,6 +431,13 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
         step whose branch (as moves of this tree) and its first moves are seeded before ``seeds``
         (:mod:`.seed`; default :data:`~lrta_mav.planner.seed.COARSE_NI_TRIALS` with the default seeds,
         else 0: none). Counted and limited like the seeds.
+    incumbent : bool
+        ``astar`` without ``initial_moves`` only: NILRTA* (``ni_trials``) runs first, inside the same
+        limits, and IDA* starts from its path, which it proves optimal or improves on; a stopped
+        IDA* answers with that path (or a shorter one it found), and the lower bound is the larger
+        of the two searches' proven ones. Visits, trials (NILRTA*'s plus IDA*'s iterations) and
+        times are the two searches' together; ``stats.initial_steps`` is the incumbent's length.
+        ``False``: IDA* alone from the built-in initial path.
 
     Returns
     -------
@@ -404,4 +455,4 @@ def solve(scenario: Scenario, algorithm: str = "lrta", limits: Limits | None = N
     """
     return prepare(scenario, algorithm, heuristic=heuristic, engine=engine, ni_trials=ni_trials,
                    initial_moves=initial_moves, pair_bounds=pair_bounds, kernels=kernels, seeds=seeds,
-                   seed_trials=seed_trials, coarse_trials=coarse_trials).run(limits)
+                   seed_trials=seed_trials, coarse_trials=coarse_trials, incumbent=incumbent).run(limits)

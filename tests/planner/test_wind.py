@@ -41,9 +41,10 @@ def test_still_air_is_bit_identical_to_the_planner_before_wind(wind):
     for row in SNAPSHOT:
         scn = dataclasses.replace(scenario_from_dict(CASES[row["id"]]["scenario"]), wind=wind)
         # recorded with mhp-reach, then every algorithm's default (LRTA* and IDA* now default to mhp-turn),
-        # and NILRTA* without the loop seeds it has since (lrta_mav.planner.seed)
+        # NILRTA* without the loop seeds it has since (lrta_mav.planner.seed), and IDA* without the
+        # NILRTA* incumbent it has since (its path and counters then include NILRTA*'s)
         r = solve(scn, row["algorithm"], limits=Limits(node_visits=200_000, max_nodes=3 * 65536),
-                  heuristic="mhp-reach", seeds=())
+                  heuristic="mhp-reach", seeds=(), incumbent=False)
         st = r.stats
         got = {"moves": r.moves, "status": r.status, "lower_bound_steps": r.lower_bound_steps,
                "node_visits": st.node_visits, "node_visits_to_best": st.node_visits_to_best, "trials": st.trials,
