@@ -428,8 +428,11 @@ def closed_loop(cases: list[dict[str, Any]], config: dict[str, float] | None = N
 
 #: The port's settings for ``--port-only``: (name, AircraftParams overrides); the first is the default.
 PORT_SETTINGS: list[tuple[str, dict[str, Any]]] = [
-    ("port: TECS pitch/throttle at 10 Hz, AP_Airspeed read at 10 Hz and filtered (the defaults)",
+    ("port: SIM_Plane's aerodynamics on the equivalent airspeed, TECS pitch/throttle at 10 Hz, AP_Airspeed read at "
+     "10 Hz and filtered (the defaults)",
      {"dynamics": "sitl_plane"}),
+    ("port as before h23: SIM_Plane's aerodynamics on the true airspeed",
+     {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(aero_speed_eas=False)}),
     ("port as before this change (port20): TECS pitch/throttle and the airspeed every 50 Hz loop",
      {"dynamics": "sitl_plane", "sitl_plane": SitlPlaneParams(tecs_rate_hz=0.0, airspeed_rate_hz=0.0)}),
     ("port: TECS pitch/throttle at 10 Hz only (airspeed every loop, unfiltered)",

@@ -22,7 +22,15 @@ copies of the file found by text search):
   DCM is rotated by ``gyro * dt`` and re-orthonormalised, then velocity and position are
   integrated (explicit Euler; SITL runs it at 1200 Hz); every servo passes a first-order low-pass
   of time constant ``SIM_SERVO_SPEED`` (0.14 s, the parameter's default as remembered, not re-read
-  here); air density and EAS-to-TAS from the ISA at the altitude above sea level.
+  here); air density and EAS-to-TAS from the ISA at the altitude above sea level. As stored at
+  2ea4bcbcd2e13ccdb94cf1cec6302b00769e4729 (newer than the binary), ``update_dynamics`` sets
+  ``air_density`` and ``eas2tas`` from ``AP_Baro``'s atmosphere and ``update_eas_airspeed`` makes
+  ``airspeed`` the *equivalent* airspeed, ``|v_air| / eas2tas``, which ``SIM_Plane::getForce`` /
+  ``getTorque`` square with ``air_density``: the aerodynamics see ``rho / 1.225`` of the true
+  dynamic pressure (:attr:`SitlPlaneParams.aero_speed_eas`; ArduPilot issue 31004 describes the
+  double correction). The binary does so: its level-flight throttle (SERVO_OUTPUT_RAW 1479-1480 us
+  in both kept three_targets still-air runs, VFR_HUD 48 %) is the 0.94 of the port's on the true
+  airspeed (51 %) that ``rho / 1.225`` at 684 m predicts.
 - ``libraries/APM_Control/AP_RollController.cpp`` / ``AP_PitchController.cpp`` and
   ``libraries/AC_PID/AC_PID.cpp``: ArduPlane 4.x's rate loops (angle error / TCONST -> rate
   demand limited by RMAX; AC_PID on ``demand * scaler^2`` against ``gyro * scaler^2`` with its
@@ -298,6 +306,17 @@ class SitlPlaneParams:
         ``None`` = read ``tas / tas_per_eas`` (earlier versions).
     pitot_tas_per_eas : float or None
         A fixed reading ratio instead [-] (overrides ``pitot_temperature_c``).
+    aero_speed_eas : bool
+        Fly SIM_Plane's aerodynamics on the equivalent airspeed, as the SITL binary does (True):
+        ``SIM_Aircraft::update_dynamics`` sets ``air_density`` and ``eas2tas`` from the altitude
+        (``AP_Baro::get_air_density_for_alt_amsl`` / ``get_EAS2TAS_for_alt_amsl``, the ISA) and
+        ``update_eas_airspeed`` makes ``airspeed = |v_air| / eas2tas``, which ``SIM_Plane::getForce``
+        and ``getTorque`` square with ``air_density``: ``qbar = rho EAS^2 S / 2``, the true dynamic
+        pressure times ``rho / 1.225`` (0.936 at 684 m; ArduPilot issue 31004 reports the double
+        correction), and ``b p / (2 EAS)`` in the rate terms. Every aerodynamic force and moment is
+        6.4 % weaker than with the true airspeed there, and level flight at 23.5 m/s true takes
+        48 % throttle (SITL's VFR_HUD: 48 %) instead of 51 %. False = the true airspeed (earlier
+        versions).
     ins_filter_hz : float
         ``INS_GYRO_FILTER`` / ``INS_ACCEL_FILTER`` (AP_InertialSensor's default, 20 Hz): cut-off
         of the second-order low-pass on the gyro and accelerometer the controllers and TECS read
@@ -338,6 +357,7 @@ class SitlPlaneParams:
     pitot_temperature_c: float | None = 30.2
     pitot_tas_per_eas: float | None = None
     ins_filter_hz: float = 20.0
+    aero_speed_eas: bool = True
     tecs: TecsParams | None = field(default_factory=TecsParams)
     tecs_rate_hz: float = 10.0
     airspeed_rate_hz: float = 10.0
@@ -543,6 +563,12 @@ class SitlPlane:
         alpha = math.atan2(w, u)
         beta = math.atan2(v, u)
         self.alpha, self.beta, self.airspeed = alpha, beta, va
+        if self.p.aero_speed_eas:
+            # SIM_Aircraft::update_eas_airspeed: SIM_Plane's ``airspeed`` is the equivalent airspeed,
+            # |v_air| / eas2tas, with eas2tas = sqrt(1.225 / rho) of the same altitude
+            # (AP_Baro::get_EAS2TAS_for_alt_amsl), while its dynamic pressure and rate terms take it
+            # with the local density ``air_density``: qbar = rho^2 / 1.225 V^2 S / 2
+            va *= math.sqrt(rho / _RHO0)
         p, q, r = self.gyro
         # lift: linear below stall blended into a flat plate by a sigmoid (alpha clamped so that
         # the exponentials stay finite, as SIM_Plane does)
@@ -679,10 +705,13 @@ class Trim:
     throttle: float
 
 
-def trim(airframe: PlaneCoefficients, tas_m_s: float, rho: float, climb_rate_m_s: float = 0.0) -> Trim:
+def trim(airframe: PlaneCoefficients, tas_m_s: float, rho: float, climb_rate_m_s: float = 0.0,
+         aero_speed_eas: bool = True) -> Trim:
     """Wings-level steady flight at true airspeed ``tas_m_s`` [m/s], density ``rho`` [kg/m^3],
     climbing at ``climb_rate_m_s`` [m/s]: angle of attack, elevator and throttle with the body
-    forces and the pitch moment balanced (Newton's method on SIM_Plane's force model).
+    forces and the pitch moment balanced (Newton's method on SIM_Plane's force model; its
+    aerodynamics on the equivalent airspeed unless ``aero_speed_eas`` is False, see
+    :attr:`SitlPlaneParams.aero_speed_eas`).
 
     Raises
     ------
@@ -691,7 +720,7 @@ def trim(airframe: PlaneCoefficients, tas_m_s: float, rho: float, climb_rate_m_s
         (speed too low for the airframe).
     """
     gamma = math.asin(max(-0.5, min(0.5, climb_rate_m_s / tas_m_s)))
-    body = SitlPlane(SitlPlaneParams(airframe=airframe), 0.0)
+    body = SitlPlane(SitlPlaneParams(airframe=airframe, aero_speed_eas=aero_speed_eas), 0.0)
     m, gg = airframe.mass_kg, GRAVITY_M_S2
 
     def resid(x: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -1213,7 +1242,7 @@ class SitlPlaneVehicle:
         self.params = params
         self.body = SitlPlane(params, home_amsl_m)
         self.wind = (wind_ne[0], wind_ne[1], 0.0)
-        tr = trim(params.airframe, tas_m_s, isa_density(home_amsl_m + alt_m))
+        tr = trim(params.airframe, tas_m_s, isa_density(home_amsl_m + alt_m), aero_speed_eas=params.aero_speed_eas)
         self.control = ArduPlaneControl(params, *guidance_yaw, trim_state=tr, tas_per_eas=tas_per_eas)
         b = self.body
         b.pos = [0.0, 0.0, -alt_m]

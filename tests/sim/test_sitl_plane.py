@@ -68,10 +68,13 @@ def _fly(v: SitlPlaneVehicle, seconds: float, roll_deg: float) -> list[tuple[flo
 
 def test_level_trim_matches_the_recorded_sitl_plane() -> None:
     # SITL's level flight in three_targets_tight_w0_0 (benchmarks/sitl_dynamics.py logs): pitch -3.44 deg,
-    # VFR_HUD throttle 48 % at 23.5 m/s true; the coefficients of SIM_Plane.h give the same attitude
+    # VFR_HUD throttle 48 % at 23.5 m/s true (SERVO_OUTPUT_RAW 1479-1480 us wings level in both kept
+    # runs); the coefficients of SIM_Plane.h give the same attitude, and the same throttle with its
+    # aerodynamics on the equivalent airspeed (0.481; on the true airspeed, as before h23, 0.513)
     tr = trim(PlaneCoefficients(), 23.48, isa_density(SITE_AMSL_M))
     assert math.degrees(tr.pitch_rad) == pytest.approx(-3.44, abs=0.1)
-    assert tr.throttle == pytest.approx(0.48, abs=0.05)
+    assert tr.throttle == pytest.approx(0.48, abs=0.01)
+    assert trim(PlaneCoefficients(), 23.48, isa_density(SITE_AMSL_M), aero_speed_eas=False).throttle > 0.5
 
 
 def test_trim_holds_in_level_flight() -> None:
@@ -252,13 +255,20 @@ def test_mission_flights_use_sitls_home_altitude_for_the_air() -> None:
     own = Simulator(items, SimConfig(aircraft=AircraftParams(dynamics="sitl_plane", airspeed_m_s=TAS,
                                                              sitl_plane=SitlPlaneParams(home_amsl_m=None))))
     assert own._plane is not None and own._plane.body.home_amsl_m == own.home.alt_amsl_m == 0.0
-    # the lift coefficient of the trim goes as 1 / density: 6 % more in SITL's air at 684 m than at 100 m
+    # the lift coefficient of the trim goes as 1 / density^2 at the same true airspeed: SIM_Plane's
+    # dynamic pressure is rho EAS^2 / 2 = (rho / 1.225) rho TAS^2 / 2 (SitlPlaneParams.aero_speed_eas),
+    # so 12 % more in SITL's air at 684 m than at 100 m; on the true airspeed (the port before h23)
+    # it went as 1 / density, 6 % more
     k = PlaneCoefficients()
-    low = trim(k, TAS, isa_density(100.0))
-    high = trim(k, TAS, isa_density(684.0))
-    cl_ratio = (k.c_lift_0 + k.c_lift_a * high.alpha_rad) / (k.c_lift_0 + k.c_lift_a * low.alpha_rad)
-    assert cl_ratio == pytest.approx(isa_density(100.0) / isa_density(684.0), rel=0.01)
-    assert cl_ratio > 1.05
+
+    def cl_ratio(eas: bool) -> float:
+        low = trim(k, TAS, isa_density(100.0), aero_speed_eas=eas)
+        high = trim(k, TAS, isa_density(684.0), aero_speed_eas=eas)
+        return (k.c_lift_0 + k.c_lift_a * high.alpha_rad) / (k.c_lift_0 + k.c_lift_a * low.alpha_rad)
+
+    assert cl_ratio(True) == pytest.approx((isa_density(100.0) / isa_density(684.0)) ** 2, rel=0.01)
+    assert cl_ratio(True) > 1.10
+    assert cl_ratio(False) == pytest.approx(isa_density(100.0) / isa_density(684.0), rel=0.01)
 
 
 def test_tecs_pitch_and_throttle_demands_change_at_10_hz() -> None:
