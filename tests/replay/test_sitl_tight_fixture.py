@@ -67,7 +67,9 @@ def test_the_flight_model_agrees_with_sitl_on_the_same_waypoints(plan) -> None: 
 def test_the_prediction_model_agrees_with_sitl_on_every_margin_within_1_m(plan) -> None:  # type: ignore[no-untyped-def]
     """The model ``lrta-mav simulate`` flies by default (``PREDICTION_DYNAMICS``, the SITL physics
     port) scores every target of this real flight within 1 m of SITL's margin, as ``replay``
-    scores both (issue 12 part 4; measured: +0.06, -0.31, -0.48 m). The point mass, the mission
+    scores both (issue 12 part 4; measured: +0.28, -0.70, -0.17 m with SIM_Plane's aerodynamics on
+    the equivalent airspeed, as SITL flies them, since branch h23; -0.20, -0.68, -0.48 m on the true
+    airspeed before). The point mass, the mission
     layer's own model, does not on this flight (T3 +1.42 m), so the test knows which one it flies."""
     from lrta_mav.sim.config import PREDICTION_DYNAMICS
 
