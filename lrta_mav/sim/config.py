@@ -140,8 +140,9 @@ DYNAMICS = ("point_mass", "sitl_plane")
 #: The model a flight *prediction* flies (``lrta-mav simulate`` unless told otherwise): the port of
 #: ArduPilot SITL's plane physics, whose thinnest target margins agree with real ArduPlane SITL's on
 #: the 15 tight example flights nearly as often and as closely as SITL's own repeat flights of the
-#: same waypoints do (within 1 m in 14 and 12 of 15 against two sets of SITL flights, SITL against
-#: itself 14; the point mass 5: ``benchmarks/results/sitl_dynamics.md``). The
+#: same waypoints do (within 1 m in 15 and 14 of 15 against two sets of SITL flights and in 15
+#: against their mean, SITL against itself 14; the point mass 5:
+#: ``benchmarks/results/sitl_dynamics.md``). The
 #: mission layer's own flights (track placement, the planned mission's margins) keep the point mass,
 #: :class:`AircraftConfig`'s default, which costs a fraction of the port's CPU per flight.
 PREDICTION_DYNAMICS = "sitl_plane"
