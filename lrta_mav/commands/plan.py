@@ -52,6 +52,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "at its speed +- M_S (default 0); the plan is flown in the flight model across "
                              "that range (every 15 deg) and planned again where a target would be missed; "
                              "overrides wind.direction_margin_deg and wind.speed_margin_m_s")
+    from lrta_mav.mission.flightmodel import CHECK_DYNAMICS, DEFAULT_CHECK_DYNAMICS
+
+    parser.add_argument("--check-dynamics", choices=CHECK_DYNAMICS, default=DEFAULT_CHECK_DYNAMICS,
+                        help=f"vehicle model the track-following waypoints are placed against and plan's own "
+                             f"checks fly (margins, cross-track, roll, start heading, the wind range; default "
+                             f"{DEFAULT_CHECK_DYNAMICS}): point_mass, the fast model; or sitl_plane, the port of "
+                             "ArduPilot SITL's plane physics that `lrta-mav simulate` flies, about 10-35 times the "
+                             "CPU per flight (where it cannot fly the airspeed: the point mass, with a warning)")
     parser.add_argument("--json", action="store_true", help="print the summary JSON instead of the report")
 
 
@@ -89,13 +97,19 @@ def run(args: argparse.Namespace) -> int:
     try:
         pm = plan_mission_file(args.mission, algorithm=args.algorithm, time_limit_s=args.time_limit,
                                turn_radius=turn_radius,
-                               deadline=t_start + args.time_budget - OUTPUTS_RESERVE_S, wind_margin=wind_margin)
+                               deadline=t_start + args.time_budget - OUTPUTS_RESERVE_S, wind_margin=wind_margin,
+                               check_dynamics=args.check_dynamics)
     except InputError as exc:
         if exc.field == "turn_radius":
             raise InputError(exc.message, field="--turn-radius", value=args.turn_radius) from None
         if wind_margin is not None and exc.source is None and (exc.field or "").startswith("wind."):
             raise InputError(f"{exc.field}: {exc.message}", field="--wind-margin", value=args.wind_margin) from None
         raise
+    if pm.check_dynamics_fallback is not None:
+        import sys
+
+        print(f"lrta-mav: warning: {pm.check_dynamics_fallback}; flying the point mass instead "
+              f"(--check-dynamics point_mass)", file=sys.stderr)
     files = output_files(pm, stem)
     from lrta_mav.fsutil import write_file_set
 
@@ -161,6 +175,7 @@ def output_files(pm: object, stem: str) -> dict[str, str | bytes]:
 
 
 def _report(pm: object, out: Path, names: list[str]) -> None:
+    from lrta_mav.mission.flightmodel import DYNAMICS_LABELS
     from lrta_mav.mission.pipeline import PlannedMission
 
     assert isinstance(pm, PlannedMission)
@@ -183,11 +198,15 @@ def _report(pm: object, out: Path, names: list[str]) -> None:
     print(f"path {pm.length_m:.0f} m, {pm.flight_time_s:.0f} s at {m.vehicle.airspeed_m_s:g} m/s; "
           f"order {' -> '.join(m.targets[i].name for i in pm.order)}")
     print(f"waypoints: {pm.spacing.reason}; {len(pm.waypoints)} NAV_WAYPOINTs, {len(pm.items)} items")
+    model = DYNAMICS_LABELS[pm.check_dynamics]
+    if t.track_following:
+        print(f"flight model of the placement and checks: {model} ({pm.check_dynamics})"
+              + (" in place of sitl_plane, which cannot fly this mission" if pm.check_dynamics_fallback else ""))
     for i, tg in enumerate(m.targets):
         at_m = pm.first_sensed_depth[i] * pm.step_length_m
         print(f"  {tg.name:>8}: seen at {at_m:7.0f} m / {at_m / m.vehicle.airspeed_m_s:5.0f} s,"
               f" margin planned {pm.planned_coverage[i].margin_m:6.1f} m, "
-              f"{'point-mass model' if t.track_following else 'along the legs'} "
+              f"{model if t.track_following else 'along the legs'} "
               f"{pm.flown_coverage[i].margin_m:6.1f} m")
     for n in pm.notes:
         print(f"note: {n}")

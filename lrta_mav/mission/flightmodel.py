@@ -8,30 +8,70 @@ reads any mission file to fly.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Literal, get_args
 
 from lrta_mav.guidance import Guidance
+from lrta_mav.items import MissionItem
 from lrta_mav.mission.schema import Mission
 from lrta_mav.mission.turnradius import mission_guidance
 from lrta_mav.sim.config import SimConfig
 
+#: The vehicle models the mission layer's own flights can fly (track placement, the planned
+#: mission's margins, cross-track, roll and start heading, the wind-range flights):
+#: :attr:`lrta_mav.sim.config.AircraftParams.dynamics`.
+CheckDynamics = Literal["point_mass", "sitl_plane"]
+CHECK_DYNAMICS: tuple[CheckDynamics, ...] = get_args(CheckDynamics)
+#: The model they fly unless told otherwise (``plan --check-dynamics``): the point mass, a
+#: fraction of the port's CPU per flight. The port (``sitl_plane``, what ``lrta-mav simulate``
+#: flies by default) predicts ArduPlane SITL's cross-track excess at the tight radius, which the
+#: point mass does not (``benchmarks/results/sitl_dynamics.md``).
+DEFAULT_CHECK_DYNAMICS: CheckDynamics = "point_mass"
+#: How the printed report and the notes name each model.
+DYNAMICS_LABELS: dict[str, str] = {"point_mass": "point-mass model", "sitl_plane": "SITL-plane port"}
 
-def mission_config(mission: Mission, base: SimConfig | None = None, guidance: Guidance | None = None) -> SimConfig:
+
+def mission_config(mission: Mission, base: SimConfig | None = None, guidance: Guidance | None = None,
+                   dynamics: CheckDynamics | None = None) -> SimConfig:
     """The model configuration for a mission file: its autopilot settings
     (:func:`lrta_mav.mission.turnradius.mission_guidance`, or ``guidance``: a planned mission's
     :attr:`~lrta_mav.mission.pipeline.PlannedMission.guidance`) and its ``wind`` on top of ``base``;
     a mission planned with track-following waypoints (``planner.turn_radius`` not ``guidance``)
-    is launched along its start heading, as its approach assumes."""
-    from dataclasses import replace
-
+    is launched along its start heading, as its approach assumes. ``dynamics`` replaces the
+    vehicle model (default ``base``'s, the point mass)."""
     from lrta_mav.sim.config import Wind
 
     base = base or SimConfig()
+    if dynamics is not None:
+        base = replace(base, aircraft=replace(base.aircraft, dynamics=dynamics))
     cfg = base.with_guidance(guidance if guidance is not None else mission_guidance(mission, base.guidance))
     if mission.wind.speed_m_s > 0:
         cfg = replace(cfg, wind=Wind(mission.wind.speed_m_s, mission.wind.from_deg))
     if mission.planner.turn_radius != "guidance":
         cfg = replace(cfg, start_heading_deg=mission.start.heading_deg)
     return cfg
+
+
+def flyable_config(items: Sequence[MissionItem], config: SimConfig, source: str = "<mission>"
+                    ) -> tuple[SimConfig, str | None]:
+    """``config``, or, when its vehicle model cannot fly it (the SITL plane port has no trim at the
+    airspeed and altitude: :class:`lrta_mav.errors.EnvelopeError`, raised before any flight), the
+    same with the point mass, and why (``None`` when ``config`` flies as it is).
+
+    Only the vehicle is built (the trim solved), nothing is flown: the fallback
+    ``lrta-mav simulate`` makes after a failed flight, made before the mission layer's flights.
+    """
+    from lrta_mav.errors import EnvelopeError
+    from lrta_mav.sim.run import Simulator
+
+    if config.aircraft.dynamics == "point_mass":
+        return config, None
+    try:
+        Simulator(items, config, source=source)
+    except EnvelopeError as exc:
+        return replace(config, aircraft=replace(config.aircraft, dynamics="point_mass")), exc.message
+    return config, None
 
 
 def mission_file_config(path: str | os.PathLike[str], base: SimConfig | None = None) -> SimConfig:

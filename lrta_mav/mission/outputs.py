@@ -113,6 +113,8 @@ def summary_dict(pm: PlannedMission) -> dict[str, Any]:
                  "range_flights": [{"speed_m_s": c.speed_m_s, "from_deg": c.from_deg,
                                     "margins_m": {m.targets[i].name: _r(v, 2) for i, v in enumerate(c.margins_m)}}
                                    for c in pm.wind_range]},
+        # the vehicle model the placement and the plan's own checks flew (None: none, guidance radius)
+        "check_dynamics": pm.check_dynamics if pm.turn.track_following else None,
         "notes": list(pm.notes),
     }
 

@@ -30,6 +30,7 @@ from lrta_mav.items import (
     renumber,
 )
 from lrta_mav.mission.coverage import TargetCoverage, sample_legs, target_coverage
+from lrta_mav.mission.flightmodel import DEFAULT_CHECK_DYNAMICS, DYNAMICS_LABELS, CheckDynamics
 from lrta_mav.mission.loader import load_mission
 from lrta_mav.mission.schema import MAX_MISSION_ITEMS, Mission
 from lrta_mav.mission.turnradius import (
@@ -119,6 +120,14 @@ class PlannedMission:
     wind_range : tuple of WindCase
         The flight-model flights across the mission's wind range, the nominal wind left out
         (:mod:`lrta_mav.mission.windrange`; empty when the wind is known).
+    check_dynamics : str
+        The vehicle model the mission layer's own flights flew (track placement, the flown margins,
+        the track check, the wind range): ``point_mass`` or ``sitl_plane``
+        (:data:`lrta_mav.mission.flightmodel.CHECK_DYNAMICS`); the point mass also when the
+        SITL plane port was asked for and cannot fly the mission (:attr:`check_dynamics_fallback`).
+        Guidance-radius plans fly no model (the margins are along the legs).
+    check_dynamics_fallback : str or None
+        Why the port asked for was replaced by the point mass (its ``EnvelopeError``), else ``None``.
     """
 
     mission: Mission
@@ -144,6 +153,8 @@ class PlannedMission:
     guidance: Any = None
     end: Any = None
     wind_range: tuple[WindCase, ...] = ()
+    check_dynamics: str = DEFAULT_CHECK_DYNAMICS
+    check_dynamics_fallback: str | None = None
 
     @property
     def turn_radius_m(self) -> float:
@@ -424,7 +435,8 @@ def mission_end(mission: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, 
 
 def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s: float | None = None,
                  moves: str | None = None, turn_radius: str | float | None = None,
-                 deadline: float | None = None, _retry: int = 0, _extra_margin_m: float = 0.0,
+                 deadline: float | None = None, check_dynamics: CheckDynamics = DEFAULT_CHECK_DYNAMICS,
+                 _retry: int = 0, _extra_margin_m: float = 0.0,
                  _tried_margins_m: tuple[float, ...] = (),
                  _placed: dict[tuple[float, str, tuple[int | None, ...]], Any] | None = None) -> PlannedMission:
     """Plan a validated mission end to end.
@@ -450,15 +462,27 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         ``time_limit_s`` says. One-off preparation (kernels loaded or compiled, the first-sensing
         table built on a first run; ``result.stats.prepare_s``) is not paid from the budget: the
         deadline moves by what it took, so a cold first run plans as well as a warm one.
+    check_dynamics : {"point_mass", "sitl_plane"}
+        The vehicle model the track-following waypoints are placed against and the plan's own
+        checks fly (margins, cross-track, roll, start heading, the wind range; default
+        :data:`~lrta_mav.mission.flightmodel.DEFAULT_CHECK_DYNAMICS`). ``sitl_plane`` costs about
+        10-35 times the point mass's CPU per flight; where the port cannot fly the mission
+        (no trim at its airspeed) the point mass flies instead and a note says why
+        (:attr:`PlannedMission.check_dynamics_fallback`).
 
     Raises
     ------
     InputError
-        A derived size exceeds its budget (:func:`check_budgets`).
+        A derived size exceeds its budget (:func:`check_budgets`), or ``check_dynamics`` is not a
+        vehicle model (field ``check_dynamics``).
     PlanningError
         The branch does not sense every target, or the straight legs miss a target even after
         densifying the arc waypoints.
     """
+    from lrta_mav.mission.flightmodel import CHECK_DYNAMICS
+
+    if check_dynamics not in CHECK_DYNAMICS:
+        raise InputError(f"must be one of {', '.join(CHECK_DYNAMICS)}", field="check_dynamics", value=check_dynamics)
     t_start = time.monotonic()
     prep_s = 0.0  # one-off planner preparation in this attempt (not part of its length)
     frame = LocalFrame(mission.start.lat_deg, mission.start.lon_deg)
@@ -558,12 +582,24 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
     placement = None
     wind_cases: tuple[WindCase, ...] = ()
     placed = {} if _placed is None else _placed  # placements of this call's attempts, by radius and path
+    dynamics: CheckDynamics = check_dynamics  # the model flown: the point mass where the port cannot fly
+    fallback: str | None = None
+    if turn.track_following and dynamics != "point_mass":
+        from lrta_mav.mission.flightmodel import flyable_config, mission_config
+
+        probe = mission_config(mission, guidance=guidance, dynamics=dynamics)
+        _cfg, fallback = flyable_config(_mission_items(mission, frame, waypoints, home, radius, end)[0], probe,
+                                        source=mission.source)
+        if fallback is not None:
+            dynamics = "point_mass"
+            notes.append(f"{fallback}: the plan's own checks and the waypoint placement flew the point-mass model "
+                         f"instead of the {check_dynamics} asked for")
     if turn.track_following:
         key = (radius, moves, tuple(replay.first_sensed_depth))
         if key not in placed:  # a margin retry that finds the same path places the same waypoints
             placed[key] = _place_for_track(mission, frame, scenario, poses_m, moves, radius, turn, waypoints, home,
                                            lead_in if lead_in is not None else LEAD_IN_L1 * turn.l1_m, acc_cap,
-                                           end, guidance, deadline)
+                                           end, guidance, deadline, dynamics)
         placement = placed[key]
         waypoints = placement.waypoints
         flown = [target_coverage(placement.track_poses, None, t, mission.sensor.length_m,
@@ -574,12 +610,14 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         worst_m = [c.margin_m for c in flown]  # the smallest margin of each target in every wind flown
         range_missed: list[str] = []
         if has_range(mission.wind):
-            wind_cases = _fly_wind_range(mission, frame, waypoints, home, radius, end, guidance, targets_m)
+            wind_cases = _fly_wind_range(mission, frame, waypoints, home, radius, end, guidance, targets_m,
+                                         dynamics)
             worst_m = [min(w, *(c.margins_m[i] for c in wind_cases)) for i, w in enumerate(worst_m)]
             names = [t.name for t in mission.targets]
             range_missed = [names[i] for i, w in enumerate(worst_m) if w < 0.0 and names[i] not in model_missed]
             thin += [names[i] for i, w in enumerate(worst_m)
                      if 0.0 <= w < MODEL_MARGIN_FLOOR_M and names[i] not in thin and names[i] not in model_missed]
+        label = DYNAMICS_LABELS[dynamics]
         off_heading = abs(chk.start_heading_error_deg) > START_HEADING_TOLERANCE_DEG
         strayed = chk.max_offset_m > TRACK_TOLERANCE_R * radius or chk.saturated_s > MAX_SATURATED_S or off_heading
         # another attempt only when one as long as this one still fits before the deadline
@@ -599,8 +637,8 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                 and mission.sensor.planning_margin_m is None and extra is not None:
             try:
                 pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=mode,
-                                  deadline=deadline, _retry=_retry, _extra_margin_m=extra, _tried_margins_m=tried,
-                                  _placed=placed)
+                                  deadline=deadline, check_dynamics=check_dynamics, _retry=_retry,
+                                  _extra_margin_m=extra, _tried_margins_m=tried, _placed=placed)
             except PlanningError:
                 pm = None
             if pm is not None:
@@ -618,7 +656,7 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         if bad and in_time and (mode == "tight" or _retry) and moves_given is None and _retry < TIGHT_RETRIES:
             wider = radius * TIGHT_RETRY_FACTOR
             pm = plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, turn_radius=wider,
-                              deadline=deadline, _retry=_retry + 1, _placed=placed)
+                              deadline=deadline, check_dynamics=check_dynamics, _retry=_retry + 1, _placed=placed)
             why = (f"tight radius {radius:.1f} m: the flight-model track strayed {chk.max_offset_m:.1f} m "
                    f"from the planned path (0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m)"
                    + (f" and held the bank limit for {chk.saturated_s:.1f} s" if chk.saturated_s > MAX_SATURATED_S
@@ -639,15 +677,16 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                          f"than 0.1 R = {TRACK_TOLERANCE_R * radius:.1f} m: a larger turn radius would be "
                          f"followed more closely")
         if thin:
-            notes.append(f"the flight model sees {', '.join(thin)} with less than {MODEL_MARGIN_FLOOR_M:g} m of "
-                         f"margin{' in some wind of the range' if wind_cases else ''}: ArduPlane SITL flew up to "
-                         f"5.5 m less (docs/FLIGHT_MODEL.md)")
+            notes.append(f"the {label} sees {', '.join(thin)} with less than {MODEL_MARGIN_FLOOR_M:g} m of "
+                         f"margin{' in some wind of the range' if wind_cases else ''}"
+                         + (": ArduPlane SITL flew up to 5.5 m less (docs/FLIGHT_MODEL.md)"
+                            if dynamics == "point_mass" else ""))
         if wind_cases:
             notes.append(describe_range(mission.wind, wind_cases, [t.name for t in mission.targets]))
         if off_heading:
             notes.append(f"the flight model meets the start heading {chk.start_heading_error_deg:+.1f} deg off, more "
                          f"than {START_HEADING_TOLERANCE_DEG:g} deg: the path's first turn begins before the start")
-        notes.append(f"track-following waypoints: flight-model track within {chk.max_offset_m:.1f} m of the "
+        notes.append(f"track-following waypoints: {label} track within {chk.max_offset_m:.1f} m of the "
                      f"planned path (RMS {chk.rms_offset_m:.1f} m, {chk.iterations} placement flights), "
                      f"heading at the start {chk.start_heading_error_deg:+.1f} deg, max roll "
                      f"{chk.max_roll_deg:.0f} deg on the path / {chk.max_roll_outside_deg:.0f} deg outside")
@@ -668,20 +707,23 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
                           waypoint_seqs=seqs,
                           planned_coverage=tuple(hl_planned), flown_coverage=tuple(flown), home=home,
                           planning_margin_m=margin, notes=tuple(notes), placement=placement,
-                          guidance=guidance, end=end, wind_range=wind_cases)
+                          guidance=guidance, end=end, wind_range=wind_cases, check_dynamics=dynamics,
+                          check_dynamics_fallback=fallback)
 
 
 def _fly_wind_range(mission: Mission, frame: LocalFrame, waypoints: tuple[Waypoint, ...],
                     home: tuple[float, float, float], radius: float, end: MissionEnd, guidance: Any,
-                    targets_m: tuple[tuple[float, float], ...]) -> tuple[WindCase, ...]:
-    """The placed mission flown in the flight model across the mission's wind range
+                    targets_m: tuple[tuple[float, float], ...], dynamics: CheckDynamics = DEFAULT_CHECK_DYNAMICS
+                    ) -> tuple[WindCase, ...]:
+    """The placed mission flown in the flight model (``dynamics``) across the mission's wind range
     (:mod:`lrta_mav.mission.windrange`), with the settings the placement flew it with."""
     from lrta_mav.mission.flightmodel import mission_config
 
     items, seqs = _mission_items(mission, frame, waypoints, home, radius, end)
     first = next(i for i, w in enumerate(waypoints) if w.depth == 0.0)
     last = max(i for i, w in enumerate(waypoints) if w.depth is not None)
-    cfg = replace(mission_config(mission, guidance=guidance), start_heading_deg=mission.start.heading_deg)
+    cfg = replace(mission_config(mission, guidance=guidance, dynamics=dynamics),
+                  start_heading_deg=mission.start.heading_deg)
     return fly_range(items, cfg, frame, (seqs[first], seqs[last]), targets_m, mission.sensor.length_m,
                      mission.sensor.width_m, radius, range_winds(mission.wind))
 
@@ -748,9 +790,9 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
                      radius: float,
                      turn: TurnRadius, waypoints: tuple[Waypoint, ...], home: tuple[float, float, float],
                      lead_in_m: float, acc_cap: float, end: MissionEnd | None = None, guidance: Any = None,
-                     deadline: float | None = None) -> Any:
-    """Move the waypoints so that the flight model's track follows the planned path (no placement
-    flight starts after ``deadline``, a ``time.monotonic()`` value)."""
+                     deadline: float | None = None, dynamics: CheckDynamics = DEFAULT_CHECK_DYNAMICS) -> Any:
+    """Move the waypoints so that the flight model's track (vehicle model ``dynamics``) follows the
+    planned path (no placement flight starts after ``deadline``, a ``time.monotonic()`` value)."""
     from lrta_mav.mission.flightmodel import mission_config
     from lrta_mav.mission.placement import (
         PathGeometry,
@@ -772,7 +814,8 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
     we, wn = scenario_wind(mission)
     course0 = math.atan2(math.sin(psi0) + we, math.cos(psi0) + wn)  # ground course of the lead-in
     hx, hy = (float(v) for v in frame.to_local(home[0], home[1]))
-    cfg = replace(mission_config(mission, guidance=guidance), start_heading_deg=mission.start.heading_deg)
+    cfg = replace(mission_config(mission, guidance=guidance, dynamics=dynamics),
+                  start_heading_deg=mission.start.heading_deg)
     # the take-off climbs on the start heading through the air and drifts with the wind: its end
     # is where the ground velocity (the model's true airspeed along the heading + wind) takes it
     w_e, w_n = mission.wind.velocity_en_m_s() if mission.wind.speed_m_s > 0 else (0.0, 0.0)
@@ -854,7 +897,8 @@ def _place_for_track(mission: Mission, frame: LocalFrame, scenario: Scenario, po
 def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = None,
                       time_limit_s: float | None = None, moves: str | None = None,
                       turn_radius: str | float | None = None, deadline: float | None = None,
-                      wind_margin: tuple[float, float] | None = None) -> PlannedMission:
+                      wind_margin: tuple[float, float] | None = None,
+                      check_dynamics: CheckDynamics = DEFAULT_CHECK_DYNAMICS) -> PlannedMission:
     """Load, validate and plan a mission file (see :func:`plan_mission`).
 
     ``wind_margin`` = ``(direction_margin_deg, speed_margin_m_s)`` replaces the file's
@@ -879,4 +923,4 @@ def plan_mission_file(path: str | os.PathLike[str], *, algorithm: str | None = N
         mission = replace(mission, wind=replace(mission.wind, direction_margin_deg=float(wind_margin[0]),
                                                 speed_margin_m_s=float(wind_margin[1])))
     return plan_mission(mission, algorithm=algorithm, time_limit_s=time_limit_s, moves=moves,
-                        turn_radius=turn_radius, deadline=deadline)
+                        turn_radius=turn_radius, deadline=deadline, check_dynamics=check_dynamics)

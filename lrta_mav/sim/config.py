@@ -143,7 +143,8 @@ DYNAMICS = ("point_mass", "sitl_plane")
 #: same waypoints do (within 1 m in 14 and 12 of 15 against two sets of SITL flights, SITL against
 #: itself 14; the point mass 5: ``benchmarks/results/sitl_dynamics.md``). The
 #: mission layer's own flights (track placement, the planned mission's margins) keep the point mass,
-#: :class:`AircraftConfig`'s default, which costs a fraction of the port's CPU per flight.
+#: :class:`AircraftConfig`'s default, which costs a fraction of the port's CPU per flight, unless
+#: told otherwise (``lrta_mav.mission.flightmodel.DEFAULT_CHECK_DYNAMICS``, ``plan --check-dynamics``).
 PREDICTION_DYNAMICS = "sitl_plane"
 
 
