@@ -20,6 +20,9 @@ The SITL binary is found at ``$LRTA_MAV_SITL`` or ``../shared/sitl/arduplane`` (
 CPU seconds of this process (the SITL runs in its own process). Recorded logs are kept with
 ``--keep DIR`` (each with a ``.json`` of its provenance); ``--rescore DIR`` scores such kept SITL
 logs again with this checkout (their ``.waypoints`` must be what it plans) instead of flying SITL.
+``--check-dynamics sitl_plane`` plans with the port as the placement's model (``plan
+--check-dynamics``); the ``model`` row stays the point mass. Each case records the plan's CPU time
+and the flight-model flights it flew (placement and wind range, every attempt).
 """
 
 from __future__ import annotations
@@ -124,21 +127,44 @@ def start_course_rad(pm: Any) -> float:
     return math.atan2(x1 - x0, y1 - y0)
 
 
+def counted_plan(m0: Any, turn_radius: str | None, check_dynamics: str) -> tuple[Any, float, int]:
+    """``plan_mission`` with the CPU seconds it took and the flight-model flights it flew."""
+    import lrta_mav.mission.placement as placement
+    import lrta_mav.sim.run as sim_run
+    from lrta_mav.mission import plan_mission
+
+    flights = [0]
+    saved = placement.simulate, sim_run.simulate  # the placement's (bound at import), the wind range's
+
+    def counting(*a: Any, **k: Any) -> Any:
+        flights[0] += 1
+        return saved[1](*a, **k)
+
+    placement.simulate = sim_run.simulate = counting  # type: ignore[assignment]
+    try:
+        t0 = time.process_time()
+        pm = plan_mission(m0, turn_radius=turn_radius, check_dynamics=check_dynamics)  # type: ignore[arg-type]
+        return pm, time.process_time() - t0, flights[0]
+    finally:
+        placement.simulate, sim_run.simulate = saved
+
+
 def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup: float, keep: Path | None,
              model_only: bool, plan_wind: tuple[float, float] | None = None,
-             wind_margin: tuple[float, float] = (0.0, 0.0), rescore: Path | None = None) -> dict[str, Any]:
+             wind_margin: tuple[float, float] = (0.0, 0.0), rescore: Path | None = None,
+             check_dynamics: str = "point_mass") -> dict[str, Any]:
     """Plan ``mission`` for ``plan_wind`` (default: the wind it flies in, ``wind``) with the wind
     margins ``wind_margin`` (deg, m/s), and fly it in ``wind`` in both flight models (the point
     mass the mission layer flies, ``model``; the prediction model ``simulate`` flies, ``port``) and
     on SITL, or, with ``rescore``, score that folder's kept SITL log of the same waypoints again."""
-    from lrta_mav.mission import load_mission, plan_mission
+    from lrta_mav.mission import load_mission
     from lrta_mav.mission.schema import MissionWind
     from lrta_mav.replay.plan import plan_from_planned
 
     m0 = load_mission(mission)
     pw = wind if plan_wind is None else plan_wind
     m0 = replace(m0, wind=MissionWind(pw[0], pw[1] % 360.0, *wind_margin))
-    pm = plan_mission(m0, turn_radius=None if turn_radius == "file" else turn_radius)
+    pm, plan_cpu_s, plan_flights = counted_plan(m0, None if turn_radius == "file" else turn_radius, check_dynamics)
     g = pm.guidance  # the file's settings with the RTL_RADIUS the plan chose
     params = dict(g.params())
     params.pop("NAVL1_XTRACK_I", None)
@@ -169,9 +195,16 @@ def run_case(mission: Path, wind: tuple[float, float], turn_radius: str, speedup
                             "model_range_smallest_margin_m": round(min(c.smallest_margin_m for c in pm.wind_range), 2)
                             if pm.wind_range else None,
                             "placement_max_offset_m": None if pm.placement is None
-                            else round(pm.placement.check.max_offset_m, 2)}
-    # the flight models: the point mass (the mission layer's) and the prediction model (simulate's)
-    cfg = replace(mission_config(pm.mission, guidance=pm.guidance), wind=Wind(*wind), start_heading_deg=home[3])
+                            else round(pm.placement.check.max_offset_m, 2),
+                            "placement_rms_offset_m": None if pm.placement is None
+                            else round(pm.placement.check.rms_offset_m, 2),
+                            "check_dynamics": pm.check_dynamics, "check_dynamics_asked": check_dynamics,
+                            "plan_cpu_s": round(plan_cpu_s, 1), "plan_flights": plan_flights,
+                            "placement_flights": None if pm.placement is None else pm.placement.check.iterations,
+                            "notes": list(pm.notes)}
+    # the flight models: the point mass (the mission layer's default) and the prediction model (simulate's)
+    cfg = replace(mission_config(pm.mission, guidance=pm.guidance, dynamics="point_mass"), wind=Wind(*wind),
+                  start_heading_deg=home[3])
     mdir = keep or Path(tempfile.mkdtemp())
     for who, dynamics in (("model", cfg.aircraft.dynamics), ("port", PREDICTION_DYNAMICS)):
         t0 = time.process_time()
@@ -251,6 +284,8 @@ def main() -> int:
     ap.add_argument("--keep", type=Path)
     ap.add_argument("--rescore", type=Path, metavar="KEEP_DIR",
                     help="score the SITL logs an earlier --keep run kept (same waypoints) instead of flying SITL")
+    ap.add_argument("--check-dynamics", choices=("point_mass", "sitl_plane"), default="point_mass",
+                    help="the model the plan places its waypoints against (plan --check-dynamics)")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--markdown", type=Path)
     ap.add_argument("--plan-wind", metavar="SPEED@FROM_DEG",
@@ -273,7 +308,7 @@ def main() -> int:
             sp, _, dr = w.partition("@")
             try:
                 c = run_case(mission, (float(sp), float(dr or 0.0)), args.turn_radius, args.speedup, args.keep,
-                             args.model_only, plan_wind, wind_margin, args.rescore)
+                             args.model_only, plan_wind, wind_margin, args.rescore, args.check_dynamics)
             except Exception as exc:  # noqa: BLE001 - one failed case must not lose the others
                 c = {"mission": mission.stem, "wind": {"speed_m_s": float(sp), "from_deg": float(dr or 0.0)},
                      "error": f"{type(exc).__name__}: {exc}"}
