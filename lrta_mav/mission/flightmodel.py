@@ -26,7 +26,9 @@ CHECK_DYNAMICS: tuple[CheckDynamics, ...] = get_args(CheckDynamics)
 #: The model they fly unless told otherwise (``plan --check-dynamics``): the point mass, a
 #: fraction of the port's CPU per flight. The port (``sitl_plane``, what ``lrta-mav simulate``
 #: flies by default) predicts ArduPlane SITL's cross-track excess at the tight radius, which the
-#: point mass does not (``benchmarks/results/sitl_dynamics.md``).
+#: point mass does not (``benchmarks/results/sitl_dynamics.md``); waypoints placed against it kept
+#: SITL within 0.1 R in 14 of 15 tight flights (point-mass-placed: 13 and 12) for about 40 times the
+#: planning CPU, and widened the three still-air plans (``benchmarks/results/sitl_flights_port_placement.md``).
 DEFAULT_CHECK_DYNAMICS: CheckDynamics = "point_mass"
 #: How the printed report and the notes name each model.
 DYNAMICS_LABELS: dict[str, str] = {"point_mass": "point-mass model", "sitl_plane": "SITL-plane port"}
