@@ -59,9 +59,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              f"checks fly (margins, cross-track, roll, start heading, the wind range; default "
                              f"{DEFAULT_CHECK_DYNAMICS}): point_mass, the fast model; or sitl_plane, the port of "
                              "ArduPilot SITL's plane physics that `lrta-mav simulate` flies, about 10-35 times the "
-                             "CPU per flight (where it cannot fly the airspeed: the point mass, with a warning); on one "
-                             "of 15 SITL test flights its waypoints made a zig-zag SITL left the path at "
-                             "(benchmarks/results/sitl_flights_port_placement.md)")
+                             "CPU per flight (where it cannot fly the airspeed: the point mass, with a "
+                             "warning); on one of 15 SITL test flights its waypoints made a zig-zag SITL "
+                             "left the path at (benchmarks/results/sitl_flights_port_placement.md)")
     parser.add_argument("--json", action="store_true", help="print the summary JSON instead of the report")
 
 
