@@ -17,8 +17,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-#: Issue 12's bounds: cross-track within this fraction of R, length within this fraction, heading [deg].
-XTRACK_R = 0.1
+from lrta_mav.mission.pipeline import TRACK_TOLERANCE_R as XTRACK_R  # cross-track within 0.1 R
+
+#: Issue 12's other bounds: length within this fraction, start heading within this [deg].
 LENGTH_FRACTION = 0.05
 HEADING_DEG = 5.0
 

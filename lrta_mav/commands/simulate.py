@@ -55,8 +55,8 @@ def run(args: argparse.Namespace) -> int:
     import sys
     from dataclasses import replace
 
-    from lrta_mav.errors import EnvelopeError
     from lrta_mav.mission.files import load_sim_mission
+    from lrta_mav.mission.flightmodel import flyable_config
     from lrta_mav.sim.config import PREDICTION_DYNAMICS, Wind
     from lrta_mav.sim.run import simulate
     from lrta_mav.sim.telemetry import write_tlog
@@ -91,16 +91,13 @@ def run(args: argparse.Namespace) -> int:
         g = replace(g, wp_radius_m=args.wp_radius)
     wind = cfg.wind if args.wind_speed is None else Wind(args.wind_speed, args.wind_from % 360.0)
     cfg = replace(cfg, aircraft=ac, guidance=g, wind=wind, max_time_s=args.max_time)
-    try:
-        log = simulate(sm.items, cfg, source=args.mission)
-    except EnvelopeError as exc:
-        if args.dynamics is not None:  # asked for by name: say so, exit 2
-            raise
-        print(f"lrta-mav: warning: {exc}; flying the point mass instead (--dynamics point_mass)",
-              file=sys.stderr)
-        ac = replace(ac, dynamics="point_mass")
-        cfg = replace(cfg, aircraft=ac)
-        log = simulate(sm.items, cfg, source=args.mission)
+    if args.dynamics is None:  # the default model, or the point mass where it cannot fly
+        cfg, why = flyable_config(sm.items, cfg, source=args.mission)
+        if why is not None:
+            print(f"lrta-mav: warning: {why}; flying the point mass instead (--dynamics point_mass)",
+                  file=sys.stderr)
+        ac = cfg.aircraft
+    log = simulate(sm.items, cfg, source=args.mission)  # a model asked for by name that cannot fly: exit 2
     nbytes = write_tlog(args.out, log)
     reached = log.reached()
     info = {"mission": args.mission, "kind": sm.kind, "out": args.out, "bytes": nbytes,

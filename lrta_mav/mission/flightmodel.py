@@ -10,19 +10,19 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from dataclasses import replace
-from typing import Literal, get_args
 
+from lrta_mav.errors import EnvelopeError
 from lrta_mav.guidance import Guidance
 from lrta_mav.items import MissionItem
 from lrta_mav.mission.schema import Mission
 from lrta_mav.mission.turnradius import mission_guidance
-from lrta_mav.sim.config import SimConfig
+from lrta_mav.sim.config import DYNAMICS, Dynamics, SimConfig
 
 #: The vehicle models the mission layer's own flights can fly (track placement, the planned
 #: mission's margins, cross-track, roll and start heading, the wind-range flights):
-#: :attr:`lrta_mav.sim.config.AircraftParams.dynamics`.
-CheckDynamics = Literal["point_mass", "sitl_plane"]
-CHECK_DYNAMICS: tuple[CheckDynamics, ...] = get_args(CheckDynamics)
+#: every model :attr:`lrta_mav.sim.config.AircraftParams.dynamics` can name.
+CheckDynamics = Dynamics
+CHECK_DYNAMICS: tuple[CheckDynamics, ...] = DYNAMICS
 #: The model they fly unless told otherwise (``plan --check-dynamics``): the point mass, a
 #: fraction of the port's CPU per flight. The port (``sitl_plane``, what ``lrta-mav simulate``
 #: flies by default) predicts ArduPlane SITL's cross-track excess at the tight radius, which the
@@ -56,15 +56,14 @@ def mission_config(mission: Mission, base: SimConfig | None = None, guidance: Gu
 
 
 def flyable_config(items: Sequence[MissionItem], config: SimConfig, source: str = "<mission>"
-                    ) -> tuple[SimConfig, str | None]:
+                    ) -> tuple[SimConfig, EnvelopeError | None]:
     """``config``, or, when its vehicle model cannot fly it (the SITL plane port has no trim at the
     airspeed and altitude: :class:`lrta_mav.errors.EnvelopeError`, raised before any flight), the
-    same with the point mass, and why (``None`` when ``config`` flies as it is).
+    same with the point mass, and that error (``None`` when ``config`` flies as it is).
 
-    Only the vehicle is built (the trim solved), nothing is flown: the fallback
-    ``lrta-mav simulate`` makes after a failed flight, made before the mission layer's flights.
+    Only the vehicle is built (the trim solved), nothing is flown: the fallback of ``lrta-mav
+    simulate`` (its default model) and of the mission layer's flights (``plan --check-dynamics``).
     """
-    from lrta_mav.errors import EnvelopeError
     from lrta_mav.sim.run import Simulator
 
     if config.aircraft.dynamics == "point_mass":
@@ -72,7 +71,7 @@ def flyable_config(items: Sequence[MissionItem], config: SimConfig, source: str 
     try:
         Simulator(items, config, source=source)
     except EnvelopeError as exc:
-        return replace(config, aircraft=replace(config.aircraft, dynamics="point_mass")), exc.message
+        return replace(config, aircraft=replace(config.aircraft, dynamics="point_mass")), exc
     return config, None
 
 

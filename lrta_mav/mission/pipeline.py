@@ -30,7 +30,7 @@ from lrta_mav.items import (
     renumber,
 )
 from lrta_mav.mission.coverage import TargetCoverage, sample_legs, target_coverage
-from lrta_mav.mission.flightmodel import DEFAULT_CHECK_DYNAMICS, DYNAMICS_LABELS, CheckDynamics
+from lrta_mav.mission.flightmodel import CHECK_DYNAMICS, DEFAULT_CHECK_DYNAMICS, DYNAMICS_LABELS, CheckDynamics
 from lrta_mav.mission.loader import load_mission
 from lrta_mav.mission.schema import MAX_MISSION_ITEMS, Mission
 from lrta_mav.mission.turnradius import (
@@ -479,8 +479,6 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         The branch does not sense every target, or the straight legs miss a target even after
         densifying the arc waypoints.
     """
-    from lrta_mav.mission.flightmodel import CHECK_DYNAMICS
-
     if check_dynamics not in CHECK_DYNAMICS:
         raise InputError(f"must be one of {', '.join(CHECK_DYNAMICS)}", field="check_dynamics", value=check_dynamics)
     t_start = time.monotonic()
@@ -588,9 +586,10 @@ def plan_mission(mission: Mission, *, algorithm: str | None = None, time_limit_s
         from lrta_mav.mission.flightmodel import flyable_config, mission_config
 
         probe = mission_config(mission, guidance=guidance, dynamics=dynamics)
-        _cfg, fallback = flyable_config(_mission_items(mission, frame, waypoints, home, radius, end)[0], probe,
-                                        source=mission.source)
-        if fallback is not None:
+        _cfg, refused = flyable_config(_mission_items(mission, frame, waypoints, home, radius, end)[0], probe,
+                                       source=mission.source)
+        if refused is not None:
+            fallback = refused.message
             dynamics = "point_mass"
             notes.append(f"{fallback}: the plan's own checks and the waypoint placement flew the point-mass model "
                          f"instead of the {check_dynamics} asked for")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import Literal, get_args
 
 from lrta_mav.guidance import Guidance, bank_limited_radius_m
 from lrta_mav.sim.sitl_plane import SitlPlaneParams
@@ -135,7 +136,8 @@ class AircraftParams:
 
 
 #: The vehicle models :attr:`AircraftConfig.dynamics` can name.
-DYNAMICS = ("point_mass", "sitl_plane")
+Dynamics = Literal["point_mass", "sitl_plane"]
+DYNAMICS: tuple[Dynamics, ...] = get_args(Dynamics)
 
 #: The model a flight *prediction* flies (``lrta-mav simulate`` unless told otherwise): the port of
 #: ArduPilot SITL's plane physics, whose thinnest target margins agree with real ArduPlane SITL's on

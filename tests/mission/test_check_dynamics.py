@@ -98,7 +98,7 @@ def test_no_trim_falls_back_to_the_point_mass_and_says_so() -> None:
     assert pm.placement is not None and pm.placement.check.iterations >= 0
     # flyable_config: the port's config refused, the point mass's returned as it is
     cfg, why = flyable_config(pm.items, probe)
-    assert cfg.aircraft.dynamics == "point_mass" and why == pm.check_dynamics_fallback
+    assert cfg.aircraft.dynamics == "point_mass" and why is not None and why.message == pm.check_dynamics_fallback
     same, none = flyable_config(pm.items, replace(probe, aircraft=replace(probe.aircraft, dynamics="point_mass")))
     assert none is None and same.aircraft.dynamics == "point_mass"
 
